@@ -1,0 +1,53 @@
+# raycross architecture: the default that `raycross run` uses in the README.
+#
+# An ideal datapath (double precision, sin/cos exact to double precision), so results are
+# SPEC §1 to double precision, on the paper's block structure (sequential CR, one object
+# dispatched per cycle, sequential comparator) with groups free to overlap as far as the FIFOs
+# allow. Every key is listed with its meaning; all times are cycles of one clock.
+# Any key can be overridden on the command line: --set kpr=64, --set cr.timing=pipelined.
+
+kpr: 8                  # parallel lanes (MTR2 + TO + CR each), 1..4096; any count, not only 2^n
+clock_period_ns: 1.0    # length of one cycle; only scales the VCD time axis
+
+arith:
+  format: fp64          # datapath number format (fp64: IEEE double, round to nearest even)
+
+latency:                # unit latencies the block latencies are built from (see docs/timing.md)
+  mul: 3                # M1, one multiplier
+  add: 1                # A1, one adder
+  div: 12               # the divider of t = -dev/div
+  cmp: 1                # one comparator
+
+rom:                    # sin/cos for MTR2, shared by all lanes
+  values: ideal         # ideal: exact to double precision; table: `entries` quantised words
+  entries: 4096         # table entries over the full circle (step 360/entries degrees)
+  word_frac_bits: 0     # fractional bits of a table word (0: full double)
+  latency: 1            # cycles from a read's grant to its data
+  ports: 3              # reads granted per cycle, shared by all lanes (an object needs 3);
+                        # 0: every lane has a private ROM (no contention)
+
+mtr2:
+  pipelined: false      # false: one object at a time; true: accepts one object per cycle
+to:
+  pipelined: false      # same for TO (CC + CCV1)
+
+cr:
+  timing: sequential    # sequential: each face takes the full P0BL+A1+DIV+CMP latency in turn
+                        # pipelined: one face per cycle after that fill latency
+
+cross:
+  d1_latency: 16        # division automaton D1 (K_gr = ceil(K_ob/kpr)), once per run
+  distribution_width: 1 # objects the distributor hands to lanes per cycle
+  group_overhead: 0     # cycles the distributor spends starting each group
+  groups_in_flight: 0   # groups dispatched but unresolved at once; 0: only the FIFOs limit
+  comparator: sequential  # sequential: one result per `cmp` cycles; tree: pipelined tree
+
+fifo:
+  depth: 2              # depth of every FIFO between blocks (transactions)
+
+trace:                  # VCD output (also enabled by --vcd FILE)
+  enabled: false
+  file: trace.vcd       # relative to --out
+  lanes: 8              # trace lanes 0..7; or a list of lane indices, e.g. [0, 255, 511]
+  start_cycle: 0        # first cycle recorded
+  end_cycle: 0          # last cycle recorded; 0: to the end of the run

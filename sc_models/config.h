@@ -1,0 +1,90 @@
+// The architecture configuration (configs/*.yaml): every latency, rate, FIFO depth and structural
+// choice of the model, in cycles of one clock. Parsed strictly (unknown keys, wrong types and
+// out-of-range values are InputErrors with file and line), with `--set key=value` overrides
+// applied before validation. Every key and its meaning is documented in configs/default.yaml.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace raycross {
+
+enum class RomValues { ideal, table };           // exact sin/cos, or a quantised table
+enum class CrTiming { sequential, pipelined };   // paper's CR, or one face per cycle
+enum class ComparatorKind { sequential, tree };  // one result per compare, or a pipelined tree
+
+struct LatencyConfig {
+  int mul = 3;  // M1: one multiplier
+  int add = 1;  // A1: one adder
+  int div = 12; // the divider of t = -dev/div
+  int cmp = 1;  // one comparator
+};
+
+struct RomConfig {
+  RomValues values = RomValues::ideal;
+  int entries = 4096;      // table entries over the full circle (table only)
+  int word_frac_bits = 0;  // fractional bits of a table word; 0 keeps full double (table only)
+  int latency = 1;         // cycles from a read's grant to its data
+  int ports = 1;           // reads granted per cycle, shared by all lanes
+};
+
+struct StageConfig {
+  bool pipelined = false;  // true: accepts one object per cycle; false: one at a time
+};
+
+struct CrConfig {
+  CrTiming timing = CrTiming::sequential;
+};
+
+struct CrossConfig {
+  int d1_latency = 16;          // division automaton D1: cycles to compute K_gr, once per run
+  int distribution_width = 1;   // objects the distributor dispatches per cycle
+  int group_overhead = 0;       // cycles the distributor spends starting each group
+  int groups_in_flight = 0;     // groups dispatched but not yet resolved; 0: FIFOs alone limit
+  ComparatorKind comparator = ComparatorKind::sequential;
+};
+
+struct TraceConfig {
+  bool enabled = false;
+  std::string file = "trace.vcd";  // relative to the run's --out directory
+  std::vector<int> lanes;          // lanes traced; empty: lanes 0..7 (those that exist)
+  std::uint64_t start_cycle = 0;   // first cycle recorded
+  std::uint64_t end_cycle = 0;     // last cycle recorded; 0: until the end
+};
+
+struct Config {
+  std::string file;             // where it came from, for messages
+  int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
+  double clock_period_ns = 1.0; // only scales the VCD time axis
+  std::string arith_format = "fp64";
+  LatencyConfig latency;
+  RomConfig rom;
+  StageConfig mtr2;
+  StageConfig to;
+  CrConfig cr;
+  CrossConfig cross;
+  int fifo_depth = 2;           // every FIFO between blocks
+  TraceConfig trace;
+};
+
+// One `--set key=value` override: dotted key, YAML-scalar value (e.g. "kpr", "64").
+struct ConfigOverride {
+  std::string key;
+  std::string value;
+};
+
+// Parses "key=value"; throws InputError (file "--set") when there is no '=' or the key is empty.
+ConfigOverride parse_override(const std::string& text);
+
+// Reads the YAML file, applies the overrides in order, validates, returns the resolved config.
+Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+Config load_config_text(const std::string& yaml_text, const std::string& file,
+                        const std::vector<ConfigOverride>& overrides = {});
+
+// The resolved configuration with every key (defaults filled), as written to stats.json.
+nlohmann::json config_to_json(const Config& config);
+
+}  // namespace raycross

@@ -1,0 +1,27 @@
+// Block CROSS: the whole search of one ray over K_ob objects. D1 and the distributor split the
+// objects into groups of kpr and feed the kpr lanes (MTR2 -> TO -> CR each); the comparator keeps
+// the nearest hit across groups and the hit count. See distributor.h and comparator.h for the
+// timing of each part.
+#pragma once
+
+#include <memory>
+
+#include <systemc>
+
+#include "comparator.h"
+#include "distributor.h"
+#include "lane.h"
+
+namespace raycross {
+
+class Cross : public sc_core::sc_module {
+ public:
+  Cross(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, RayOutcomes& outcomes);
+
+  std::unique_ptr<sc_core::sc_semaphore> group_slots;  // null: FIFOs alone limit the overlap
+  Distributor distributor;
+  sc_core::sc_vector<Lane> lanes;
+  Comparator comparator;
+};
+
+}  // namespace raycross

@@ -1,0 +1,36 @@
+// What every block of one elaborated model shares: the resolved config, the block timings, the
+// scene with its per-object ROM lookups, the clock period and the tracer (null when off).
+#pragma once
+
+#include <vector>
+
+#include <systemc>
+
+#include "config.h"
+#include "reference.h"
+#include "scene.h"
+#include "timing.h"
+#include "tracing.h"
+
+namespace raycross {
+
+struct ModelContext {
+  ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
+      : config(c), timing(c), scene(s), lookups(rom_lookups(s, rom)), period(clock) {}
+
+  const Config& config;
+  BlockTiming timing;
+  const Scene& scene;
+  std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
+  sc_core::sc_time period;
+  Tracer* tracer = nullptr;
+  std::vector<bool> traced_lanes;   // per lane: is it in the VCD
+
+  Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
+  sc_core::sc_time cycles(Cycles n) const { return period * static_cast<double>(n); }
+  bool lane_traced(std::size_t lane) const {
+    return tracer && lane < traced_lanes.size() && traced_lanes[lane];
+  }
+};
+
+}  // namespace raycross

@@ -1,0 +1,47 @@
+#include "reference.h"
+
+#include "mtr2_core.h"
+#include "to_core.h"
+
+namespace raycross {
+
+std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
+  std::vector<PoseSinCos> out;
+  out.reserve(scene.objects.size());
+  for (const Object& obj : scene.objects) {
+    out.push_back({rom.read(obj.angles_deg.x), rom.read(obj.angles_deg.y),
+                   rom.read(obj.angles_deg.z)});
+  }
+  return out;
+}
+
+CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                       const Ray& ray) {
+  const Object& obj = scene.objects[object];
+  const RotationMatrix d = mtr2_matrix(pose);
+  const LocalRay local = to_transform(d, ray.origin, ray.direction, obj.position);
+  return cr_test(scene.prototypes[obj.prototype], local);
+}
+
+ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom) : m_scene(scene) {
+  for (const PoseSinCos& pose : rom_lookups(scene, rom)) m_matrices.push_back(mtr2_matrix(pose));
+}
+
+NearestHit ReferenceModel::trace(const Ray& ray) const {
+  NearestHit best;
+  for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
+    const Object& obj = m_scene.objects[i];
+    const LocalRay local = to_transform(m_matrices[i], ray.origin, ray.direction, obj.position);
+    offer(best, static_cast<std::int64_t>(i), cr_test(m_scene.prototypes[obj.prototype], local));
+  }
+  return best;
+}
+
+std::vector<NearestHit> ReferenceModel::trace_all() const {
+  std::vector<NearestHit> out;
+  out.reserve(m_scene.rays.size());
+  for (const Ray& ray : m_scene.rays) out.push_back(trace(ray));
+  return out;
+}
+
+}  // namespace raycross

@@ -1,0 +1,34 @@
+// The golden reference model: SPEC §1 computed directly, without a simulation kernel, from the
+// same block kernels the SystemC modules call (ROM, MTR2, TO, CR, comparator). The model and
+// the reference differ only where the modelled datapath differs, so in fp64 any mismatch is a
+// modelling bug (a lost, duplicated or misrouted transaction), which the scoreboard reports.
+#pragma once
+
+#include <vector>
+
+#include "comparator_core.h"
+#include "rom_core.h"
+#include "scene.h"
+
+namespace raycross {
+
+// What the ROM returns for each object's three angles: a pure function of the object and the
+// ROM, looked up once per object rather than once per ray and object.
+std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom);
+
+// Result of one object for one ray, through MTR2, TO and CR.
+CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                       const Ray& ray);
+
+class ReferenceModel {
+ public:
+  ReferenceModel(const Scene& scene, const SinCosRom& rom);
+  NearestHit trace(const Ray& ray) const;
+  std::vector<NearestHit> trace_all() const;
+
+ private:
+  const Scene& m_scene;
+  std::vector<RotationMatrix> m_matrices;  // D per object, computed once
+};
+
+}  // namespace raycross

@@ -1,0 +1,301 @@
+#include "run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "input_error.h"
+#include "reference.h"
+#include "scene.h"
+#include "top.h"
+
+namespace raycross {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string format_t(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
+}
+
+// Writes a file under a temporary name; publish() renames it into place, so an interrupted
+// or failed run never leaves a half-written output.
+class PendingFile {
+ public:
+  explicit PendingFile(fs::path path) : m_path(std::move(path)), m_tmp(m_path) {
+    m_tmp += ".partial";
+  }
+  ~PendingFile() {
+    std::error_code ec;
+    if (!m_published) fs::remove(m_tmp, ec);
+  }
+  void write(const std::string& content) {
+    std::ofstream os(m_tmp, std::ios::binary | std::ios::trunc);
+    os << content;
+    os.close();
+    if (!os) throw std::runtime_error("cannot write " + m_tmp.string());
+  }
+  void publish() {
+    fs::rename(m_tmp, m_path);
+    m_published = true;
+  }
+
+ private:
+  fs::path m_path, m_tmp;
+  bool m_published = false;
+};
+
+std::string results_csv(const std::vector<NearestHit>& results) {
+  std::string out = "ray,hit,object,face,t,hits\n";
+  out.reserve(out.size() + results.size() * 32);
+  for (std::size_t r = 0; r < results.size(); ++r) {
+    const NearestHit& h = results[r];
+    out += std::to_string(r) + ',' + (h.hit ? "1" : "0") + ',' + std::to_string(h.object) + ',' +
+           std::to_string(h.face) + ',' + (h.hit ? format_t(h.t) : "") + ',' +
+           std::to_string(h.hits) + '\n';
+  }
+  return out;
+}
+
+bool same_result(const NearestHit& a, const NearestHit& b) {
+  if (a.hit != b.hit || a.object != b.object || a.face != b.face || a.hits != b.hits)
+    return false;
+  return !a.hit || std::memcmp(&a.t, &b.t, sizeof a.t) == 0;
+}
+
+json hit_json(const NearestHit& h) {
+  return {{"hit", h.hit}, {"object", h.object}, {"face", h.face},
+          {"t", h.hit ? json(h.t) : json(nullptr)}, {"hits", h.hits}};
+}
+
+struct Scoreboard {
+  std::size_t checked = 0;
+  std::size_t mismatches = 0;
+  json first = json::array();
+};
+
+Scoreboard check(const std::vector<NearestHit>& model, const std::vector<NearestHit>& reference) {
+  Scoreboard sb;
+  for (std::size_t r = 0; r < model.size(); ++r) {
+    ++sb.checked;
+    if (same_result(model[r], reference[r])) continue;
+    ++sb.mismatches;
+    if (sb.first.size() < 10)
+      sb.first.push_back({{"ray", r}, {"model", hit_json(model[r])},
+                          {"reference", hit_json(reference[r])}});
+  }
+  return sb;
+}
+
+struct LaneTotals {
+  BlockStats mtr2, to, cr;
+  int job_hw = 0, matrix_hw = 0, local_hw = 0, result_hw = 0;
+};
+
+json collect_stats(const Top& top, const Config& config, const Scene& scene,
+                   const Scoreboard& sb, double sim_seconds, double wall_seconds,
+                   const std::string& config_path, const std::string& scene_path) {
+  const RayOutcomes& out = top.outcomes();
+  const Cycles cycles = out.last_cycle;
+  const BlockTiming& timing = top.context().timing;
+  json j;
+  j["raycross_version"] = RAYCROSS_VERSION;
+  j["config_file"] = config_path;
+  j["scene_file"] = scene_path;
+  j["cycles"] = cycles;
+  j["rays"] = scene.rays.size();
+  j["objects"] = scene.objects.size();
+  j["kpr"] = config.kpr;
+  j["groups"] = top.cross.distributor.groups;
+  j["cycles_per_ray"] =
+      scene.rays.empty() ? 0.0 : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
+  j["wall_seconds"] = wall_seconds;
+  j["simulation_seconds"] = sim_seconds;
+
+  std::uint64_t rays_hit = 0, objects_crossed = 0, inside = 0;
+  for (const NearestHit& h : out.results) {
+    rays_hit += h.hit ? 1 : 0;
+    objects_crossed += h.hits;
+    inside += h.inside;
+  }
+  j["rays_hit"] = rays_hit;
+  j["objects_crossed"] = objects_crossed;
+  j["inside"] = inside;
+
+  json t;
+  t["p0bl"] = timing.p0bl();
+  t["mtr2_compute"] = timing.mtr2_compute();
+  t["to"] = timing.to();
+  t["cr_face"] = timing.cr_face();
+  t["comparator_tree"] = timing.tree_latency();
+  json per_proto = json::object();
+  for (const Prototype& p : scene.prototypes) {
+    const auto f = static_cast<std::uint32_t>(p.faces.size());
+    per_proto[p.name] = {{"faces", f},
+                         {"cr_latency", timing.cr_latency(f)},
+                         {"cr_interval", timing.cr_interval(f)}};
+  }
+  t["prototypes"] = per_proto;
+  j["block_timing"] = t;
+
+  json blocks;
+  const RomStats& rs = top.rom.stats;
+  blocks[top.rom.name()] = {
+      {"reads", rs.reads},
+      {"port_cycles_used", rs.port_cycles_used},
+      {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
+                                   (static_cast<double>(cycles) *
+                                    (config.rom.ports ? config.rom.ports : 3 * config.kpr))
+                             : 0.0},
+      {"wait_cycles", rs.wait_cycles},
+      {"max_wait", rs.max_wait}};
+  blocks[top.cross.distributor.name()] = top.cross.distributor.stats.to_json(cycles);
+  blocks[top.cross.comparator.name()] = top.cross.comparator.stats.to_json(cycles);
+
+  LaneTotals totals;
+  json lanes = json::array();
+  for (const Lane& lane : top.cross.lanes) {
+    totals.mtr2.add(lane.mtr2.stats);
+    totals.to.add(lane.to.stats);
+    totals.cr.add(lane.cr.stats);
+    totals.job_hw = std::max(totals.job_hw, lane.job_fifo.high_water());
+    totals.matrix_hw = std::max(totals.matrix_hw, lane.matrix_fifo.high_water());
+    totals.local_hw = std::max(totals.local_hw, lane.local_ray_fifo.high_water());
+    totals.result_hw = std::max(totals.result_hw, lane.result_fifo.high_water());
+    const std::uint64_t busiest =
+        std::max({lane.mtr2.stats.busy, lane.to.stats.busy, lane.cr.stats.busy});
+    lanes.push_back({{"lane", lane.index},
+                     {"utilisation", cycles ? static_cast<double>(busiest) / cycles : 0.0},
+                     {"mtr2", lane.mtr2.stats.to_json(cycles)},
+                     {"to", lane.to.stats.to_json(cycles)},
+                     {"cr", lane.cr.stats.to_json(cycles)},
+                     {"fifo_high_water",
+                      {{"job_fifo", lane.job_fifo.high_water()},
+                       {"matrix_fifo", lane.matrix_fifo.high_water()},
+                       {"local_ray_fifo", lane.local_ray_fifo.high_water()},
+                       {"result_fifo", lane.result_fifo.high_water()}}}});
+  }
+  // Summed over lanes: utilisation is then the mean lane utilisation of the block.
+  const Cycles lane_cycles = cycles * static_cast<Cycles>(config.kpr);
+  blocks["top.cross.lane_*.mtr2"] = totals.mtr2.to_json(lane_cycles);
+  blocks["top.cross.lane_*.to"] = totals.to.to_json(lane_cycles);
+  blocks["top.cross.lane_*.cr"] = totals.cr.to_json(lane_cycles);
+  j["blocks"] = blocks;
+  j["lanes"] = lanes;
+  j["fifos"] = {{"depth", config.fifo_depth},
+                {"high_water",
+                 {{"job_fifo", totals.job_hw},
+                  {"matrix_fifo", totals.matrix_hw},
+                  {"local_ray_fifo", totals.local_hw},
+                  {"result_fifo", totals.result_hw}}}};
+  j["scoreboard"] = {{"checked", sb.checked}, {"mismatches", sb.mismatches},
+                     {"first_mismatches", sb.first}};
+  j["config"] = config_to_json(config);
+  return j;
+}
+
+void print_summary(std::ostream& out, const json& s, const RunOptions& o, const fs::path& dir,
+                   const std::string& vcd) {
+  const auto pct = [](double x) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(1) << 100.0 * x << "%";
+    return os.str();
+  };
+  out << "raycross run: " << o.scene_path << " on " << o.config_path << "\n";
+  out << "  rays " << s["rays"] << ", objects " << s["objects"] << ", kpr " << s["kpr"]
+      << ", groups " << s["groups"] << "\n";
+  out << "  cycles " << s["cycles"] << " (" << std::fixed << std::setprecision(1)
+      << s["cycles_per_ray"].get<double>() << " per ray)\n";
+  out << "  rays hit " << s["rays_hit"] << ", objects crossed " << s["objects_crossed"]
+      << ", origin inside " << s["inside"] << "\n";
+  const json& b = s["blocks"];
+  out << "  busy: distributor " << pct(b["top.cross.distributor"]["utilisation"].get<double>())
+      << ", lane MTR2 " << pct(b["top.cross.lane_*.mtr2"]["utilisation"].get<double>())
+      << ", TO " << pct(b["top.cross.lane_*.to"]["utilisation"].get<double>()) << ", CR "
+      << pct(b["top.cross.lane_*.cr"]["utilisation"].get<double>()) << ", comparator "
+      << pct(b["top.cross.comparator"]["utilisation"].get<double>()) << ", ROM ports "
+      << pct(b["top.rom"]["utilisation"].get<double>()) << "\n";
+  out << "  scoreboard: " << s["scoreboard"]["checked"] << " rays checked, "
+      << s["scoreboard"]["mismatches"] << " mismatches against the reference model\n";
+  out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>() << " s\n";
+  out << "  wrote " << (dir / "results.csv").string() << ", " << (dir / "stats.json").string();
+  if (!vcd.empty()) out << ", " << vcd;
+  out << "\n";
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Config config;
+  Scene scene;
+  try {
+    std::vector<ConfigOverride> overrides;
+    for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
+    config = load_config(o.config_path, overrides);
+    scene = load_scene(o.scene_path);
+  } catch (const InputError& e) {
+    err << e.message() << "\n";
+    return 2;
+  }
+
+  const fs::path dir(o.out_dir);
+  {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) {
+      err << "error: " << o.out_dir << ": cannot create the output directory\n";
+      return 2;
+    }
+  }
+  std::string vcd = o.vcd_path;
+  if (vcd.empty() && config.trace.enabled) vcd = (dir / config.trace.file).string();
+
+  try {
+    Top top("top", config, scene, TopOptions{vcd});
+    const auto sim_start = std::chrono::steady_clock::now();
+    top.simulate();
+    const double sim_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
+
+    const SinCosRom rom(config.rom);
+    const ReferenceModel reference(scene, rom);
+    const Scoreboard sb = check(top.outcomes().results, reference.trace_all());
+
+    PendingFile results_file(dir / "results.csv");
+    PendingFile stats_file(dir / "stats.json");
+    results_file.write(results_csv(top.outcomes().results));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const json stats = collect_stats(top, config, scene, sb, sim_seconds, wall,
+                                     o.config_path, o.scene_path);
+    stats_file.write(stats.dump(2) + "\n");
+    stats_file.publish();
+    results_file.publish();
+    print_summary(out, stats, o, dir, vcd);
+    if (o.strict && sb.mismatches > 0) {
+      err << "error: " << sb.mismatches << " rays differ from the reference model (--strict)\n";
+      return 3;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    if (!vcd.empty()) fs::remove(vcd, ec);
+    err << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace raycross

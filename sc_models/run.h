@@ -1,0 +1,26 @@
+// `raycross run`: load, elaborate, simulate, check against the reference model, write
+// results.csv / stats.json (and trace.vcd), print a one-screen summary. SPEC §3.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "config.h"
+
+namespace raycross {
+
+struct RunOptions {
+  std::string config_path;
+  std::string scene_path;
+  std::string out_dir;
+  std::vector<std::string> overrides;  // "key=value"
+  std::string vcd_path;                // --vcd FILE; empty: the config decides
+  bool strict = false;                 // a scoreboard mismatch fails the run
+};
+
+// Exit status of SPEC §3: 0 done, 2 invalid input, 3 internal failure (including a scoreboard
+// mismatch under --strict).
+int run_command(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace raycross

@@ -1,0 +1,33 @@
+#include "timing.h"
+
+namespace raycross {
+
+BlockTiming::BlockTiming(const Config& c)
+    : mul(static_cast<Cycles>(c.latency.mul)),
+      add(static_cast<Cycles>(c.latency.add)),
+      div(static_cast<Cycles>(c.latency.div)),
+      cmp(static_cast<Cycles>(c.latency.cmp)),
+      rom_latency(static_cast<Cycles>(c.rom.latency)),
+      rom_ports(static_cast<Cycles>(c.rom.ports)),
+      cr_pipelined(c.cr.timing == CrTiming::pipelined),
+      kpr(static_cast<std::uint32_t>(c.kpr)) {}
+
+Cycles BlockTiming::cr_latency(std::uint32_t faces) const {
+  if (cr_pipelined) return cr_face() + (faces - 1) + cr_decide();
+  return faces * cr_face() + cr_decide();
+}
+
+Cycles BlockTiming::cr_interval(std::uint32_t faces) const {
+  // Pipelined: one face enters per cycle, so the next object follows after `faces` cycles.
+  return cr_pipelined ? faces : cr_latency(faces);
+}
+
+Cycles BlockTiming::tree_latency() const { return (ceil_log2(kpr) + 1) * cmp; }
+
+std::uint32_t ceil_log2(std::uint64_t n) {
+  std::uint32_t bits = 0;
+  while ((std::uint64_t{1} << bits) < n) ++bits;
+  return bits;
+}
+
+}  // namespace raycross

@@ -1,0 +1,44 @@
+// Block latencies in cycles, derived from the configured unit latencies (M1 multiplier, A1
+// adder, divider, comparator) by the datapath structure each block has in the paper. These are
+// the numbers the SystemC modules wait and the numbers closed-form tests check against.
+#pragma once
+
+#include <cstdint>
+
+#include "config.h"
+
+namespace raycross {
+
+using Cycles = std::uint64_t;
+
+struct BlockTiming {
+  explicit BlockTiming(const Config& config);
+
+  // P0BL: three parallel products, then two additions in sequence.
+  Cycles p0bl() const { return mul + 2 * add; }
+  // MTR2 after its ROM data: a product of three factors (two multiplier levels), then one add.
+  Cycles mtr2_compute() const { return 2 * mul + add; }
+  // TO: O - P (one add level), then D(O - P) and D V as six P0BL in parallel.
+  Cycles to() const { return add + p0bl(); }
+  // One CR face: dev0, d and div as three parallel P0BL, dev = dev0 + d, the divider, then
+  // the t_in / t_out compare.
+  Cycles cr_face() const { return p0bl() + add + div + cmp; }
+  // CR's final decision (t_in < t_out and t_in >= 0, two compares in parallel).
+  Cycles cr_decide() const { return cmp; }
+  // Cycles from an object entering CR to its result leaving.
+  Cycles cr_latency(std::uint32_t faces) const;
+  // Cycles between two objects entering CR.
+  Cycles cr_interval(std::uint32_t faces) const;
+  // Pipelined comparator tree over kpr lanes plus the merge with the earlier groups' minimum.
+  Cycles tree_latency() const;
+
+  Cycles mul, add, div, cmp;
+  Cycles rom_latency, rom_ports;
+  bool cr_pipelined;
+  std::uint32_t kpr;
+};
+
+// ceil(log2(n)) for n >= 1.
+std::uint32_t ceil_log2(std::uint64_t n);
+
+}  // namespace raycross

@@ -1,0 +1,215 @@
+// Block CR: the per-face plane test (kernel) and the module's timing (sequential and
+// pipelined), with random back-pressure changing only timing.
+#include <cmath>
+#include <limits>
+
+#include "bench.h"
+#include "cr.h"
+
+namespace raycross {
+namespace {
+
+using tb::box_prototype;
+
+const Prototype kCube = box_prototype("cube", 1, 1, 1);  // faces +x -x +y -y +z -z
+
+CrResult test(glm::dvec3 o, glm::dvec3 v) { return cr_test(kCube, LocalRay{o, v}); }
+
+TEST(CrKernel, AxisAlignedHitEntersThroughMinusX) {
+  const CrResult r = test({-5, 0, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.gin, 1);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_FALSE(r.inside);
+}
+
+TEST(CrKernel, ParallelOutsideSlabMisses) {
+  EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross);
+}
+
+TEST(CrKernel, RayInFacePlaneCountsAsInside) {
+  const CrResult r = test({-5, 1, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);
+  // Variant where the face giving dev = 0, div = 0 is the last one tested (-z).
+  const CrResult b = test({-5, 0, -1}, {1, 0, 0});
+  EXPECT_TRUE(b.cross);
+  EXPECT_EQ(b.t0, 4.0);
+}
+
+TEST(CrKernel, RayAlongEdgeHits) {
+  const CrResult r = test({-5, 1, 1}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+}
+
+TEST(CrKernel, VertexTieKeepsFirstFaceInOrder) {
+  const CrResult r = test({-5, -5, -5}, {1, 1, 1});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);  // -x comes before -y and -z
+  const CrResult y_first = test({-5, -5, -6}, {1, 1, 1});  // -x and -y tie, -z is later
+  EXPECT_EQ(y_first.gin, 5);                               // t = 5 through -z wins
+}
+
+TEST(CrKernel, GrazingAnEdgeIsAMiss) {
+  // t_in = t_out = 2 exactly: strict t_in < t_out rejects it.
+  EXPECT_FALSE(test({-3, -1, 0}, {1, 1, 0}).cross);
+}
+
+TEST(CrKernel, OriginOnEntryFaceHitsAtZero) {
+  const CrResult r = test({-1, 0, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 0.0);
+  EXPECT_EQ(r.gin, 1);
+}
+
+TEST(CrKernel, OriginInsideIsNotAHit) {
+  const CrResult r = test({0, 0, 0}, {1, 0, 0});
+  EXPECT_FALSE(r.cross);
+  EXPECT_TRUE(r.inside);
+  EXPECT_EQ(r.gin, -1);
+}
+
+TEST(CrKernel, ObjectBehindTheRayMisses) {
+  const CrResult r = test({5, 0, 0}, {1, 0, 0});
+  EXPECT_FALSE(r.cross);
+  EXPECT_FALSE(r.inside);
+}
+
+TEST(CrKernel, NegativeZeroDirectionComponentsBehaveAsZero) {
+  const CrResult r = test({-5, 0, 0}, {1, -0.0, -0.0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);
+}
+
+TEST(CrKernel, UnnormalisedDirectionScalesT) {
+  const CrResult r = test({-5, 0, 0}, {4, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 1.0);
+}
+
+TEST(CrKernel, NanInTheRayIsAMiss) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(test({-5, nan, 0}, {1, 0, 0}).cross);
+  EXPECT_FALSE(test({-5, 0, 0}, {1, nan, 0}).cross);
+}
+
+TEST(CrKernel, InfiniteOriginGivesNoHit) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(test({-inf, 0, 0}, {1, 0, 0}).cross);  // t = inf - inf style NaN or inf bounds
+}
+
+// --- SystemC module ----------------------------------------------------------------------
+
+struct CrBench {
+  Config config = tb::timing_config();
+  Scene scene = tb::cube_row_scene(64);  // jobs name objects 0..63
+  SinCosRom rom{config.rom};
+  ModelContext ctx{config, scene, rom, tb::period()};
+};
+
+std::vector<LocalRayJob> jobs_for(const Scene& scene, std::size_t n) {
+  std::vector<LocalRayJob> jobs;
+  for (std::size_t i = 0; i < n; ++i) {
+    LocalRayJob j;
+    j.job = {0, static_cast<std::uint32_t>(i), 0};
+    // Alternate hits (t = 4 + i) and misses so results are distinguishable.
+    j.ray = i % 2 == 0 ? LocalRay{{-5.0 - static_cast<double>(i), 0, 0}, {1, 0, 0}}
+                       : LocalRay{{-5, 3, 0}, {1, 0, 0}};
+    (void)scene;
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+void expect_results(const std::vector<ObjectResult>& got, std::size_t n) {
+  ASSERT_EQ(got.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(got[i].job.object, i);
+    EXPECT_EQ(got[i].result.cross, i % 2 == 0) << i;
+    if (i % 2 == 0) {
+      EXPECT_EQ(got[i].result.t0, 4.0 + static_cast<double>(i));
+      EXPECT_EQ(got[i].result.gin, 1);
+    }
+  }
+}
+
+TEST(CrModule, SequentialTakesFacesTimesFaceLatencyPlusDecision) {
+  CrBench b;
+  // Face: P0BL (3 + 2*2) + add 2 + div 7 + cmp 1 = 17; six faces, then one compare.
+  ASSERT_EQ(b.ctx.timing.cr_face(), 17u);
+  const std::uint64_t latency = 6 * 17 + 1;
+  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, 3));
+  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 2);
+  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 2);
+  Cr cr("cr", b.ctx, false);
+  tb::Sink<ObjectResult> sink("sink", b.ctx);
+  src.out(in_fifo);
+  cr.in(in_fifo);
+  cr.out(out_fifo);
+  sink.in(out_fifo);
+  sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
+  expect_results(sink.items, 3);
+  EXPECT_EQ(sink.received_at, (std::vector<std::uint64_t>{latency, 2 * latency, 3 * latency}));
+  EXPECT_EQ(cr.stats.busy, 3 * latency);
+  EXPECT_EQ(cr.stats.items, 3u);
+}
+
+TEST(CrModule, PipelinedAcceptsAnObjectEveryFaceCountCycles) {
+  CrBench b;
+  b.config.cr.timing = CrTiming::pipelined;
+  b.ctx.timing = BlockTiming(b.config);
+  const std::uint64_t latency = 17 + (6 - 1) + 1;
+  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, 4));
+  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 2);
+  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 2);
+  Cr cr("cr", b.ctx, false);
+  tb::Sink<ObjectResult> sink("sink", b.ctx);
+  src.out(in_fifo);
+  cr.in(in_fifo);
+  cr.out(out_fifo);
+  sink.in(out_fifo);
+  sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
+  expect_results(sink.items, 4);
+  EXPECT_EQ(sink.received_at, (std::vector<std::uint64_t>{latency, latency + 6, latency + 12,
+                                                          latency + 18}));
+  EXPECT_EQ(cr.stats.busy, 4u * 6u);
+}
+
+class CrBackPressure : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CrBackPressure, RandomPacingChangesOnlyTiming) {
+  CrBench b;
+  if (GetParam()) b.config.cr.timing = CrTiming::pipelined;
+  b.ctx.timing = BlockTiming(b.config);
+  const std::size_t n = 40;
+  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, n), tb::Pacer(7, 60));
+  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 1);
+  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 1);
+  Cr cr("cr", b.ctx, false);
+  tb::Sink<ObjectResult> sink("sink", b.ctx, tb::Pacer(11, 300));
+  src.out(in_fifo);
+  cr.in(in_fifo);
+  cr.out(out_fifo);
+  sink.in(out_fifo);
+  sc_core::sc_start(sc_core::sc_time(1e6, sc_core::SC_NS));
+  expect_results(sink.items, n);
+  const std::uint64_t latency = b.ctx.timing.cr_latency(6);
+  const std::uint64_t interval = b.ctx.timing.cr_interval(6);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Never earlier than the block allows: latency after the job was offered,
+    EXPECT_GE(sink.received_at[i], src.sent_at[i] + latency) << i;
+    // ...and never faster than one interval per object since the first was offered.
+    EXPECT_GE(sink.received_at[i], src.sent_at[0] + latency + i * interval) << i;
+  }
+  // The sink's pauses exceed the block's pace, so the block must have stalled on its output.
+  EXPECT_GT(cr.stats.stall_out, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure, ::testing::Values(false, true));
+
+}  // namespace
+}  // namespace raycross

@@ -1,0 +1,183 @@
+// Block CROSS with its lanes, end to end through Top: total cycles against the closed forms the
+// timing configuration implies, and results against the reference model.
+#include "bench.h"
+#include "reference.h"
+#include "top.h"
+
+namespace raycross {
+namespace {
+
+// Latencies of timing_config(): MTR2 = ROM 2 + (2*3 + 2) = 10, TO = 2 + 7 = 9,
+// CR face = 7 + 2 + 7 + 1 = 17.
+constexpr std::uint64_t kD1 = 5, kMtr2 = 10, kTo = 9, kFace = 17;
+
+Config closed_form_config() {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;  // private ROMs: no contention in the closed forms
+  return c;
+}
+
+std::uint64_t run_cycles(const Config& config, const Scene& scene) {
+  Top top("top", config, scene);
+  top.simulate();
+  const SinCosRom rom(config.rom);
+  const std::vector<NearestHit> expected = ReferenceModel(scene, rom).trace_all();
+  const auto& got = top.outcomes().results;
+  EXPECT_EQ(got.size(), expected.size());
+  for (std::size_t r = 0; r < got.size() && r < expected.size(); ++r) {
+    EXPECT_EQ(got[r].hit, expected[r].hit) << "ray " << r;
+    EXPECT_EQ(got[r].object, expected[r].object) << "ray " << r;
+    EXPECT_EQ(got[r].face, expected[r].face) << "ray " << r;
+    EXPECT_EQ(got[r].t, expected[r].t) << "ray " << r;
+    EXPECT_EQ(got[r].hits, expected[r].hits) << "ray " << r;
+  }
+  return top.outcomes().last_cycle;
+}
+
+TEST(CrossClosedForm, OneLaneIsLimitedBySequentialCr) {
+  Config c = closed_form_config();
+  const Scene s = tb::cube_row_scene(7);
+  const std::uint64_t l_cr = 6 * kFace + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + kMtr2 + kTo + 7 * l_cr + 1);
+}
+
+TEST(CrossClosedForm, OneLaneSeveralRaysStreamThroughCr) {
+  Config c = closed_form_config();
+  const Scene s = tb::cube_row_scene(5, 6, 3);
+  const std::uint64_t l_cr = 6 * kFace + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + kMtr2 + kTo + 3 * 5 * l_cr + 1);
+}
+
+TEST(CrossClosedForm, ObjectsAMultipleOfKprShareTheCrTimeOverLanes) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  const Scene s = tb::cube_row_scene(12, 8);
+  const std::uint64_t l_cr = 8 * kFace + 1;
+  // Lane j starts one cycle after lane j-1; the comparator keeps pace (kpr * cmp <= l_cr).
+  EXPECT_EQ(run_cycles(c, s), kD1 + (4 - 1) + kMtr2 + kTo + (12 / 4) * l_cr + 1);
+}
+
+TEST(CrossClosedForm, MoreLanesThanObjectsUsesOneGroup) {
+  Config c = closed_form_config();
+  c.kpr = 16;
+  const Scene s = tb::cube_row_scene(5);
+  const std::uint64_t l_cr = 6 * kFace + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + (5 - 1) + kMtr2 + kTo + l_cr + 1);
+}
+
+TEST(CrossClosedForm, PipelinedCrBehindSequentialMtr2IsLimitedByMtr2) {
+  Config c = closed_form_config();
+  c.cr.timing = CrTiming::pipelined;
+  const Scene s = tb::cube_row_scene(6);
+  const std::uint64_t l_crp = kFace + (6 - 1) + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + 6 * kMtr2 + kTo + l_crp + 1);
+}
+
+TEST(CrossClosedForm, FullyPipelinedLaneIsLimitedByCrInterval) {
+  Config c = closed_form_config();
+  c.cr.timing = CrTiming::pipelined;
+  c.mtr2.pipelined = true;
+  c.to.pipelined = true;
+  const std::size_t k = 9;
+  const Scene s = tb::cube_row_scene(k);
+  const std::uint64_t l_crp = kFace + (6 - 1) + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + kMtr2 + kTo + (k - 1) * 6 + l_crp + 1);
+}
+
+TEST(CrossClosedForm, OneGroupInFlightSerialisesGroups) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.latency.cmp = 2;  // also changes the CR face latency
+  c.cross.groups_in_flight = 1;
+  c.cross.group_overhead = 3;
+  const Scene s = tb::cube_row_scene(12, 6, 2);
+  const std::uint64_t face = 7 + 2 + 7 + 2;
+  const std::uint64_t lane = kMtr2 + kTo + 6 * face + 2;
+  // Per group: overhead, the lane latency, then kpr compares of 2 cycles.
+  EXPECT_EQ(run_cycles(c, s), kD1 + 2 * 3 * (3 + lane + 4 * 2));
+}
+
+TEST(CrossClosedForm, OneGroupInFlightWithPartialLastGroup) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.cross.groups_in_flight = 1;
+  const Scene s = tb::cube_row_scene(10);  // groups of 4, 4, 2
+  const std::uint64_t lane = kMtr2 + kTo + 6 * kFace + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + 2 * (lane + 4) + (lane + 2));
+}
+
+TEST(CrossClosedForm, WideDistributionDoesNotChangeOneGroupInFlight) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.cross.groups_in_flight = 1;
+  c.cross.distribution_width = 4;
+  const Scene s = tb::cube_row_scene(8);
+  const std::uint64_t lane = kMtr2 + kTo + 6 * kFace + 1;
+  EXPECT_EQ(run_cycles(c, s), kD1 + 2 * (lane + 4));
+}
+
+TEST(CrossClosedForm, TreeComparatorAddsItsDepthOnce) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.cross.comparator = ComparatorKind::tree;
+  c.cross.groups_in_flight = 1;
+  const Scene s = tb::cube_row_scene(8);
+  const std::uint64_t lane = kMtr2 + kTo + 6 * kFace + 1;
+  // The tree starts when lane 3's result arrives (3 cycles after lane 0's) and takes
+  // (ceil(log2 4) + 1) * cmp = 3 cycles.
+  EXPECT_EQ(run_cycles(c, s), kD1 + 2 * (3 + lane + 3));
+}
+
+TEST(CrossClosedForm, DistributionBoundWhenLanesAreFast) {
+  // Pipelined lanes with a wide kpr: the distributor's one object per cycle is the limit.
+  Config c = closed_form_config();
+  c.kpr = 8;
+  c.cr.timing = CrTiming::pipelined;
+  c.mtr2.pipelined = true;
+  c.to.pipelined = true;
+  c.cross.comparator = ComparatorKind::tree;
+  const std::size_t k = 64;
+  const Scene s = tb::cube_row_scene(k);
+  const std::uint64_t l_crp = kFace + (6 - 1) + 1;
+  // Object i leaves the distributor at d1 + i; the last (lane 7 of group 7) completes its lane
+  // latency, then the tree (3 + 1 levels).
+  EXPECT_EQ(run_cycles(c, s), kD1 + (k - 1) + kMtr2 + kTo + l_crp + 4);
+}
+
+TEST(CrossRom, SharedPortsDelayContendingLanes) {
+  // One shared port: a group of 4 dispatched in one cycle needs 12 reads, one per cycle.
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.rom.ports = 1;
+  c.cross.groups_in_flight = 1;
+  c.cross.distribution_width = 4;
+  const Scene s = tb::cube_row_scene(4);
+  Top top("top", c, s);
+  top.simulate();
+  EXPECT_EQ(top.rom.stats.reads, 12u);
+  // Waits 0+1+2 (first lane) ... 9+10+11 (last lane) = 66.
+  EXPECT_EQ(top.rom.stats.wait_cycles, 66u);
+  const std::uint64_t lane_tail = kTo + 6 * kFace + 1;
+  // The last lane's data arrives at d1 + 11 + rom latency; results then reach the comparator
+  // in lane order, 3 cycles apart, the last compare ending one cycle after it.
+  EXPECT_EQ(top.outcomes().last_cycle, kD1 + 11 + 2 + 8 + lane_tail + 1);
+}
+
+TEST(CrossResults, NearestObjectWinsAndHitsAreCounted) {
+  Config c = closed_form_config();
+  c.kpr = 3;
+  const Scene s = tb::cube_row_scene(8, 6, 4);  // every ray runs through all 8 cubes
+  Top top("top", c, s);
+  top.simulate();
+  ASSERT_EQ(top.outcomes().results.size(), 4u);
+  for (const NearestHit& h : top.outcomes().results) {
+    EXPECT_TRUE(h.hit);
+    EXPECT_EQ(h.object, 0);
+    EXPECT_EQ(h.face, 5);  // -z
+    EXPECT_EQ(h.t, 9.0);
+    EXPECT_EQ(h.hits, 8u);
+  }
+}
+
+}  // namespace
+}  // namespace raycross

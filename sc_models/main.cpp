@@ -7,9 +7,12 @@
 
 #include "run.h"
 
+// The library's banner would precede every summary and every error. It is printed before
+// sc_main runs, so a static initializer turns it off.
+static const bool kNoBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1) == 0;
+
 int sc_main(int argc, char* argv[]) {
-  // The library's banner would precede every summary and every error.
-  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+  (void)kNoBanner;
   // Model failures surface as exceptions with a clean message, never as an abort.
   sc_core::sc_report_handler::set_actions(sc_core::SC_ERROR, sc_core::SC_THROW);
   sc_core::sc_report_handler::set_actions(sc_core::SC_FATAL, sc_core::SC_THROW);

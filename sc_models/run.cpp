@@ -57,6 +57,8 @@ class PendingFile {
   bool m_published = false;
 };
 
+}  // namespace
+
 std::string results_csv(const std::vector<NearestHit>& results) {
   std::string out = "ray,hit,object,face,t,hits\n";
   out.reserve(out.size() + results.size() * 32);
@@ -68,6 +70,8 @@ std::string results_csv(const std::vector<NearestHit>& results) {
   }
   return out;
 }
+
+namespace {
 
 bool same_result(const NearestHit& a, const NearestHit& b) {
   if (a.hit != b.hit || a.object != b.object || a.face != b.face || a.hits != b.hits)

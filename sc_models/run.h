@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "comparator_core.h"
 #include "config.h"
 
 namespace raycross {
@@ -18,6 +19,9 @@ struct RunOptions {
   std::string vcd_path;                // --vcd FILE; empty: the config decides
   bool strict = false;                 // a scoreboard mismatch fails the run
 };
+
+// results.csv of SPEC §3: header, then one row per ray; t with 17 significant digits.
+std::string results_csv(const std::vector<NearestHit>& results);
 
 // Exit status of SPEC §3: 0 done, 2 invalid input, 3 internal failure (including a scoreboard
 // mismatch under --strict).

@@ -1,0 +1,87 @@
+// System tests: whole runs of the shipped scenes under both shipped configs agree with the
+// reference model ray by ray, and the hand-checked scenes give the answers written beside them.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "cli_util.h"
+#include "reference.h"
+#include "run.h"
+#include "top.h"
+
+namespace raycross {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Case {
+  std::string scene;
+  std::string config;
+};
+
+std::string name_of(const ::testing::TestParamInfo<Case>& info) {
+  std::string n = fs::path(info.param.scene).stem().string() + "_" +
+                  fs::path(info.param.config).stem().string();
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+std::vector<Case> shipped_cases() {
+  std::vector<std::string> scenes;
+  for (const auto& dir : {"scenes", "scenes/checks"})
+    for (const auto& entry : fs::directory_iterator(tb::source_path(dir)))
+      if (entry.path().extension() == ".yaml") scenes.push_back(entry.path().string());
+  std::sort(scenes.begin(), scenes.end());
+  std::vector<Case> cases;
+  for (const std::string& s : scenes)
+    for (const char* c : {"configs/default.yaml", "configs/paper.yaml"})
+      cases.push_back({s, tb::source_path(c)});
+  return cases;
+}
+
+class ShippedScene : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ShippedScene, ModelAgreesWithReferenceRayByRay) {
+  const Config config = load_config(GetParam().config);
+  const Scene scene = load_scene(GetParam().scene);
+  ASSERT_FALSE(scene.rays.empty());
+  Top top("top", config, scene);
+  top.simulate();
+  const SinCosRom rom(config.rom);
+  const std::vector<NearestHit> expected = ReferenceModel(scene, rom).trace_all();
+  const std::vector<NearestHit>& got = top.outcomes().results;
+  ASSERT_EQ(got.size(), expected.size());
+  std::size_t hits = 0;
+  for (std::size_t r = 0; r < got.size(); ++r) {
+    EXPECT_EQ(got[r].hit, expected[r].hit) << "ray " << r;
+    EXPECT_EQ(got[r].object, expected[r].object) << "ray " << r;
+    EXPECT_EQ(got[r].face, expected[r].face) << "ray " << r;
+    EXPECT_EQ(got[r].t, expected[r].t) << "ray " << r;
+    EXPECT_EQ(got[r].hits, expected[r].hits) << "ray " << r;
+    hits += got[r].hit ? 1 : 0;
+  }
+  EXPECT_GT(hits, 0u) << "a shipped scene should hit something";
+  // The hand-checked scenes carry their answers; the ideal datapath must reproduce them.
+  fs::path expected_csv = GetParam().scene;
+  expected_csv.replace_extension(".expected.csv");
+  if (fs::exists(expected_csv) && config.rom.values == RomValues::ideal)
+    EXPECT_EQ(results_csv(got), tb::slurp(expected_csv));
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_cases()), name_of);
+
+TEST(ShippedScenes, EveryCheckSceneHasItsAnswer) {
+  std::size_t checks = 0;
+  for (const auto& entry : fs::directory_iterator(tb::source_path("scenes/checks"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    fs::path csv = entry.path();
+    csv.replace_extension(".expected.csv");
+    EXPECT_TRUE(fs::exists(csv)) << csv;
+    ++checks;
+  }
+  EXPECT_GE(checks, 3u);
+}
+
+}  // namespace
+}  // namespace raycross

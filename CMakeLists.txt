@@ -33,6 +33,7 @@ endif()
 
 # Kernel-free part: scene and config loading, the blocks' arithmetic, the reference model.
 add_library(raycross_core STATIC
+  sc_models/yaml_input.cpp
   sc_models/scene.cpp
   sc_models/config.cpp
   sc_models/rom_core.cpp

@@ -28,7 +28,7 @@ struct RomConfig {
   int entries = 4096;      // table entries over the full circle (table only)
   int word_frac_bits = 0;  // fractional bits of a table word; 0 keeps full double (table only)
   int latency = 1;         // cycles from a read's grant to its data
-  int ports = 1;           // reads granted per cycle, shared by all lanes
+  int ports = 3;           // reads granted per cycle, shared by all lanes; 0: private ROMs
 };
 
 struct StageConfig {

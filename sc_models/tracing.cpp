@@ -19,8 +19,8 @@ Tracer::Tracer(sc_core::sc_module_name name, const std::string& path, sc_core::s
       m_period(period),
       m_start(start_cycle),
       m_end(end_cycle) {
-  m_file->set_time_unit(1, sc_core::SC_PS);
-  sc_core::sc_trace(m_file, m_clk, "clk");
+  // The VCD's time unit is the kernel's resolution (1 ps) by default; no need to set it.
+  sc_core::sc_trace(m_file, m_clk, "top.clk");
   SC_HAS_PROCESS(Tracer);
   SC_THREAD(window_thread);
 }

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sstream>
+
 #include "cli_util.h"
 
 namespace raycross {
@@ -185,10 +187,25 @@ TEST(Cli, TraceEnabledInConfigWritesIntoTheOutputDirectory) {
   ASSERT_EQ(o.status, 0) << o.err;
   const std::string vcd = tb::slurp(tmp / "out/trace.vcd");
   ASSERT_FALSE(vcd.empty());
-  // Nothing is recorded after the window: the last time stamp is at most cycle 51 (ps units).
-  const std::size_t last = vcd.rfind("\n#");
-  ASSERT_NE(last, std::string::npos);
-  EXPECT_LE(std::stoull(vcd.substr(last + 2)), 51u * 1000u);
+  // Nothing changes after the window: every time stamp with value changes after it is at
+  // most cycle 51 (ps units); the file closes with a bare time stamp at the end of the run.
+  std::istringstream lines(vcd);
+  std::string line;
+  std::uint64_t last_change_time = 0, stamp = 0;
+  bool changes_after_stamp = false;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (changes_after_stamp) last_change_time = stamp;
+      stamp = std::stoull(line.substr(1));
+      changes_after_stamp = false;
+    } else if (line[0] != '$') {
+      changes_after_stamp = true;
+    }
+  }
+  if (changes_after_stamp) last_change_time = stamp;
+  EXPECT_GT(last_change_time, 0u);
+  EXPECT_LE(last_change_time, 51u * 1000u);
 }
 
 json without_wall_time(json s) {

@@ -65,8 +65,9 @@ TEST_P(ShippedScene, ModelAgreesWithReferenceRayByRay) {
   // The hand-checked scenes carry their answers; the ideal datapath must reproduce them.
   fs::path expected_csv = GetParam().scene;
   expected_csv.replace_extension(".expected.csv");
-  if (fs::exists(expected_csv) && config.rom.values == RomValues::ideal)
+  if (fs::exists(expected_csv) && config.rom.values == RomValues::ideal) {
     EXPECT_EQ(results_csv(got), tb::slurp(expected_csv));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_cases()), name_of);

@@ -1,0 +1,253 @@
+#include "config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "input_error.h"
+#include "yaml_input.h"
+
+namespace raycross {
+
+namespace {
+
+// Upper bound for latencies and cycle counts: far beyond any real design, and it keeps sums of
+// latencies over thousands of lanes well inside 64-bit cycle counters.
+constexpr std::int64_t kMaxCycles = 1000000;
+constexpr std::int64_t kMaxLanes = 4096;
+
+const char* rom_values_name(RomValues v) { return v == RomValues::ideal ? "ideal" : "table"; }
+const char* cr_timing_name(CrTiming t) {
+  return t == CrTiming::sequential ? "sequential" : "pipelined";
+}
+const char* comparator_name(ComparatorKind k) {
+  return k == ComparatorKind::sequential ? "sequential" : "tree";
+}
+
+int read_int(const YamlReader& r, const YAML::Node& map, const std::string& path, const char* key,
+             std::int64_t lo, std::int64_t hi, int fallback) {
+  const YAML::Node n = r.optional(map, path, key);
+  return n ? static_cast<int>(r.integer(n, YamlReader::child(path, key), lo, hi)) : fallback;
+}
+
+bool read_bool(const YamlReader& r, const YAML::Node& map, const std::string& path,
+               const char* key, bool fallback) {
+  const YAML::Node n = r.optional(map, path, key);
+  return n ? r.boolean(n, YamlReader::child(path, key)) : fallback;
+}
+
+// A section: absent is all defaults, present must be a map with only the listed keys.
+YAML::Node section(const YamlReader& r, const YAML::Node& root, const char* key,
+                   std::initializer_list<const char*> allowed) {
+  const YAML::Node n = r.optional(root, "", key);
+  if (n) r.require_map(n, key, allowed);
+  return n;
+}
+
+StageConfig read_stage(const YamlReader& r, const YAML::Node& root, const char* key) {
+  StageConfig stage;
+  if (const YAML::Node n = section(r, root, key, {"pipelined"}))
+    stage.pipelined = read_bool(r, n, key, "pipelined", stage.pipelined);
+  return stage;
+}
+
+Config validate(const YamlReader& r, const YAML::Node& root, const std::string& file) {
+  Config c;
+  c.file = file;
+  r.require_map(root, "", {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr",
+                           "cross", "fifo", "trace"});
+
+  c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
+  if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
+    c.clock_period_ns = r.finite_double(n, "clock_period_ns");
+    if (!(c.clock_period_ns > 0.0)) r.fail(n, "clock_period_ns", "clock_period_ns must be > 0");
+  }
+
+  if (const YAML::Node n = section(r, root, "arith", {"format"})) {
+    if (const YAML::Node f = r.optional(n, "arith", "format"))
+      c.arith_format = r.choice(f, "arith.format", {"fp64"});
+  }
+
+  if (const YAML::Node n = section(r, root, "latency", {"mul", "add", "div", "cmp"})) {
+    c.latency.mul = read_int(r, n, "latency", "mul", 1, kMaxCycles, c.latency.mul);
+    c.latency.add = read_int(r, n, "latency", "add", 1, kMaxCycles, c.latency.add);
+    c.latency.div = read_int(r, n, "latency", "div", 1, kMaxCycles, c.latency.div);
+    c.latency.cmp = read_int(r, n, "latency", "cmp", 1, kMaxCycles, c.latency.cmp);
+  }
+
+  if (const YAML::Node n =
+          section(r, root, "rom", {"values", "entries", "word_frac_bits", "latency", "ports"})) {
+    if (const YAML::Node v = r.optional(n, "rom", "values"))
+      c.rom.values = r.choice(v, "rom.values", {"ideal", "table"}) == "ideal" ? RomValues::ideal
+                                                                             : RomValues::table;
+    c.rom.entries = read_int(r, n, "rom", "entries", 4, 1048576, c.rom.entries);
+    c.rom.word_frac_bits = read_int(r, n, "rom", "word_frac_bits", 0, 52, c.rom.word_frac_bits);
+    c.rom.latency = read_int(r, n, "rom", "latency", 1, kMaxCycles, c.rom.latency);
+    // 0: every lane has a private ROM (no contention), as configs/default.yaml documents.
+    c.rom.ports = read_int(r, n, "rom", "ports", 0, kMaxLanes, c.rom.ports);
+  }
+
+  c.mtr2 = read_stage(r, root, "mtr2");
+  c.to = read_stage(r, root, "to");
+
+  if (const YAML::Node n = section(r, root, "cr", {"timing"})) {
+    if (const YAML::Node t = r.optional(n, "cr", "timing"))
+      c.cr.timing = r.choice(t, "cr.timing", {"sequential", "pipelined"}) == "sequential"
+                        ? CrTiming::sequential
+                        : CrTiming::pipelined;
+  }
+
+  if (const YAML::Node n = section(r, root, "cross",
+                                   {"d1_latency", "distribution_width", "group_overhead",
+                                    "groups_in_flight", "comparator"})) {
+    c.cross.d1_latency = read_int(r, n, "cross", "d1_latency", 0, kMaxCycles, c.cross.d1_latency);
+    c.cross.distribution_width =
+        read_int(r, n, "cross", "distribution_width", 1, kMaxLanes, c.cross.distribution_width);
+    c.cross.group_overhead =
+        read_int(r, n, "cross", "group_overhead", 0, kMaxCycles, c.cross.group_overhead);
+    c.cross.groups_in_flight =
+        read_int(r, n, "cross", "groups_in_flight", 0, kMaxCycles, c.cross.groups_in_flight);
+    if (const YAML::Node k = r.optional(n, "cross", "comparator"))
+      c.cross.comparator = r.choice(k, "cross.comparator", {"sequential", "tree"}) == "sequential"
+                               ? ComparatorKind::sequential
+                               : ComparatorKind::tree;
+  }
+
+  if (const YAML::Node n = section(r, root, "fifo", {"depth"}))
+    c.fifo_depth = read_int(r, n, "fifo", "depth", 1, 1024, c.fifo_depth);
+
+  if (const YAML::Node n = section(r, root, "trace",
+                                   {"enabled", "file", "lanes", "start_cycle", "end_cycle"})) {
+    c.trace.enabled = read_bool(r, n, "trace", "enabled", c.trace.enabled);
+    if (const YAML::Node f = r.optional(n, "trace", "file")) {
+      c.trace.file = r.string(f, "trace.file");
+      if (c.trace.file.empty()) r.fail(f, "trace.file", "trace.file is empty");
+    }
+    if (const YAML::Node l = r.optional(n, "trace", "lanes")) {
+      c.trace.lanes.clear();
+      if (l.IsScalar()) {
+        const auto count = r.integer(l, "trace.lanes", 1, kMaxLanes);
+        for (int i = 0; i < count; ++i) c.trace.lanes.push_back(i);
+      } else if (l.IsSequence()) {
+        c.trace.lanes = r.int_list(l, "trace.lanes", 0, static_cast<int>(kMaxLanes - 1));
+        for (std::size_t i = 0; i < c.trace.lanes.size(); ++i)
+          if (std::count(c.trace.lanes.begin(), c.trace.lanes.begin() + i, c.trace.lanes[i]) > 0)
+            r.fail(l[i], YamlReader::element("trace.lanes", i),
+                   "trace.lanes lists lane " + std::to_string(c.trace.lanes[i]) + " twice");
+      } else {
+        r.fail(l, "trace.lanes", "trace.lanes must be a lane count N (lanes 0..N-1) or a list");
+      }
+    }
+    constexpr std::int64_t kMaxCycle = std::numeric_limits<std::int64_t>::max();
+    if (const YAML::Node s = r.optional(n, "trace", "start_cycle"))
+      c.trace.start_cycle =
+          static_cast<std::uint64_t>(r.integer(s, "trace.start_cycle", 0, kMaxCycle));
+    if (const YAML::Node e = r.optional(n, "trace", "end_cycle")) {
+      c.trace.end_cycle = static_cast<std::uint64_t>(r.integer(e, "trace.end_cycle", 0, kMaxCycle));
+      if (c.trace.end_cycle != 0 && c.trace.end_cycle < c.trace.start_cycle)
+        r.fail(e, "trace.end_cycle", "trace.end_cycle must be 0 or >= trace.start_cycle");
+    }
+  }
+  return c;
+}
+
+// Puts one override into the tree before validation, so it is checked exactly like the file.
+void apply_override(YAML::Node root, const ConfigOverride& ov, const std::string& label,
+                    YamlReader& reader) {
+  YAML::Node value;
+  try {
+    value = yaml_load_text(ov.value, label);
+  } catch (const InputError& e) {
+    throw InputError(label, 0, "cannot parse the value: " + e.reason());
+  }
+
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = ov.key.find('.', start);
+    parts.push_back(ov.key.substr(start, dot == std::string::npos ? dot : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const std::string& part : parts)
+    if (part.empty()) throw InputError(label, 0, "malformed key '" + ov.key + "'");
+
+  YAML::Node current = root;
+  std::string prefix;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    prefix = YamlReader::child(prefix, parts[i]);
+    const YAML::Node& lookup = current;
+    const YAML::Node existing = lookup[parts[i]];
+    if (!existing) {
+      current[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      // Everything below a map the override created comes from the override.
+      reader.attribute(prefix, label);
+    } else if (!existing.IsMap()) {
+      throw InputError(label, 0, prefix + " is not a map");
+    }
+    // reset(), not assignment: assigning a Node would overwrite the tree node it refers to.
+    current.reset(current[parts[i]]);
+  }
+  current[parts.back()] = value;
+  reader.attribute(ov.key, label);
+}
+
+}  // namespace
+
+ConfigOverride parse_override(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError("--set", 0, "override '" + text + "' must be key=value");
+  if (eq == 0) throw InputError("--set", 0, "override '" + text + "' has an empty key");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  return load_config_text(read_text_file(path), path, overrides);
+}
+
+Config load_config_text(const std::string& yaml_text, const std::string& file,
+                        const std::vector<ConfigOverride>& overrides) {
+  YAML::Node root = yaml_load_text(yaml_text, file);
+  YamlReader reader(file);
+  if (root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));  // an empty file: all defaults
+  if (!root.IsMap()) reader.fail(root, "", "the configuration must be a map of keys");
+  for (const ConfigOverride& ov : overrides)
+    apply_override(root, ov, "--set " + ov.key + "=" + ov.value, reader);
+  return validate(reader, root, file);
+}
+
+nlohmann::json config_to_json(const Config& c) {
+  nlohmann::json j;
+  j["file"] = c.file;
+  j["kpr"] = c.kpr;
+  j["clock_period_ns"] = c.clock_period_ns;
+  j["arith"] = {{"format", c.arith_format}};
+  j["latency"] = {{"mul", c.latency.mul},
+                  {"add", c.latency.add},
+                  {"div", c.latency.div},
+                  {"cmp", c.latency.cmp}};
+  j["rom"] = {{"values", rom_values_name(c.rom.values)},
+              {"entries", c.rom.entries},
+              {"word_frac_bits", c.rom.word_frac_bits},
+              {"latency", c.rom.latency},
+              {"ports", c.rom.ports}};
+  j["mtr2"] = {{"pipelined", c.mtr2.pipelined}};
+  j["to"] = {{"pipelined", c.to.pipelined}};
+  j["cr"] = {{"timing", cr_timing_name(c.cr.timing)}};
+  j["cross"] = {{"d1_latency", c.cross.d1_latency},
+                {"distribution_width", c.cross.distribution_width},
+                {"group_overhead", c.cross.group_overhead},
+                {"groups_in_flight", c.cross.groups_in_flight},
+                {"comparator", comparator_name(c.cross.comparator)}};
+  j["fifo"] = {{"depth", c.fifo_depth}};
+  j["trace"] = {{"enabled", c.trace.enabled},
+                {"file", c.trace.file},
+                {"lanes", c.trace.lanes},
+                {"start_cycle", c.trace.start_cycle},
+                {"end_cycle", c.trace.end_cycle}};
+  return j;
+}
+
+}  // namespace raycross

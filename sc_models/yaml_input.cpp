@@ -1,0 +1,270 @@
+#include "yaml_input.h"
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <unordered_set>
+
+namespace raycross {
+
+int yaml_line(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? 0 : mark.line + 1;
+}
+
+namespace {
+
+std::string key_text(const YAML::Node& key) {
+  return key.IsScalar() ? key.Scalar() : std::string("<non-scalar key>");
+}
+
+// yaml-cpp keeps repeated keys and answers lookups with the first one, so a repeated key would
+// silently lose a value: refuse it, at the repeat.
+void check_duplicates(const YAML::Node& node, const std::string& file) {
+  if (node.IsMap()) {
+    std::unordered_set<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (it->first.IsScalar() && !seen.insert(it->first.Scalar()).second)
+        throw InputError(file, yaml_line(it->first), "duplicate key '" + it->first.Scalar() + "'");
+      check_duplicates(it->second, file);
+    }
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& element : node) check_duplicates(element, file);
+  }
+}
+
+std::string allowed_list(const std::vector<std::string>& allowed) {
+  std::string out;
+  for (const std::string& key : allowed) out += (out.empty() ? "" : ", ") + key;
+  return out;
+}
+
+// Plain (unquoted) scalars only: a quoted "3" is a string, never a number.
+bool plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
+// YAML's .nan / .inf / -.Inf (and C's nan / inf) spellings, so the message says why they are
+// refused rather than calling them "not a number".
+bool names_non_finite(const std::string& text) {
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!lower.empty() && (lower[0] == '+' || lower[0] == '-')) lower.erase(0, 1);
+  return lower == ".nan" || lower == ".inf" || lower == "nan" || lower == "inf" ||
+         lower == "infinity";
+}
+
+}  // namespace
+
+YAML::Node yaml_load_text(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML: " + e.msg);
+  }
+  check_duplicates(root, file);
+  return root;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
+  // Object tables can be hundreds of megabytes: read a regular file in one call into a buffer
+  // of its size; the loop then picks up anything else (pipes, a file that grew meanwhile).
+  std::string text;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    if (size > 0) text.resize(static_cast<std::size_t>(size));
+    std::rewind(f);
+  }
+  text.resize(text.empty() ? 0 : std::fread(text.data(), 1, text.size(), f));
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, "cannot read " + path);
+  return text;
+}
+
+std::string path_directory(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return "";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+std::string path_join(const std::string& directory, const std::string& name) {
+  if (directory.empty() || (!name.empty() && name[0] == '/')) return name;
+  if (directory.back() == '/') return directory + name;
+  return directory + "/" + name;
+}
+
+bool parse_double_text(const char* first, const char* last, double& out) {
+  const bool plus = first != last && *first == '+';
+  if (plus) ++first;
+  if (first == last || (plus && (*first == '+' || *first == '-'))) return false;
+  const auto [end, ec] = std::from_chars(first, last, out, std::chars_format::general);
+  if (end != last) return false;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves `out` alone on overflow and underflow; strtod gives +-inf (refused by
+    // the callers' finiteness check) or the nearest tiny value.
+    out = std::strtod(std::string(first, last).c_str(), nullptr);
+    return true;
+  }
+  return ec == std::errc();
+}
+
+bool parse_int_text(const char* first, const char* last, std::int64_t& out) {
+  const bool plus = first != last && *first == '+';
+  if (plus) ++first;
+  if (first == last || (plus && (*first == '+' || *first == '-'))) return false;
+  const auto [end, ec] = std::from_chars(first, last, out, 10);
+  return ec == std::errc() && end == last;
+}
+
+void YamlReader::attribute(std::string path_prefix, std::string label) {
+  m_attributions.emplace_back(std::move(path_prefix), std::move(label));
+}
+
+void YamlReader::fail(const YAML::Node& node, const std::string& path,
+                      const std::string& reason) const {
+  for (auto it = m_attributions.rbegin(); it != m_attributions.rend(); ++it) {
+    const std::string& prefix = it->first;
+    const bool covered =
+        path.compare(0, prefix.size(), prefix) == 0 &&
+        (path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[');
+    if (covered) throw InputError(it->second, 0, reason);
+  }
+  throw InputError(m_file, yaml_line(node), reason);
+}
+
+void YamlReader::require_map(const YAML::Node& node, const std::string& path,
+                             std::initializer_list<const char*> allowed) const {
+  require_map(node, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlReader::require_map(const YAML::Node& node, const std::string& path,
+                             const std::vector<std::string>& allowed) const {
+  if (!node.IsMap())
+    fail(node, path, (path.empty() ? std::string("the document") : path) + " must be a map");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = key_text(it->first);
+    bool known = false;
+    for (const std::string& a : allowed) known = known || a == key;
+    if (!known) {
+      std::string reason = "unknown key '" + key + "'";
+      if (!path.empty()) reason += " in " + path;
+      fail(it->first, child(path, key), reason + " (allowed: " + allowed_list(allowed) + ")");
+    }
+  }
+}
+
+void YamlReader::require_sequence(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence()) fail(node, path, path + " must be a list");
+}
+
+YAML::Node YamlReader::optional(const YAML::Node& map, const std::string& path,
+                                const char* key) const {
+  if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar() || it->first.Scalar() != key) continue;
+    if (it->second.IsNull())
+      fail(it->first, child(path, key), child(path, key) + " has no value");
+    return it->second;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+YAML::Node YamlReader::required(const YAML::Node& map, const std::string& path,
+                                const char* key) const {
+  YAML::Node value = optional(map, path, key);
+  if (!value) fail(map, path, (path.empty() ? std::string() : path + ": ") + "missing key '" +
+                                  key + "'");
+  return value;
+}
+
+double YamlReader::finite_double(const YAML::Node& node, const std::string& path) const {
+  double value = 0.0;
+  const bool parsed =
+      plain_scalar(node) &&
+      parse_double_text(node.Scalar().data(), node.Scalar().data() + node.Scalar().size(), value);
+  if (!parsed) {
+    if (node.IsScalar() && names_non_finite(node.Scalar()))
+      fail(node, path, path + " must be finite, not " + node.Scalar());
+    fail(node, path, path + " must be a number" +
+                         (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+  }
+  if (!std::isfinite(value)) fail(node, path, path + " must be finite, not " + node.Scalar());
+  return value;
+}
+
+std::int64_t YamlReader::integer(const YAML::Node& node, const std::string& path,
+                                 std::int64_t lo, std::int64_t hi) const {
+  std::int64_t value = 0;
+  if (!plain_scalar(node) ||
+      !parse_int_text(node.Scalar().data(), node.Scalar().data() + node.Scalar().size(), value))
+    fail(node, path, path + " must be an integer" +
+                         (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+  if (value < lo || value > hi)
+    fail(node, path, path + " must be between " + std::to_string(lo) + " and " +
+                         std::to_string(hi) + ", not " + std::to_string(value));
+  return value;
+}
+
+bool YamlReader::boolean(const YAML::Node& node, const std::string& path) const {
+  if (plain_scalar(node)) {
+    const std::string& s = node.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") return true;
+    if (s == "false" || s == "False" || s == "FALSE") return false;
+  }
+  fail(node, path, path + " must be true or false" +
+                       (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+}
+
+std::string YamlReader::string(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsScalar()) fail(node, path, path + " must be a string");
+  return node.Scalar();
+}
+
+std::string YamlReader::choice(const YAML::Node& node, const std::string& path,
+                               std::initializer_list<const char*> choices) const {
+  std::string list;
+  for (const char* c : choices) {
+    if (node.IsScalar() && node.Scalar() == c) return c;
+    list += (list.empty() ? "" : ", ") + std::string(c);
+  }
+  fail(node, path, path + " must be one of: " + list +
+                       (node.IsScalar() ? " (not '" + node.Scalar() + "')" : std::string()));
+}
+
+glm::dvec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence() || node.size() != 3)
+    fail(node, path, path + " must be a list of 3 numbers [x, y, z]");
+  return {finite_double(node[0], element(path, 0)), finite_double(node[1], element(path, 1)),
+          finite_double(node[2], element(path, 2))};
+}
+
+std::vector<int> YamlReader::int_list(const YAML::Node& node, const std::string& path, int lo,
+                                      int hi) const {
+  require_sequence(node, path);
+  std::vector<int> out;
+  out.reserve(node.size());
+  for (std::size_t i = 0; i < node.size(); ++i)
+    out.push_back(static_cast<int>(integer(node[i], element(path, i), lo, hi)));
+  return out;
+}
+
+std::string YamlReader::child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string YamlReader::element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+}  // namespace raycross

@@ -1,5 +1,7 @@
 // A FIFO channel between two blocks that keeps its fill level (for the VCD) and its high-water
 // mark (for stats.json). Blocking semantics are sc_fifo's; only bookkeeping is added.
+// sc_fifo's `T read()` and `operator=` go through the virtual read(T&) and write(), so those
+// and the non-blocking forms are the only ones counted here.
 #pragma once
 
 #include <algorithm>
@@ -29,11 +31,6 @@ class StatFifo : public sc_core::sc_fifo<T> {
     sc_core::sc_fifo<T>::read(value);
     popped();
   }
-  T read() override {
-    T value = sc_core::sc_fifo<T>::read();
-    popped();
-    return value;
-  }
   bool nb_read(T& value) override {
     if (!sc_core::sc_fifo<T>::nb_read(value)) return false;
     popped();
@@ -42,6 +39,7 @@ class StatFifo : public sc_core::sc_fifo<T> {
 
   int depth() const { return m_depth; }
   int high_water() const { return m_high_water; }
+  int fill() const { return m_count; }
   void trace_fill(Tracer& tracer) { tracer.add(m_fill, this->name() + std::string(".fill")); }
 
  private:

@@ -19,7 +19,10 @@ Tracer::Tracer(sc_core::sc_module_name name, const std::string& path, sc_core::s
       m_period(period),
       m_start(start_cycle),
       m_end(end_cycle) {
-  // The VCD's time unit is the kernel's resolution (1 ps) by default; no need to set it.
+  // The VCD's time unit is the kernel's resolution (1 ps); the library says so at info level
+  // on every run, which would clutter the summary.
+  sc_core::sc_report_handler::set_actions("default timescale unit used for tracing",
+                                          sc_core::SC_DO_NOTHING);
   sc_core::sc_trace(m_file, m_clk, "top.clk");
   SC_HAS_PROCESS(Tracer);
   SC_THREAD(window_thread);

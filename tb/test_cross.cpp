@@ -144,6 +144,30 @@ TEST(CrossClosedForm, DistributionBoundWhenLanesAreFast) {
   EXPECT_EQ(run_cycles(c, s), kD1 + (k - 1) + kMtr2 + kTo + l_crp + 4);
 }
 
+TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
+  Config c = closed_form_config();
+  c.kpr = 2;
+  const Scene s = tb::cube_row_scene(12);
+  Top top("top", c, s);
+  top.simulate();
+  for (const Lane& lane : top.cross.lanes) {
+    // CR is the slowest block: everything in front of it fills up, nothing behind it does.
+    EXPECT_EQ(lane.job_fifo.high_water(), 2);
+    EXPECT_EQ(lane.matrix_fifo.high_water(), 2);
+    EXPECT_EQ(lane.local_ray_fifo.high_water(), 2);
+    EXPECT_EQ(lane.result_fifo.high_water(), 1);
+    EXPECT_EQ(lane.job_fifo.fill() + lane.matrix_fifo.fill() + lane.local_ray_fifo.fill() +
+                  lane.result_fifo.fill(),
+              0);
+    EXPECT_EQ(lane.cr.stats.items, 6u);
+    EXPECT_EQ(lane.cr.stats.busy, 6u * (6 * kFace + 1));
+    // Six objects per lane: CR holds one, TO one (stalled), the FIFOs between them four, so
+    // MTR2 never waits for space.
+    EXPECT_GT(lane.to.stats.stall_out, 0u);
+    EXPECT_EQ(lane.mtr2.stats.stall_out, 0u);
+  }
+}
+
 TEST(CrossRom, SharedPortsDelayContendingLanes) {
   // One shared port: a group of 4 dispatched in one cycle needs 12 reads, one per cycle.
   Config c = closed_form_config();

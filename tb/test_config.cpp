@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config.h"
+#include "expect_input_error.h"
 #include "input_error.h"
 
 namespace fs = std::filesystem;
@@ -22,32 +23,15 @@ namespace {
 
 std::optional<InputError> config_error(const std::string& text,
                                        const std::vector<ConfigOverride>& overrides = {}) {
-  try {
-    load_config_text(text, "c.yaml", overrides);
-  } catch (const InputError& e) {
-    return e;
-  }
-  return std::nullopt;
+  return tb::input_error_of([&] { load_config_text(text, "c.yaml", overrides); });
 }
 
-#define EXPECT_CONFIG_ERROR(text, expected_line, fragment)                                   \
-  do {                                                                                       \
-    const std::optional<InputError> e_ = config_error(text);                                 \
-    ASSERT_TRUE(e_.has_value()) << "accepted:\n" << (text);                                  \
-    EXPECT_EQ(e_->file(), "c.yaml");                                                         \
-    EXPECT_EQ(e_->line(), (expected_line)) << e_->message();                                 \
-    EXPECT_NE(e_->reason().find(fragment), std::string::npos) << e_->message();              \
-  } while (0)
+#define EXPECT_CONFIG_ERROR(text, expected_line, fragment) \
+  EXPECT_INPUT_ERROR(config_error(text), text, "c.yaml", expected_line, fragment)
 
 // An error caused by the override `label` ("--set key=value"): named by it, without a line.
-#define EXPECT_OVERRIDE_ERROR(text, overrides, label, fragment)                              \
-  do {                                                                                       \
-    const std::optional<InputError> e_ = config_error(text, overrides);                      \
-    ASSERT_TRUE(e_.has_value()) << "accepted " << (label);                                   \
-    EXPECT_EQ(e_->file(), (label));                                                          \
-    EXPECT_EQ(e_->line(), 0) << e_->message();                                               \
-    EXPECT_NE(e_->reason().find(fragment), std::string::npos) << e_->message();              \
-  } while (0)
+#define EXPECT_OVERRIDE_ERROR(text, overrides, label, fragment) \
+  EXPECT_INPUT_ERROR(config_error(text, overrides), label, label, 0, fragment)
 
 std::vector<ConfigOverride> sets(std::initializer_list<const char*> texts) {
   std::vector<ConfigOverride> out;

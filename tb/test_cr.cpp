@@ -104,14 +104,13 @@ TEST(CrKernel, InfiniteOriginGivesNoHit) {
 
 // --- SystemC module ----------------------------------------------------------------------
 
-struct CrBench {
-  Config config = tb::timing_config();
-  Scene scene = tb::cube_row_scene(64);  // jobs name objects 0..63
-  SinCosRom rom{config.rom};
-  ModelContext ctx{config, scene, rom, tb::period()};
-};
+Config cr_config(CrTiming timing) {
+  Config c = tb::timing_config();
+  c.cr.timing = timing;
+  return c;
+}
 
-std::vector<LocalRayJob> jobs_for(const Scene& scene, std::size_t n) {
+std::vector<LocalRayJob> alternating_jobs(std::size_t n) {
   std::vector<LocalRayJob> jobs;
   for (std::size_t i = 0; i < n; ++i) {
     LocalRayJob j;
@@ -119,97 +118,96 @@ std::vector<LocalRayJob> jobs_for(const Scene& scene, std::size_t n) {
     // Alternate hits (t = 4 + i) and misses so results are distinguishable.
     j.ray = i % 2 == 0 ? LocalRay{{-5.0 - static_cast<double>(i), 0, 0}, {1, 0, 0}}
                        : LocalRay{{-5, 3, 0}, {1, 0, 0}};
-    (void)scene;
     jobs.push_back(j);
   }
   return jobs;
 }
 
-void expect_results(const std::vector<ObjectResult>& got, std::size_t n) {
-  ASSERT_EQ(got.size(), n);
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_EQ(got[i].job.object, i);
-    EXPECT_EQ(got[i].result.cross, i % 2 == 0) << i;
-    if (i % 2 == 0) {
-      EXPECT_EQ(got[i].result.t0, 4.0 + static_cast<double>(i));
-      EXPECT_EQ(got[i].result.gin, 1);
+// Source -> FIFO -> CR -> FIFO -> sink, over 64 cubes (the jobs name objects 0..n-1).
+struct CrHarness {
+  CrHarness(CrTiming timing, std::size_t n, int fifo_depth, tb::Pacer src_pace = {0, 0},
+            tb::Pacer sink_pace = {0, 0})
+      : config(cr_config(timing)),
+        scene(tb::cube_row_scene(64)),
+        rom(config.rom),
+        ctx(config, scene, rom, tb::period()),
+        src("src", ctx, alternating_jobs(n), src_pace),
+        in_fifo("in_fifo", fifo_depth),
+        out_fifo("out_fifo", fifo_depth),
+        cr("cr", ctx, false),
+        sink("sink", ctx, sink_pace) {
+    src.out(in_fifo);
+    cr.in(in_fifo);
+    cr.out(out_fifo);
+    sink.in(out_fifo);
+  }
+
+  void expect_results(std::size_t n) const {
+    ASSERT_EQ(sink.items.size(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(sink.items[i].job.object, i);
+      EXPECT_EQ(sink.items[i].result.cross, i % 2 == 0) << i;
+      if (i % 2 == 0) {
+        EXPECT_EQ(sink.items[i].result.t0, 4.0 + static_cast<double>(i));
+        EXPECT_EQ(sink.items[i].result.gin, 1);
+      }
     }
   }
-}
+
+  Config config;
+  Scene scene;
+  SinCosRom rom;
+  ModelContext ctx;
+  tb::Source<LocalRayJob> src;
+  sc_core::sc_fifo<LocalRayJob> in_fifo;
+  sc_core::sc_fifo<ObjectResult> out_fifo;
+  Cr cr;
+  tb::Sink<ObjectResult> sink;
+};
 
 TEST(CrModule, SequentialTakesFacesTimesFaceLatencyPlusDecision) {
-  CrBench b;
+  CrHarness h(CrTiming::sequential, 3, 2);
   // Face: P0BL (3 + 2*2) + add 2 + div 7 + cmp 1 = 17; six faces, then one compare.
-  ASSERT_EQ(b.ctx.timing.cr_face(), 17u);
+  ASSERT_EQ(h.ctx.timing.cr_face(), 17u);
   const std::uint64_t latency = 6 * 17 + 1;
-  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, 3));
-  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 2);
-  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 2);
-  Cr cr("cr", b.ctx, false);
-  tb::Sink<ObjectResult> sink("sink", b.ctx);
-  src.out(in_fifo);
-  cr.in(in_fifo);
-  cr.out(out_fifo);
-  sink.in(out_fifo);
   sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
-  expect_results(sink.items, 3);
-  EXPECT_EQ(sink.received_at, (std::vector<std::uint64_t>{latency, 2 * latency, 3 * latency}));
-  EXPECT_EQ(cr.stats.busy, 3 * latency);
-  EXPECT_EQ(cr.stats.items, 3u);
+  h.expect_results(3);
+  EXPECT_EQ(h.sink.received_at, (std::vector<std::uint64_t>{latency, 2 * latency, 3 * latency}));
+  EXPECT_EQ(h.cr.stats.busy, 3 * latency);
+  EXPECT_EQ(h.cr.stats.items, 3u);
 }
 
 TEST(CrModule, PipelinedAcceptsAnObjectEveryFaceCountCycles) {
-  CrBench b;
-  b.config.cr.timing = CrTiming::pipelined;
-  b.ctx.timing = BlockTiming(b.config);
+  CrHarness h(CrTiming::pipelined, 4, 2);
   const std::uint64_t latency = 17 + (6 - 1) + 1;
-  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, 4));
-  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 2);
-  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 2);
-  Cr cr("cr", b.ctx, false);
-  tb::Sink<ObjectResult> sink("sink", b.ctx);
-  src.out(in_fifo);
-  cr.in(in_fifo);
-  cr.out(out_fifo);
-  sink.in(out_fifo);
   sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
-  expect_results(sink.items, 4);
-  EXPECT_EQ(sink.received_at, (std::vector<std::uint64_t>{latency, latency + 6, latency + 12,
-                                                          latency + 18}));
-  EXPECT_EQ(cr.stats.busy, 4u * 6u);
+  h.expect_results(4);
+  EXPECT_EQ(h.sink.received_at, (std::vector<std::uint64_t>{latency, latency + 6, latency + 12,
+                                                            latency + 18}));
+  EXPECT_EQ(h.cr.stats.busy, 4u * 6u);
 }
 
-class CrBackPressure : public ::testing::TestWithParam<bool> {};
+class CrBackPressure : public ::testing::TestWithParam<CrTiming> {};
 
 TEST_P(CrBackPressure, RandomPacingChangesOnlyTiming) {
-  CrBench b;
-  if (GetParam()) b.config.cr.timing = CrTiming::pipelined;
-  b.ctx.timing = BlockTiming(b.config);
   const std::size_t n = 40;
-  tb::Source<LocalRayJob> src("src", b.ctx, jobs_for(b.scene, n), tb::Pacer(7, 60));
-  sc_core::sc_fifo<LocalRayJob> in_fifo("in_fifo", 1);
-  sc_core::sc_fifo<ObjectResult> out_fifo("out_fifo", 1);
-  Cr cr("cr", b.ctx, false);
-  tb::Sink<ObjectResult> sink("sink", b.ctx, tb::Pacer(11, 300));
-  src.out(in_fifo);
-  cr.in(in_fifo);
-  cr.out(out_fifo);
-  sink.in(out_fifo);
+  CrHarness h(GetParam(), n, 1, tb::Pacer(7, 60), tb::Pacer(11, 300));
   sc_core::sc_start(sc_core::sc_time(1e6, sc_core::SC_NS));
-  expect_results(sink.items, n);
-  const std::uint64_t latency = b.ctx.timing.cr_latency(6);
-  const std::uint64_t interval = b.ctx.timing.cr_interval(6);
+  h.expect_results(n);
+  const std::uint64_t latency = h.ctx.timing.cr_latency(6);
+  const std::uint64_t interval = h.ctx.timing.cr_interval(6);
   for (std::size_t i = 0; i < n; ++i) {
     // Never earlier than the block allows: latency after the job was offered,
-    EXPECT_GE(sink.received_at[i], src.sent_at[i] + latency) << i;
+    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[i] + latency) << i;
     // ...and never faster than one interval per object since the first was offered.
-    EXPECT_GE(sink.received_at[i], src.sent_at[0] + latency + i * interval) << i;
+    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[0] + latency + i * interval) << i;
   }
   // The sink's pauses exceed the block's pace, so the block must have stalled on its output.
-  EXPECT_GT(cr.stats.stall_out, 0u);
+  EXPECT_GT(h.cr.stats.stall_out, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure,
+                         ::testing::Values(CrTiming::sequential, CrTiming::pipelined));
 
 }  // namespace
 }  // namespace raycross

@@ -17,6 +17,7 @@
 #include <glm/geometric.hpp>
 
 #include "input_error.h"
+#include "expect_input_error.h"
 #include "scene.h"
 
 namespace fs = std::filesystem;
@@ -25,23 +26,12 @@ using namespace raycross;
 namespace {
 
 std::optional<InputError> scene_error(const std::string& text) {
-  try {
-    load_scene_text(text, "t.yaml");
-  } catch (const InputError& e) {
-    return e;
-  }
-  return std::nullopt;
+  return tb::input_error_of([&] { load_scene_text(text, "t.yaml"); });
 }
 
 // The error must name t.yaml, the given line and contain the fragment.
-#define EXPECT_SCENE_ERROR(text, expected_line, fragment)                                    \
-  do {                                                                                       \
-    const std::optional<InputError> e_ = scene_error(text);                                  \
-    ASSERT_TRUE(e_.has_value()) << "accepted:\n" << (text);                                  \
-    EXPECT_EQ(e_->file(), "t.yaml");                                                         \
-    EXPECT_EQ(e_->line(), (expected_line)) << e_->message();                                 \
-    EXPECT_NE(e_->reason().find(fragment), std::string::npos) << e_->message();              \
-  } while (0)
+#define EXPECT_SCENE_ERROR(text, expected_line, fragment) \
+  EXPECT_INPUT_ERROR(scene_error(text), text, "t.yaml", expected_line, fragment)
 
 // A one-prototype scene around the SPEC cube whose parts tests replace; it keeps track of the
 // line each part lands on.

@@ -130,7 +130,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
         const auto count = r.integer(l, "trace.lanes", 1, kMaxLanes);
         for (int i = 0; i < count; ++i) c.trace.lanes.push_back(i);
       } else if (l.IsSequence()) {
-        c.trace.lanes = r.int_list(l, "trace.lanes", 0, static_cast<int>(kMaxLanes - 1));
+        // A listed lane must exist: a silent empty trace would look like an idle lane.
+        c.trace.lanes = r.int_list(l, "trace.lanes", 0, c.kpr - 1);
         for (std::size_t i = 0; i < c.trace.lanes.size(); ++i)
           if (std::count(c.trace.lanes.begin(), c.trace.lanes.begin() + i, c.trace.lanes[i]) > 0)
             r.fail(l[i], YamlReader::element("trace.lanes", i),

@@ -13,13 +13,10 @@ sc_core::sc_time clock_period(const Config& config) {
 
 namespace {
 std::vector<bool> traced_lane_mask(const Config& config) {
+  // A count form (lanes 0..N-1) may name more lanes than kpr; listed lanes are checked at load.
   std::vector<bool> mask(static_cast<std::size_t>(config.kpr), false);
-  if (config.trace.lanes.empty()) {
-    for (std::size_t i = 0; i < mask.size() && i < 8; ++i) mask[i] = true;
-  } else {
-    for (int lane : config.trace.lanes)
-      if (lane >= 0 && static_cast<std::size_t>(lane) < mask.size()) mask[lane] = true;
-  }
+  for (int lane : config.trace.lanes)
+    if (lane >= 0 && static_cast<std::size_t>(lane) < mask.size()) mask[lane] = true;
   return mask;
 }
 

@@ -81,7 +81,7 @@ TEST(ConfigLoad, EmptyFileGivesTheDefaults) {
   EXPECT_EQ(c.latency.div, d.latency.div);
   EXPECT_EQ(c.rom.entries, d.rom.entries);
   EXPECT_EQ(c.fifo_depth, d.fifo_depth);
-  EXPECT_TRUE(c.trace.lanes.empty());
+  EXPECT_EQ(c.trace.lanes, d.trace.lanes);
   // the same through JSON, every key
   nlohmann::json expected = config_to_json(d);
   expected["file"] = "c.yaml";
@@ -172,6 +172,13 @@ TEST(ConfigLoad, LanesAsACountMeanTheFirstNLanes) {
   EXPECT_EQ(load_config_text("trace: {lanes: 3}", "c").trace.lanes, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(load_config_text("trace: {lanes: [7]}", "c").trace.lanes, (std::vector<int>{7}));
   EXPECT_TRUE(load_config_text("trace: {lanes: []}", "c").trace.lanes.empty());
+  EXPECT_EQ(load_config_text("kpr: 2", "c").trace.lanes, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+}
+
+TEST(ConfigLoad, ListedLanesMustExist) {
+  EXPECT_CONFIG_ERROR("kpr: 8\ntrace:\n  lanes: [0, 8]\n", 3, "trace.lanes");
+  EXPECT_EQ(load_config_text("kpr: 9\ntrace: {lanes: [0, 8]}", "c").trace.lanes,
+            (std::vector<int>{0, 8}));
 }
 
 TEST(ConfigLoad, FromAFile) {

@@ -69,9 +69,12 @@ if(RAYCROSS_TESTS)
   include(GoogleTest)
   # One executable per block (SystemC elaborates once per process); ctest runs each TEST in a
   # fresh process through gtest_discover_tests.
+  # The shared sc_main of every test executable, compiled once.
+  add_library(raycross_test_main OBJECT tb/test_main.cpp)
+  target_link_libraries(raycross_test_main PRIVATE raycross_options GTest::gtest PkgConfig::SystemC)
   function(raycross_test name)
-    add_executable(${name} tb/${name}.cpp tb/test_main.cpp ${ARGN})
-    target_link_libraries(${name} PRIVATE raycross_sc GTest::gtest)
+    add_executable(${name} tb/${name}.cpp ${ARGN})
+    target_link_libraries(${name} PRIVATE raycross_test_main raycross_sc GTest::gtest)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tb)
     target_compile_definitions(${name} PRIVATE RAYCROSS_BINARY="$<TARGET_FILE:raycross>"
                                RAYCROSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

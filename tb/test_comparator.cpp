@@ -63,7 +63,8 @@ TEST(ComparatorKernel, GroupCount) {
 // --- SystemC module ----------------------------------------------------------------------
 
 struct ComparatorHarness {
-  ComparatorHarness(int kpr, ComparatorKind kind, std::size_t objects, int cmp) {
+  ComparatorHarness(int kpr, ComparatorKind kind, std::size_t objects, int cmp,
+                    unsigned max_gap = 0) {
     config.kpr = kpr;
     config.latency.cmp = cmp;
     config.cross.comparator = kind;
@@ -83,9 +84,11 @@ struct ComparatorHarness {
         items.push_back(r);
       }
       fifos.push_back(std::make_unique<sc_core::sc_fifo<ObjectResult>>(1));
-      // Every result is available at cycle 0; the comparator's pace alone sets the timing.
+      // Without gaps every result is available at once and the comparator's pace alone sets
+      // the timing; with gaps each lane delivers late by its own random amounts.
       sources.push_back(std::make_unique<tb::Source<ObjectResult>>(
-          ("src_" + std::to_string(j)).c_str(), *ctx, items, tb::Pacer(0, 0)));
+          ("src_" + std::to_string(j)).c_str(), *ctx, items,
+          tb::Pacer(static_cast<unsigned>(j) + 1, max_gap)));
       sources.back()->out(*fifos.back());
       comparator->result_in[static_cast<std::size_t>(j)](*fifos.back());
     }
@@ -141,6 +144,22 @@ TEST(ComparatorModule, TreeOverSevenLanesUsesThreeLevelsPlusTheMerge) {
   expect_nearest(h.outcomes, 7);
   EXPECT_EQ(h.outcomes.last_cycle, 4u);
 }
+
+class ComparatorPacing : public ::testing::TestWithParam<ComparatorKind> {};
+
+TEST_P(ComparatorPacing, LateLanesChangeOnlyTiming) {
+  ComparatorHarness h(4, GetParam(), 23, 1, 40);
+  sc_core::sc_start(sc_core::sc_time(100000, sc_core::SC_NS));
+  expect_nearest(h.outcomes, 23);
+  // The ray resolves no earlier than the last result arrives plus one compare.
+  std::uint64_t last_sent = 0;
+  for (const auto& src : h.sources) last_sent = std::max(last_sent, src->sent_at.back());
+  EXPECT_GE(h.outcomes.last_cycle, last_sent + 1);
+  EXPECT_GT(h.outcomes.last_cycle, 23u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, ComparatorPacing,
+                         ::testing::Values(ComparatorKind::sequential, ComparatorKind::tree));
 
 }  // namespace
 }  // namespace raycross

@@ -159,7 +159,10 @@ TEST_P(ComparatorPacing, LateLanesChangeOnlyTiming) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, ComparatorPacing,
-                         ::testing::Values(ComparatorKind::sequential, ComparatorKind::tree));
+                         ::testing::Values(ComparatorKind::sequential, ComparatorKind::tree),
+                         [](const auto& info) {
+                           return info.param == ComparatorKind::tree ? "tree" : "sequential";
+                         });
 
 }  // namespace
 }  // namespace raycross

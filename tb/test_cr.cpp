@@ -207,7 +207,10 @@ TEST_P(CrBackPressure, RandomPacingChangesOnlyTiming) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure,
-                         ::testing::Values(CrTiming::sequential, CrTiming::pipelined));
+                         ::testing::Values(CrTiming::sequential, CrTiming::pipelined),
+                         [](const auto& info) {
+                           return info.param == CrTiming::pipelined ? "pipelined" : "sequential";
+                         });
 
 }  // namespace
 }  // namespace raycross

@@ -162,7 +162,8 @@ TEST_P(Mtr2BackPressure, RandomPacingChangesOnlyTiming) {
   EXPECT_GT(h.mtr2.stats.stall_out, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Timings, Mtr2BackPressure, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(Timings, Mtr2BackPressure, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "pipelined" : "sequential"; });
 
 }  // namespace
 }  // namespace raycross

@@ -94,7 +94,8 @@ TEST_P(ToBackPressure, RandomPacingChangesOnlyTiming) {
   EXPECT_GT(h.to->stats.stall_out, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Timings, ToBackPressure, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(Timings, ToBackPressure, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "pipelined" : "sequential"; });
 
 }  // namespace
 }  // namespace raycross

@@ -34,6 +34,7 @@ endif()
 # Kernel-free part: scene and config loading, the blocks' arithmetic, the reference model.
 add_library(raycross_core STATIC
   sc_models/yaml_input.cpp
+  sc_models/builtin_prototypes.cpp
   sc_models/scene.cpp
   sc_models/config.cpp
   sc_models/rom_core.cpp
@@ -57,6 +58,8 @@ add_library(raycross_sc STATIC
   sc_models/cross.cpp
   sc_models/top.cpp
   sc_models/run.cpp
+  sc_models/sweep.cpp
+  sc_models/scene_command.cpp
 )
 target_link_libraries(raycross_sc PUBLIC raycross_core)
 
@@ -84,6 +87,7 @@ if(RAYCROSS_TESTS)
   endfunction()
 
   raycross_test(test_scene)
+  raycross_test(test_scene_generate)
   raycross_test(test_config)
   raycross_test(test_rom)
   raycross_test(test_mtr2)
@@ -93,4 +97,5 @@ if(RAYCROSS_TESTS)
   raycross_test(test_cross)
   raycross_test(test_system)
   raycross_test(test_cli)
+  raycross_test(test_sweep)
 endif()

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "key_override.h"
+
 namespace raycross {
 
 enum class RomValues { ideal, table };           // exact sin/cos, or a quantised table
@@ -70,14 +72,8 @@ struct Config {
   TraceConfig trace;
 };
 
-// One `--set key=value` override: dotted key, YAML-scalar value (e.g. "kpr", "64").
-struct ConfigOverride {
-  std::string key;
-  std::string value;
-};
-
-// Parses "key=value"; throws InputError (file "--set") when there is no '=' or the key is empty.
-ConfigOverride parse_override(const std::string& text);
+// Config overrides are `--set key=value` (key_override.h).
+using ConfigOverride = KeyOverride;
 
 // Reads the YAML file, applies the overrides in order, validates, returns the resolved config.
 Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides = {});

@@ -249,7 +249,10 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     std::vector<ConfigOverride> overrides;
     for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
     config = load_config(o.config_path, overrides);
-    scene = load_scene(o.scene_path);
+    std::vector<KeyOverride> scene_overrides;
+    for (const std::string& s : o.scene_overrides)
+      scene_overrides.push_back(parse_override(s, "--scene-set"));
+    scene = load_scene(o.scene_path, scene_overrides);
   } catch (const InputError& e) {
     err << e.message() << "\n";
     return 2;
@@ -286,8 +289,9 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const json stats = collect_stats(top, config, scene, sb, sim_seconds, wall,
                                      o.config_path, o.scene_path);
     stats_file.write(stats.dump(2) + "\n");
-    stats_file.publish();
+    // stats.json last: its presence means the run finished (a sweep resumes on it).
     results_file.publish();
+    stats_file.publish();
     print_summary(out, stats, o, dir, vcd);
     if (o.strict && sb.mismatches > 0) {
       err << "error: " << sb.mismatches << " rays differ from the reference model (--strict)\n";

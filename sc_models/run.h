@@ -15,7 +15,8 @@ struct RunOptions {
   std::string config_path;
   std::string scene_path;
   std::string out_dir;
-  std::vector<std::string> overrides;  // "key=value"
+  std::vector<std::string> overrides;        // config "key=value"
+  std::vector<std::string> scene_overrides;  // scene "key=value"
   std::string vcd_path;                // --vcd FILE; empty: the config decides
   bool strict = false;                 // a scoreboard mismatch fails the run
 };

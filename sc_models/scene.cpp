@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <random>
 #include <string_view>
 #include <unordered_map>
 #include <utility>
@@ -12,6 +13,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "builtin_prototypes.h"
 #include "input_error.h"
 #include "yaml_input.h"
 
@@ -29,6 +31,8 @@ const char* const kObjectTableHeader = "prototype,x,y,z,psi,theta,gamma";
 
 using PrototypeIndex = std::unordered_map<std::string, std::uint32_t>;
 
+
+
 std::string fmt(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
@@ -44,6 +48,49 @@ double dot3(const glm::dvec3& a, const glm::dvec3& b) {
 }
 
 glm::dvec3 unit(const glm::dvec3& v) { return v / std::sqrt(dot3(v, v)); }
+
+Prototype parse_prototype(const YamlReader& r, const std::string& name, const YAML::Node& key,
+                          const YAML::Node& body);
+
+// The scene's prototypes by name; a name "facesN" that the scene does not declare is built in
+// (builtin_prototypes.h) on first use.
+class PrototypeCatalog {
+ public:
+  PrototypeCatalog(Scene& scene, const YamlReader& reader) : m_scene(scene), m_reader(reader) {}
+
+  void declare(Prototype proto) {
+    m_index.emplace(proto.name, static_cast<std::uint32_t>(m_scene.prototypes.size()));
+    m_scene.prototypes.push_back(std::move(proto));
+  }
+
+  std::optional<std::uint32_t> find(const std::string& name) {
+    const auto it = m_index.find(name);
+    if (it != m_index.end()) return it->second;
+    const std::optional<int> faces = builtin_face_count(name);
+    if (!faces || *faces < 4 || *faces > kMaxBuiltinFaces) return std::nullopt;
+    const PolyhedronShape shape = builtin_shape(*faces);
+    YAML::Node body(YAML::NodeType::Map);
+    for (const glm::dvec3& v : shape.vertices) {
+      YAML::Node xyz(YAML::NodeType::Sequence);
+      xyz.push_back(fmt(v.x));
+      xyz.push_back(fmt(v.y));
+      xyz.push_back(fmt(v.z));
+      body["vertices"].push_back(xyz);
+    }
+    for (const std::vector<int>& loop : shape.faces) {
+      YAML::Node face(YAML::NodeType::Sequence);
+      for (int i : loop) face.push_back(i);
+      body["faces"].push_back(face);
+    }
+    declare(parse_prototype(m_reader, name, YAML::Node(name), body));
+    return m_index.at(name);
+  }
+
+ private:
+  Scene& m_scene;
+  const YamlReader& m_reader;
+  PrototypeIndex m_index;
+};
 
 // Newell's normal: robust for any planar polygon, its length is twice the polygon's area, and it
 // points to the side from which the loop is counter-clockwise.
@@ -176,6 +223,7 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
                face_who + ": explicit normal " + fmt(*in.normal) +
                    " disagrees with the loop's orientation (its Newell normal is " + fmt(n) + ")");
       face.normal = e;
+      face.given_normal = *in.normal;
     }
     face.d = plane_offset(face.normal, face.p0);
     proto.faces.push_back(std::move(face));
@@ -244,15 +292,13 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
   return proto;
 }
 
-void parse_prototypes(const YamlReader& r, const YAML::Node& node, Scene& scene,
-                      PrototypeIndex& index) {
+void parse_prototypes(const YamlReader& r, const YAML::Node& node, PrototypeCatalog& catalog) {
   if (!node.IsMap())
     r.fail(node, "prototypes", "prototypes must be a map of name -> {vertices, faces}");
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (!it->first.IsScalar()) r.fail(it->first, "prototypes", "a prototype name must be a string");
     const std::string name = it->first.Scalar();
-    scene.prototypes.push_back(parse_prototype(r, name, it->first, it->second));
-    index.emplace(name, static_cast<std::uint32_t>(scene.prototypes.size() - 1));
+    catalog.declare(parse_prototype(r, name, it->first, it->second));
   }
 }
 
@@ -267,7 +313,7 @@ std::string_view trim(const char* first, const char* last) {
 // The whole table is in memory; fields are cut with memchr and numbers read with from_chars,
 // so millions of rows load in about a second.
 void load_object_table(const std::string& path, const std::string& text,
-                       const PrototypeIndex& index, std::vector<Object>& out) {
+                       PrototypeCatalog& catalog, std::vector<Object>& out) {
   static const char* const kColumns[] = {"prototype", "x", "y", "z", "psi", "theta", "gamma"};
   const char* p = text.data();
   const char* const end = p + text.size();
@@ -318,12 +364,12 @@ void load_object_table(const std::string& path, const std::string& text,
     if (fields[0] == last_name && !last_name.empty()) {
       object.prototype = last_index;
     } else {
-      const auto it = index.find(std::string(fields[0]));
-      if (it == index.end())
+      const std::optional<std::uint32_t> found = catalog.find(std::string(fields[0]));
+      if (!found)
         throw InputError(path, line, "unknown prototype '" + std::string(fields[0]) + "'");
       last_name = fields[0];
-      last_index = it->second;
-      object.prototype = it->second;
+      last_index = *found;
+      object.prototype = *found;
     }
     double values[6];
     for (int c = 0; c < 6; ++c) {
@@ -342,8 +388,79 @@ void load_object_table(const std::string& path, const std::string& text,
   }
 }
 
-void parse_objects(const YamlReader& r, const YAML::Node& node, const PrototypeIndex& index,
+// ---- seeded generator -----------------------------------------------------------------------
+
+// Uniform double in [0, 1) from the top 53 bits: the same on every machine (the standard fixes
+// mt19937_64's output, but not uniform_real_distribution's).
+double unit_uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// A box {min: [x, y, z], max: [x, y, z]} with min <= max.
+void read_box(const YamlReader& r, const YAML::Node& node, const std::string& path,
+              glm::dvec3& lo, glm::dvec3& hi) {
+  r.require_map(node, path, {"min", "max"});
+  lo = r.vec3(r.required(node, path, "min"), YamlReader::child(path, "min"));
+  hi = r.vec3(r.required(node, path, "max"), YamlReader::child(path, "max"));
+  if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
+    r.fail(node, path, path + ": min must not exceed max in any coordinate");
+}
+
+void generate_objects(const YamlReader& r, const YAML::Node& g, PrototypeCatalog& catalog,
+                      Scene& scene) {
+  const std::string path = "objects.generate";
+  r.require_map(g, path, {"count", "seed", "prototype", "faces", "position", "angles"});
+  const std::int64_t count =
+      r.integer(r.required(g, path, "count"), YamlReader::child(path, "count"), 1, 100000000);
+  const std::int64_t seed = r.integer(r.required(g, path, "seed"), YamlReader::child(path, "seed"),
+                                      0, INT64_MAX);
+  const YAML::Node proto_node = r.optional(g, path, "prototype");
+  const YAML::Node faces_node = r.optional(g, path, "faces");
+  if (proto_node && faces_node)
+    r.fail(faces_node, path, path + ": give either prototype or faces, not both");
+  std::string name;
+  if (faces_node) {
+    name = "faces" + std::to_string(r.integer(faces_node, YamlReader::child(path, "faces"), 4,
+                                              kMaxBuiltinFaces));
+  } else if (proto_node) {
+    name = r.string(proto_node, YamlReader::child(path, "prototype"));
+  } else {
+    r.fail(g, path, path + ": missing key 'prototype' or 'faces'");
+  }
+  const std::optional<std::uint32_t> prototype = catalog.find(name);
+  if (!prototype)
+    r.fail(proto_node ? proto_node : faces_node, path, path + ": unknown prototype '" + name + "'");
+
+  glm::dvec3 pos_lo, pos_hi;
+  read_box(r, r.required(g, path, "position"), YamlReader::child(path, "position"), pos_lo, pos_hi);
+  glm::dvec3 ang_lo(0.0), ang_hi(0.0);
+  if (const YAML::Node angles = r.optional(g, path, "angles"))
+    read_box(r, angles, YamlReader::child(path, "angles"), ang_lo, ang_hi);
+
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  const auto draw = [&rng](const glm::dvec3& lo, const glm::dvec3& hi) {
+    glm::dvec3 v;
+    for (int c = 0; c < 3; ++c) v[c] = lo[c] + unit_uniform(rng) * (hi[c] - lo[c]);
+    return v;
+  };
+  scene.objects.reserve(static_cast<std::size_t>(count));
+  for (std::int64_t i = 0; i < count; ++i) {
+    Object o;
+    o.prototype = *prototype;
+    o.position = draw(pos_lo, pos_hi);
+    o.angles_deg = draw(ang_lo, ang_hi);
+    scene.objects.push_back(o);
+  }
+  scene.generator_seed = static_cast<std::uint64_t>(seed);
+}
+
+void parse_objects(const YamlReader& r, const YAML::Node& node, PrototypeCatalog& catalog,
                    const std::string& scene_dir, Scene& scene) {
+  if (node.IsMap() && node["generate"]) {
+    r.require_map(node, "objects", {"generate"});
+    generate_objects(r, node["generate"], catalog, scene);
+    return;
+  }
   if (node.IsMap()) {
     r.require_map(node, "objects", {"file"});
     const YAML::Node file_node = r.required(node, "objects", "file");
@@ -356,12 +473,13 @@ void parse_objects(const YamlReader& r, const YAML::Node& node, const PrototypeI
     } catch (const InputError& e) {
       r.fail(file_node, "objects.file", "objects.file: " + e.reason());
     }
-    load_object_table(path, text, index, scene.objects);
+    load_object_table(path, text, catalog, scene.objects);
     return;
   }
   if (!node.IsSequence())
     r.fail(node, "objects",
-           "objects must be a list of {prototype, position, angles} or {file: ...}");
+           "objects must be a list of {prototype, position, angles}, {file: ...} or "
+           "{generate: ...}");
   scene.objects.reserve(node.size());
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string path = YamlReader::element("objects", i);
@@ -370,9 +488,9 @@ void parse_objects(const YamlReader& r, const YAML::Node& node, const PrototypeI
     Object object;
     const YAML::Node proto = r.required(o, path, "prototype");
     const std::string name = r.string(proto, YamlReader::child(path, "prototype"));
-    const auto it = index.find(name);
-    if (it == index.end()) r.fail(proto, path, path + ": unknown prototype '" + name + "'");
-    object.prototype = it->second;
+    const std::optional<std::uint32_t> found = catalog.find(name);
+    if (!found) r.fail(proto, path, path + ": unknown prototype '" + name + "'");
+    object.prototype = *found;
     object.position = r.vec3(r.required(o, path, "position"), YamlReader::child(path, "position"));
     if (const YAML::Node angles = r.optional(o, path, "angles"))
       object.angles_deg = r.vec3(angles, YamlReader::child(path, "angles"));
@@ -458,19 +576,25 @@ std::vector<Ray> camera_rays(const Camera& camera) {
   return rays;
 }
 
-Scene load_scene(const std::string& path) { return load_scene_text(read_text_file(path), path); }
+Scene load_scene(const std::string& path, const std::vector<KeyOverride>& overrides) {
+  return load_scene_text(read_text_file(path), path, overrides);
+}
 
-Scene load_scene_text(const std::string& yaml_text, const std::string& file) {
+Scene load_scene_text(const std::string& yaml_text, const std::string& file,
+                      const std::vector<KeyOverride>& overrides) {
   const YAML::Node root = yaml_load_text(yaml_text, file);
-  const YamlReader r(file);
-  if (root.IsNull()) throw InputError(file, 0, "the scene is empty");
+  YamlReader r(file);
+  if (root.IsNull() && overrides.empty()) throw InputError(file, 0, "the scene is empty");
+  for (const KeyOverride& ov : overrides)
+    apply_override(root, ov, "--scene-set " + ov.key + "=" + ov.value, r);
   r.require_map(root, "", {"prototypes", "objects", "rays", "camera"});
 
   Scene scene;
   scene.file = file;
-  PrototypeIndex index;
-  parse_prototypes(r, r.required(root, "", "prototypes"), scene, index);
-  parse_objects(r, r.required(root, "", "objects"), index, path_directory(file), scene);
+  PrototypeCatalog catalog(scene, r);
+  // Built-in prototypes make the prototypes section optional.
+  if (const YAML::Node protos = r.optional(root, "", "prototypes")) parse_prototypes(r, protos, catalog);
+  parse_objects(r, r.required(root, "", "objects"), catalog, path_directory(file), scene);
 
   const YAML::Node rays = r.optional(root, "", "rays");
   const YAML::Node camera = r.optional(root, "", "camera");
@@ -484,6 +608,53 @@ Scene load_scene_text(const std::string& yaml_text, const std::string& file) {
     r.fail(root, "", "missing key 'rays' or 'camera'");
   }
   return scene;
+}
+
+std::string object_table_csv(const Scene& scene) {
+  std::string out = std::string(kObjectTableHeader) + "\n";
+  out.reserve(out.size() + scene.objects.size() * 120);
+  for (const Object& o : scene.objects) {
+    out += scene.prototypes[o.prototype].name;
+    for (double v : {o.position.x, o.position.y, o.position.z, o.angles_deg.x, o.angles_deg.y,
+                     o.angles_deg.z}) {
+      out += ',';
+      out += fmt(v);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string scene_yaml_with_table(const Scene& scene, const std::string& table_name) {
+  std::string out = "# Written by `raycross scene` from " + scene.file + "\n";
+  if (scene.generator_seed)
+    out += "# objects generated with seed " + std::to_string(*scene.generator_seed) + "\n";
+  out += "prototypes:\n";
+  for (const Prototype& p : scene.prototypes) {
+    out += "  " + p.name + ":\n    vertices:\n";
+    for (const glm::dvec3& v : p.vertices) out += "      - " + fmt(v) + "\n";
+    out += "    faces:\n";
+    for (const Face& f : p.faces) {
+      std::string loop = "[";
+      for (std::size_t i = 0; i < f.loop.size(); ++i)
+        loop += (i ? ", " : "") + std::to_string(f.loop[i]);
+      loop += "]";
+      out += f.given_normal ? "      - {loop: " + loop + ", normal: " + fmt(*f.given_normal) + "}\n"
+                            : "      - " + loop + "\n";
+    }
+  }
+  out += "objects: {file: " + table_name + "}\n";
+  if (scene.camera) {
+    const Camera& c = *scene.camera;
+    out += "camera: {eye: " + fmt(c.eye) + ", look_at: " + fmt(c.look_at) + ", up: " + fmt(c.up) +
+           ", fov_deg: " + fmt(c.fov_deg) + ", width: " + std::to_string(c.width) +
+           ", height: " + std::to_string(c.height) + "}\n";
+  } else {
+    out += "rays:\n";
+    for (const Ray& ray : scene.rays)
+      out += "  - {origin: " + fmt(ray.origin) + ", direction: " + fmt(ray.direction) + "}\n";
+  }
+  return out;
 }
 
 }  // namespace raycross

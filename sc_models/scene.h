@@ -10,6 +10,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "key_override.h"
+
 namespace raycross {
 
 struct Face {
@@ -17,6 +19,7 @@ struct Face {
   glm::dvec3 normal{};    // outward unit normal (Newell's, or the explicit one)
   glm::dvec3 p0{};        // first vertex of the loop
   double d = 0.0;         // plane offset: -(normal . p0), computed as plane_offset() does
+  std::optional<glm::dvec3> given_normal;  // the explicit normal as written, if any
 };
 
 struct Prototype {
@@ -51,6 +54,7 @@ struct Scene {
   std::vector<Object> objects;
   std::vector<Ray> rays;          // primary rays in scene order (expanded from the camera)
   std::optional<Camera> camera;   // set when the rays came from a camera
+  std::optional<std::uint64_t> generator_seed;  // set when the objects were generated
 
   std::size_t max_faces() const;
 };
@@ -63,10 +67,17 @@ double plane_offset(const glm::dvec3& normal, const glm::dvec3& p0);
 // direction points through the pixel centre (not normalised beyond what the basis gives).
 std::vector<Ray> camera_rays(const Camera& camera);
 
-// Reads and validates a scene file; throws InputError naming the file and line.
-Scene load_scene(const std::string& path);
+// Reads and validates a scene file, after applying `--scene-set key=value` overrides to its
+// YAML tree; throws InputError naming the file and line (or the override).
+Scene load_scene(const std::string& path, const std::vector<KeyOverride>& overrides = {});
 
 // Same, from YAML text (file is used only in messages and to resolve relative paths).
-Scene load_scene_text(const std::string& yaml_text, const std::string& file);
+Scene load_scene_text(const std::string& yaml_text, const std::string& file,
+                      const std::vector<KeyOverride>& overrides = {});
+
+// The scene as YAML with its objects in an object table (`objects: {file: table_name}`), and
+// the table itself: loading the pair gives the same scene bit for bit.
+std::string scene_yaml_with_table(const Scene& scene, const std::string& table_name);
+std::string object_table_csv(const Scene& scene);
 
 }  // namespace raycross

@@ -267,4 +267,53 @@ std::string YamlReader::element(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
 }
 
+// Puts one override into the tree before validation, so it is checked exactly like the file.
+void apply_override(YAML::Node root, const KeyOverride& ov, const std::string& label,
+                    YamlReader& reader) {
+  YAML::Node value;
+  try {
+    value = yaml_load_text(ov.value, label);
+  } catch (const InputError& e) {
+    throw InputError(label, 0, "cannot parse the value: " + e.reason());
+  }
+
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = ov.key.find('.', start);
+    parts.push_back(ov.key.substr(start, dot == std::string::npos ? dot : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const std::string& part : parts)
+    if (part.empty()) throw InputError(label, 0, "malformed key '" + ov.key + "'");
+
+  YAML::Node current = root;
+  std::string prefix;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    prefix = YamlReader::child(prefix, parts[i]);
+    const YAML::Node& lookup = current;
+    const YAML::Node existing = lookup[parts[i]];
+    if (!existing) {
+      current[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      // Everything below a map the override created comes from the override.
+      reader.attribute(prefix, label);
+    } else if (!existing.IsMap()) {
+      throw InputError(label, 0, prefix + " is not a map");
+    }
+    // reset(), not assignment: assigning a Node would overwrite the tree node it refers to.
+    current.reset(current[parts[i]]);
+  }
+  current[parts.back()] = value;
+  reader.attribute(ov.key, label);
+}
+
+KeyOverride parse_override(const std::string& text, const std::string& flag) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(flag, 0, "override '" + text + "' must be key=value");
+  if (eq == 0) throw InputError(flag, 0, "override '" + text + "' has an empty key");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
 }  // namespace raycross

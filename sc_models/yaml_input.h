@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "input_error.h"
+#include "key_override.h"
 
 namespace raycross {
 
@@ -81,5 +82,10 @@ class YamlReader {
   std::string m_file;
   std::vector<std::pair<std::string, std::string>> m_attributions;
 };
+
+// Puts one override into the tree before validation, so it is checked exactly like the file;
+// errors about the overridden key (and anything it created) name `label`.
+void apply_override(YAML::Node root, const KeyOverride& ov, const std::string& label,
+                    YamlReader& reader);
 
 }  // namespace raycross

@@ -632,7 +632,8 @@ TEST(SceneReject, StructureOfTheDocument) {
   CubeScene s;
   std::string text = s.text();
   EXPECT_SCENE_ERROR(text.substr(0, text.find("rays:")), 1, "missing key 'rays' or 'camera'");
-  EXPECT_SCENE_ERROR(text.substr(text.find("objects:")), 1, "missing key 'prototypes'");
+  // Without a prototypes section only built-in prototypes (facesN) can be named.
+  EXPECT_SCENE_ERROR(text.substr(text.find("objects:")), 2, "unknown prototype 'p'");
   EXPECT_SCENE_ERROR(text + "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], "
                             "fov_deg: 40, width: 2, height: 2}\n",
                      s.tail_line(2), "not both");

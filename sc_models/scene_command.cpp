@@ -1,0 +1,60 @@
+#include "scene_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
+#include "input_error.h"
+#include "scene.h"
+#include "yaml_input.h"
+
+namespace raycross {
+
+namespace fs = std::filesystem;
+
+namespace {
+// Written under a temporary name and renamed, so a failure leaves no half-written file.
+void write_atomically(const fs::path& path, const std::string& content) {
+  fs::path tmp = path;
+  tmp += ".partial";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    os << content;
+    os.close();
+    if (!os) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError(path.string(), 0, "cannot write the file");
+    }
+  }
+  fs::rename(tmp, path);
+}
+}  // namespace
+
+int scene_command(const SceneCommandOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    std::vector<KeyOverride> overrides;
+    for (const std::string& s : o.scene_overrides)
+      overrides.push_back(parse_override(s, "--scene-set"));
+    const Scene scene = load_scene(o.scene_path, overrides);
+    const fs::path csv(o.out_path);
+    if (csv.extension() != ".csv")
+      throw InputError(o.out_path, 0, "the object table must end in .csv");
+    fs::path yaml = csv;
+    yaml.replace_extension(".yaml");
+    if (csv.has_parent_path()) {
+      std::error_code ec;
+      fs::create_directories(csv.parent_path(), ec);
+    }
+    write_atomically(csv, object_table_csv(scene));
+    write_atomically(yaml, scene_yaml_with_table(scene, csv.filename().string()));
+    out << "wrote " << scene.objects.size() << " objects to " << csv.string() << " and the scene "
+        << yaml.string() << "\n";
+    return 0;
+  } catch (const InputError& e) {
+    err << e.message() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace raycross

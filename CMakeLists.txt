@@ -40,6 +40,7 @@ add_library(raycross_core STATIC
   sc_models/rom_core.cpp
   sc_models/reference.cpp
   sc_models/timing.cpp
+  sc_models/bottleneck.cpp
 )
 target_include_directories(raycross_core PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
 target_link_libraries(raycross_core PUBLIC raycross_options glm::glm yaml-cpp

@@ -23,15 +23,19 @@ CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t o
   return cr_test(scene.prototypes[obj.prototype], local);
 }
 
-ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom) : m_scene(scene) {
-  for (const PoseSinCos& pose : rom_lookups(scene, rom)) m_matrices.push_back(mtr2_matrix(pose));
-}
+ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom)
+    : m_scene(scene), m_own_lookups(rom_lookups(scene, rom)), m_lookups(m_own_lookups) {}
+
+ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups)
+    : m_scene(scene), m_lookups(lookups) {}
 
 NearestHit ReferenceModel::trace(const Ray& ray) const {
   NearestHit best;
   for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
     const Object& obj = m_scene.objects[i];
-    const LocalRay local = to_transform(m_matrices[i], ray.origin, ray.direction, obj.position);
+    // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.
+    const RotationMatrix d = mtr2_matrix(m_lookups[i]);
+    const LocalRay local = to_transform(d, ray.origin, ray.direction, obj.position);
     offer(best, static_cast<std::int64_t>(i), cr_test(m_scene.prototypes[obj.prototype], local));
   }
   return best;

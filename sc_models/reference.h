@@ -23,12 +23,15 @@ CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t o
 class ReferenceModel {
  public:
   ReferenceModel(const Scene& scene, const SinCosRom& rom);
+  // With the ROM lookups already made (the model's own, shared to save memory at scale).
+  ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups);
   NearestHit trace(const Ray& ray) const;
   std::vector<NearestHit> trace_all() const;
 
  private:
   const Scene& m_scene;
-  std::vector<RotationMatrix> m_matrices;  // D per object, computed once
+  std::vector<PoseSinCos> m_own_lookups;  // empty when shared
+  const std::vector<PoseSinCos>& m_lookups;
 };
 
 }  // namespace raycross

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bottleneck.h"
 #include "input_error.h"
 #include "reference.h"
 #include "scene.h"
@@ -204,6 +205,18 @@ json collect_stats(const Top& top, const Config& config, const Scene& scene,
                   {"matrix_fifo", totals.matrix_hw},
                   {"local_ray_fifo", totals.local_hw},
                   {"result_fifo", totals.result_hw}}}};
+  const std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
+  const ResourceBound& limit = limiting(bounds);
+  json bound_list = json::array();
+  for (const ResourceBound& r : bounds)
+    bound_list.push_back({{"resource", r.resource}, {"block", r.block}, {"cycles", r.cycles},
+                          {"utilisation", cycles ? static_cast<double>(r.cycles) / cycles : 0.0}});
+  j["bottleneck"] = {{"block", limit.resource},
+                     {"stats_key", limit.block},
+                     {"bound_cycles", limit.cycles},
+                     {"utilisation", cycles ? static_cast<double>(limit.cycles) / cycles : 0.0},
+                     {"bounds", bound_list}};
+  j["scene_seed"] = scene.generator_seed ? json(*scene.generator_seed) : json(nullptr);
   j["scoreboard"] = {{"checked", sb.checked}, {"mismatches", sb.mismatches},
                      {"first_mismatches", sb.first}};
   j["config"] = config_to_json(config);
@@ -231,6 +244,9 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << pct(b["top.cross.lane_*.cr"]["utilisation"].get<double>()) << ", comparator "
       << pct(b["top.cross.comparator"]["utilisation"].get<double>()) << ", ROM ports "
       << pct(b["top.rom"]["utilisation"].get<double>()) << "\n";
+  const json& bn = s["bottleneck"];
+  out << "  bottleneck: " << bn["block"].get<std::string>() << " (its bound is "
+      << pct(bn["utilisation"].get<double>()) << " of the cycles)\n";
   out << "  scoreboard: " << s["scoreboard"]["checked"] << " rays checked, "
       << s["scoreboard"]["mismatches"] << " mismatches against the reference model\n";
   out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>() << " s\n";
@@ -277,17 +293,20 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const double sim_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
 
-    const SinCosRom rom(config.rom);
-    const ReferenceModel reference(scene, rom);
+    const auto ref_start = std::chrono::steady_clock::now();
+    const ReferenceModel reference(scene, top.context().lookups);
     const Scoreboard sb = check(top.outcomes().results, reference.trace_all());
+    const double reference_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - ref_start).count();
 
     PendingFile results_file(dir / "results.csv");
     PendingFile stats_file(dir / "stats.json");
     results_file.write(results_csv(top.outcomes().results));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    const json stats = collect_stats(top, config, scene, sb, sim_seconds, wall,
-                                     o.config_path, o.scene_path);
+    json stats = collect_stats(top, config, scene, sb, sim_seconds, wall, o.config_path,
+                               o.scene_path);
+    stats["reference_seconds"] = reference_seconds;
     stats_file.write(stats.dump(2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).
     results_file.publish();

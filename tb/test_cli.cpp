@@ -211,6 +211,7 @@ TEST(Cli, TraceEnabledInConfigWritesIntoTheOutputDirectory) {
 json without_wall_time(json s) {
   s.erase("wall_seconds");
   s.erase("simulation_seconds");
+  s.erase("reference_seconds");
   return s;
 }
 

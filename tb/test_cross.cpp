@@ -2,6 +2,7 @@
 // timing configuration implies, and results against the reference model.
 #include "bench.h"
 #include "reference.h"
+#include "bottleneck.h"
 #include "top.h"
 
 namespace raycross {
@@ -185,6 +186,60 @@ TEST(CrossRom, SharedPortsDelayContendingLanes) {
   // The last lane's data arrives at d1 + 11 + rom latency; results then reach the comparator
   // in lane order, 3 cycles apart, the last compare ending one cycle after it.
   EXPECT_EQ(top.outcomes().last_cycle, kD1 + 11 + 2 + 8 + lane_tail + 1);
+}
+
+// Every resource bound is a true lower bound, and the named limit is the one expected.
+void expect_bottleneck(const Config& c, const Scene& s, const std::string& resource,
+                       double min_utilisation) {
+  Top top("top", c, s);
+  top.simulate();
+  const std::uint64_t cycles = top.outcomes().last_cycle;
+  const std::vector<ResourceBound> bounds = resource_bounds(c, s, top.context().timing);
+  for (const ResourceBound& b : bounds) EXPECT_LE(b.cycles, cycles) << b.resource;
+  const ResourceBound& limit = limiting(bounds);
+  EXPECT_EQ(limit.resource, resource);
+  EXPECT_GE(static_cast<double>(limit.cycles) / static_cast<double>(cycles), min_utilisation);
+}
+
+TEST(CrossBottleneck, SequentialCrLimitsOneLane) {
+  expect_bottleneck(closed_form_config(), tb::cube_row_scene(20), "lane CR", 0.98);
+}
+
+TEST(CrossBottleneck, DistributorLimitsFastLanes) {
+  Config c = closed_form_config();
+  c.kpr = 8;
+  c.cr.timing = CrTiming::pipelined;
+  c.mtr2.pipelined = true;
+  c.to.pipelined = true;
+  c.cross.comparator = ComparatorKind::tree;
+  expect_bottleneck(c, tb::cube_row_scene(400), "distributor", 0.85);
+}
+
+TEST(CrossBottleneck, OneGroupInFlightIsGroupSerialisation) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.cross.groups_in_flight = 1;
+  const Scene s = tb::cube_row_scene(12);
+  expect_bottleneck(c, s, "group serialisation", 0.97);
+}
+
+TEST(CrossBottleneck, OneSharedRomPortLimitsWideDistribution) {
+  Config c = closed_form_config();
+  c.kpr = 16;
+  c.rom.ports = 1;
+  c.cr.timing = CrTiming::pipelined;
+  c.mtr2.pipelined = true;
+  c.to.pipelined = true;
+  c.cross.distribution_width = 16;
+  c.cross.comparator = ComparatorKind::tree;
+  expect_bottleneck(c, tb::cube_row_scene(256), "ROM ports", 0.9);
+}
+
+TEST(CrossBottleneck, SequentialComparatorLimitsWhenComparesAreSlow) {
+  Config c = closed_form_config();
+  c.kpr = 16;
+  c.latency.cmp = 40;
+  expect_bottleneck(c, tb::cube_row_scene(256), "comparator", 0.95);
 }
 
 TEST(CrossResults, NearestObjectWinsAndHitsAreCounted) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_util.h"
+#include "bottleneck.h"
 #include "reference.h"
 #include "run.h"
 #include "top.h"
@@ -62,6 +63,9 @@ TEST_P(ShippedScene, ModelAgreesWithReferenceRayByRay) {
     hits += got[r].hit ? 1 : 0;
   }
   EXPECT_GT(hits, 0u) << "a shipped scene should hit something";
+  // Every resource bound of the bottleneck report is a true lower bound on the cycles.
+  for (const ResourceBound& b : resource_bounds(config, scene, top.context().timing))
+    EXPECT_LE(b.cycles, top.outcomes().last_cycle) << b.resource;
   // The hand-checked scenes carry their answers; the ideal datapath must reproduce them.
   fs::path expected_csv = GetParam().scene;
   expected_csv.replace_extension(".expected.csv");

@@ -1,0 +1,31 @@
+// Bottleneck attribution: a lower bound on the run's cycles from each resource, computed from
+// the scene and the timing configuration alone (no simulation). The resource whose bound is
+// closest to the measured cycles limits the run; bound / measured is its utilisation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "config.h"
+#include "scene.h"
+#include "timing.h"
+
+namespace raycross {
+
+struct ResourceBound {
+  std::string resource;     // e.g. "lane CR", "distributor"
+  std::string block;        // the block it belongs to, as in stats.json's blocks
+  std::uint64_t cycles = 0; // no run can take fewer cycles than this
+};
+
+// Bounds for: each lane block (the busiest lane's summed initiation intervals), the
+// distributor (D1, group overheads and ceil(n / width) cycles per group), the comparator,
+// the shared ROM ports, and, with groups_in_flight > 0, the serialisation of groups (each
+// group's overhead + lane latency + compares, shared among the groups allowed in flight).
+std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& scene,
+                                           const BlockTiming& timing);
+
+// The largest bound (the first one on a tie).
+const ResourceBound& limiting(const std::vector<ResourceBound>& bounds);
+
+}  // namespace raycross

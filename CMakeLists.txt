@@ -58,6 +58,7 @@ add_library(raycross_sc STATIC
   sc_models/comparator.cpp
   sc_models/cross.cpp
   sc_models/top.cpp
+  sc_models/fast_engine.cpp
   sc_models/run.cpp
   sc_models/sweep.cpp
   sc_models/scene_command.cpp
@@ -96,6 +97,7 @@ if(RAYCROSS_TESTS)
   raycross_test(test_cr)
   raycross_test(test_comparator)
   raycross_test(test_cross)
+  raycross_test(test_fast_engine)
   raycross_test(test_system)
   raycross_test(test_cli)
   raycross_test(test_sweep)

@@ -9,6 +9,10 @@
 kpr: 8                  # parallel lanes (MTR2 + TO + CR each), 1..4096; any count, not only 2^n
 clock_period_ns: 1.0    # length of one cycle; only scales the VCD time axis
 
+sim:
+  engine: auto          # threads: a SystemC thread per block; fast: the same model as exact
+                        # recurrences (no VCD, private ROMs only); auto: fast where it applies
+
 arith:
   format: fp64          # datapath number format (fp64: IEEE double, round to nearest even)
 

@@ -10,6 +10,9 @@
 kpr: 8
 clock_period_ns: 1.0
 
+sim:
+  engine: auto
+
 arith:
   format: fp64
 

@@ -56,12 +56,21 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   Config c;
   c.file = file;
   r.require_map(root, "", {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr",
-                           "cross", "fifo", "trace"});
+                           "cross", "fifo", "trace", "sim"});
 
   c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
   if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
     c.clock_period_ns = r.finite_double(n, "clock_period_ns");
     if (!(c.clock_period_ns > 0.0)) r.fail(n, "clock_period_ns", "clock_period_ns must be > 0");
+  }
+
+  if (const YAML::Node n = section(r, root, "sim", {"engine"})) {
+    if (const YAML::Node e = r.optional(n, "sim", "engine")) {
+      const std::string engine = r.choice(e, "sim.engine", {"auto", "threads", "fast"});
+      c.sim_engine = engine == "threads" ? SimEngine::threads
+                     : engine == "fast"  ? SimEngine::fast
+                                         : SimEngine::automatic;
+    }
   }
 
   if (const YAML::Node n = section(r, root, "arith", {"format"})) {
@@ -176,6 +185,9 @@ nlohmann::json config_to_json(const Config& c) {
   j["file"] = c.file;
   j["kpr"] = c.kpr;
   j["clock_period_ns"] = c.clock_period_ns;
+  j["sim"] = {{"engine", c.sim_engine == SimEngine::threads ? "threads"
+                         : c.sim_engine == SimEngine::fast  ? "fast"
+                                                            : "auto"}};
   j["arith"] = {{"format", c.arith_format}};
   j["latency"] = {{"mul", c.latency.mul},
                   {"add", c.latency.add},

@@ -17,6 +17,9 @@ namespace raycross {
 enum class RomValues { ideal, table };           // exact sin/cos, or a quantised table
 enum class CrTiming { sequential, pipelined };   // paper's CR, or one face per cycle
 enum class ComparatorKind { sequential, tree };  // one result per compare, or a pipelined tree
+// Which simulator evaluates the model: a SystemC thread per block, the exact recurrences of
+// fast_engine.h, or the fast one whenever it supports the configuration.
+enum class SimEngine { automatic, threads, fast };
 
 struct LatencyConfig {
   int mul = 3;  // M1: one multiplier
@@ -61,6 +64,7 @@ struct Config {
   std::string file;             // where it came from, for messages
   int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
   double clock_period_ns = 1.0; // only scales the VCD time axis
+  SimEngine sim_engine = SimEngine::automatic;
   std::string arith_format = "fp64";
   LatencyConfig latency;
   RomConfig rom;

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "bottleneck.h"
+#include "fast_engine.h"
 #include "input_error.h"
 #include "reference.h"
 #include "scene.h"
@@ -109,21 +111,22 @@ struct LaneTotals {
   int job_hw = 0, matrix_hw = 0, local_hw = 0, result_hw = 0;
 };
 
-json collect_stats(const Top& top, const Config& config, const Scene& scene,
-                   const Scoreboard& sb, double sim_seconds, double wall_seconds,
-                   const std::string& config_path, const std::string& scene_path) {
-  const RayOutcomes& out = top.outcomes();
+json collect_stats(const Measurements& m, const BlockTiming& timing, const Config& config,
+                   const Scene& scene, const Scoreboard& sb, double sim_seconds,
+                   double wall_seconds, const std::string& config_path,
+                   const std::string& scene_path) {
+  const RayOutcomes& out = m.outcomes;
   const Cycles cycles = out.last_cycle;
-  const BlockTiming& timing = top.context().timing;
   json j;
   j["raycross_version"] = RAYCROSS_VERSION;
+  j["engine"] = m.engine;
   j["config_file"] = config_path;
   j["scene_file"] = scene_path;
   j["cycles"] = cycles;
   j["rays"] = scene.rays.size();
   j["objects"] = scene.objects.size();
   j["kpr"] = config.kpr;
-  j["groups"] = top.cross.distributor.groups;
+  j["groups"] = m.groups;
   j["cycles_per_ray"] =
       scene.rays.empty() ? 0.0 : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
   j["wall_seconds"] = wall_seconds;
@@ -156,8 +159,8 @@ json collect_stats(const Top& top, const Config& config, const Scene& scene,
   j["block_timing"] = t;
 
   json blocks;
-  const RomStats& rs = top.rom.stats;
-  blocks[top.rom.name()] = {
+  const RomStats& rs = m.rom;
+  blocks["top.rom"] = {
       {"reads", rs.reads},
       {"port_cycles_used", rs.port_cycles_used},
       {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
@@ -166,31 +169,31 @@ json collect_stats(const Top& top, const Config& config, const Scene& scene,
                              : 0.0},
       {"wait_cycles", rs.wait_cycles},
       {"max_wait", rs.max_wait}};
-  blocks[top.cross.distributor.name()] = top.cross.distributor.stats.to_json(cycles);
-  blocks[top.cross.comparator.name()] = top.cross.comparator.stats.to_json(cycles);
+  blocks["top.cross.distributor"] = m.distributor.to_json(cycles);
+  blocks["top.cross.comparator"] = m.comparator.to_json(cycles);
 
   LaneTotals totals;
   json lanes = json::array();
-  for (const Lane& lane : top.cross.lanes) {
-    totals.mtr2.add(lane.mtr2.stats);
-    totals.to.add(lane.to.stats);
-    totals.cr.add(lane.cr.stats);
-    totals.job_hw = std::max(totals.job_hw, lane.job_fifo.high_water());
-    totals.matrix_hw = std::max(totals.matrix_hw, lane.matrix_fifo.high_water());
-    totals.local_hw = std::max(totals.local_hw, lane.local_ray_fifo.high_water());
-    totals.result_hw = std::max(totals.result_hw, lane.result_fifo.high_water());
-    const std::uint64_t busiest =
-        std::max({lane.mtr2.stats.busy, lane.to.stats.busy, lane.cr.stats.busy});
-    lanes.push_back({{"lane", lane.index},
+  for (std::size_t i = 0; i < m.lanes.size(); ++i) {
+    const LaneMeasurements& lane = m.lanes[i];
+    totals.mtr2.add(lane.mtr2);
+    totals.to.add(lane.to);
+    totals.cr.add(lane.cr);
+    totals.job_hw = std::max(totals.job_hw, lane.job_fifo_high_water);
+    totals.matrix_hw = std::max(totals.matrix_hw, lane.matrix_fifo_high_water);
+    totals.local_hw = std::max(totals.local_hw, lane.local_ray_fifo_high_water);
+    totals.result_hw = std::max(totals.result_hw, lane.result_fifo_high_water);
+    const std::uint64_t busiest = std::max({lane.mtr2.busy, lane.to.busy, lane.cr.busy});
+    lanes.push_back({{"lane", i},
                      {"utilisation", cycles ? static_cast<double>(busiest) / cycles : 0.0},
-                     {"mtr2", lane.mtr2.stats.to_json(cycles)},
-                     {"to", lane.to.stats.to_json(cycles)},
-                     {"cr", lane.cr.stats.to_json(cycles)},
+                     {"mtr2", lane.mtr2.to_json(cycles)},
+                     {"to", lane.to.to_json(cycles)},
+                     {"cr", lane.cr.to_json(cycles)},
                      {"fifo_high_water",
-                      {{"job_fifo", lane.job_fifo.high_water()},
-                       {"matrix_fifo", lane.matrix_fifo.high_water()},
-                       {"local_ray_fifo", lane.local_ray_fifo.high_water()},
-                       {"result_fifo", lane.result_fifo.high_water()}}}});
+                      {{"job_fifo", lane.job_fifo_high_water},
+                       {"matrix_fifo", lane.matrix_fifo_high_water},
+                       {"local_ray_fifo", lane.local_ray_fifo_high_water},
+                       {"result_fifo", lane.result_fifo_high_water}}}});
   }
   // Summed over lanes: utilisation is then the mean lane utilisation of the block.
   const Cycles lane_cycles = cycles * static_cast<Cycles>(config.kpr);
@@ -286,26 +289,46 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   std::string vcd = o.vcd_path;
   if (vcd.empty() && config.trace.enabled) vcd = (dir / config.trace.file).string();
 
+  const std::string fast_unsupported = fast_engine_unsupported(config, !vcd.empty());
+  if (config.sim_engine == SimEngine::fast && !fast_unsupported.empty()) {
+    err << "error: " << config.file << ": sim.engine is fast, but " << fast_unsupported << "\n";
+    return 2;
+  }
+  const bool fast = config.sim_engine == SimEngine::fast ||
+                    (config.sim_engine == SimEngine::automatic && fast_unsupported.empty());
+
   try {
-    Top top("top", config, scene, TopOptions{vcd});
+    std::unique_ptr<Top> top;
+    std::unique_ptr<SinCosRom> rom_values;
+    std::unique_ptr<ModelContext> fast_ctx;
+    Measurements measured;
     const auto sim_start = std::chrono::steady_clock::now();
-    top.simulate();
+    if (fast) {
+      rom_values = std::make_unique<SinCosRom>(config.rom);
+      fast_ctx = std::make_unique<ModelContext>(config, scene, *rom_values, clock_period(config));
+      measured = run_fast_engine(*fast_ctx);
+    } else {
+      top = std::make_unique<Top>("top", config, scene, TopOptions{vcd});
+      top->simulate();
+      measured = top->measurements();
+    }
     const double sim_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
+    const ModelContext& ctx = fast ? *fast_ctx : top->context();
 
     const auto ref_start = std::chrono::steady_clock::now();
-    const ReferenceModel reference(scene, top.context().lookups);
-    const Scoreboard sb = check(top.outcomes().results, reference.trace_all());
+    const ReferenceModel reference(scene, ctx.lookups);
+    const Scoreboard sb = check(measured.outcomes.results, reference.trace_all());
     const double reference_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - ref_start).count();
 
     PendingFile results_file(dir / "results.csv");
     PendingFile stats_file(dir / "stats.json");
-    results_file.write(results_csv(top.outcomes().results));
+    results_file.write(results_csv(measured.outcomes.results));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    json stats = collect_stats(top, config, scene, sb, sim_seconds, wall, o.config_path,
-                               o.scene_path);
+    json stats = collect_stats(measured, ctx.timing, config, scene, sb, sim_seconds, wall,
+                               o.config_path, o.scene_path);
     stats["reference_seconds"] = reference_seconds;
     stats_file.write(stats.dump(2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).

@@ -46,6 +46,28 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
   m_outcomes.resolved_at.resize(scene.rays.size(), 0);
 }
 
+Measurements Top::measurements() const {
+  Measurements m;
+  m.engine = "threads";
+  m.outcomes = m_outcomes;
+  m.groups = cross.distributor.groups;
+  m.rom = rom.stats;
+  m.distributor = cross.distributor.stats;
+  m.comparator = cross.comparator.stats;
+  for (const Lane& lane : cross.lanes) {
+    LaneMeasurements l;
+    l.mtr2 = lane.mtr2.stats;
+    l.to = lane.to.stats;
+    l.cr = lane.cr.stats;
+    l.job_fifo_high_water = lane.job_fifo.high_water();
+    l.matrix_fifo_high_water = lane.matrix_fifo.high_water();
+    l.local_ray_fifo_high_water = lane.local_ray_fifo.high_water();
+    l.result_fifo_high_water = lane.result_fifo.high_water();
+    m.lanes.push_back(l);
+  }
+  return m;
+}
+
 void Top::simulate() {
   sc_core::sc_start();
   if (m_outcomes.resolved != m_outcomes.results.size()) {

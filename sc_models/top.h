@@ -8,6 +8,7 @@
 #include <systemc>
 
 #include "cross.h"
+#include "measurements.h"
 #include "rom.h"
 
 namespace raycross {
@@ -25,6 +26,8 @@ class Top : public sc_core::sc_module {
   void simulate();
 
   const RayOutcomes& outcomes() const { return m_outcomes; }
+  // Everything the blocks measured, in the engine-neutral form stats.json is written from.
+  Measurements measurements() const;
   const ModelContext& context() const { return m_ctx; }
 
  private:

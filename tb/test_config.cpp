@@ -417,12 +417,20 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
                                            {"lanes", {0, 3, 5}},
                                            {"start_cycle", 100},
                                            {"end_cycle", 2000}}));
-  EXPECT_EQ(j.size(), 12u);
+  EXPECT_EQ(j.at("sim").at("engine"), "auto");
+  EXPECT_EQ(j.size(), 13u);
   const nlohmann::json d = config_to_json(Config());
   EXPECT_EQ(d.at("rom").at("values"), "ideal");
   EXPECT_EQ(d.at("cr").at("timing"), "sequential");
   EXPECT_EQ(d.at("cross").at("comparator"), "sequential");
   EXPECT_TRUE(d.at("trace").at("lanes").is_array());
+}
+
+TEST(ConfigLoad, SimEngine) {
+  EXPECT_EQ(load_config_text("sim: {engine: threads}", "c").sim_engine, SimEngine::threads);
+  EXPECT_EQ(load_config_text("sim: {engine: fast}", "c").sim_engine, SimEngine::fast);
+  EXPECT_EQ(load_config_text("", "c").sim_engine, SimEngine::automatic);
+  EXPECT_CONFIG_ERROR("sim:\n  engine: quick\n", 2, "sim.engine");
 }
 
 TEST(ConfigJson, RoundTripsThroughTheLoader) {

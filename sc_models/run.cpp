@@ -264,6 +264,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
   Config config;
   Scene scene;
+  double load_seconds = 0.0;
   try {
     std::vector<ConfigOverride> overrides;
     for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
@@ -271,7 +272,10 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     std::vector<KeyOverride> scene_overrides;
     for (const std::string& s : o.scene_overrides)
       scene_overrides.push_back(parse_override(s, "--scene-set"));
+    const auto load_start = std::chrono::steady_clock::now();
     scene = load_scene(o.scene_path, scene_overrides);
+    load_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
   } catch (const InputError& e) {
     err << e.message() << "\n";
     return 2;
@@ -330,6 +334,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     json stats = collect_stats(measured, ctx.timing, config, scene, sb, sim_seconds, wall,
                                o.config_path, o.scene_path);
     stats["reference_seconds"] = reference_seconds;
+    stats["scene_load_seconds"] = load_seconds;
     stats_file.write(stats.dump(2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).
     results_file.publish();

@@ -212,6 +212,7 @@ json without_wall_time(json s) {
   s.erase("wall_seconds");
   s.erase("simulation_seconds");
   s.erase("reference_seconds");
+  s.erase("scene_load_seconds");
   return s;
 }
 

@@ -1,15 +1,34 @@
-// raycross: command-line entry point (SPEC §3).
+// raycross: command-line entry point (SPEC §3): run, sweep, scene.
+#include <unistd.h>
+
 #include <cstdlib>
 #include <iostream>
+#include <regex>
 
 #include <CLI/CLI.hpp>
 #include <systemc>
 
 #include "run.h"
+#include "scene_command.h"
+#include "sweep.h"
 
 // The library's banner would precede every summary and every error. It is printed before
 // sc_main runs, so a static initializer turns it off.
 static const bool kNoBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1) == 0;
+
+namespace {
+
+// "I/N" with 0 <= I < N.
+bool parse_shard(const std::string& text, int& index, int& count) {
+  static const std::regex form("([0-9]{1,9})/([0-9]{1,9})");  // stoi cannot overflow
+  std::smatch m;
+  if (!std::regex_match(text, m, form)) return false;
+  index = std::stoi(m[1]);
+  count = std::stoi(m[2]);
+  return count >= 1 && index < count;
+}
+
+}  // namespace
 
 int sc_main(int argc, char* argv[]) {
   (void)kNoBanner;
@@ -26,11 +45,42 @@ int sc_main(int argc, char* argv[]) {
   run_cmd->add_option("--scene", run.scene_path, "scene YAML")->required();
   run_cmd->add_option("--out", run.out_dir, "output directory")->required();
   run_cmd->add_option("--set", run.overrides, "override a config key: key=value (repeatable)");
+  run_cmd->add_option("--scene-set", run.scene_overrides,
+                      "override a scene key: key=value, e.g. objects.generate.count=1000");
   run_cmd->add_option("--vcd", run.vcd_path, "write a VCD trace to FILE");
   run_cmd->add_flag("--strict", run.strict, "exit non-zero when a ray differs from the reference");
 
+  raycross::SweepOptions sweep;
+  std::string shard;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "run a grid of configurations and scenes");
+  sweep_cmd->add_option("sweep", sweep.sweep_file, "sweep YAML (see docs/sweeps.md)");
+  sweep_cmd->add_option("--out", sweep.out_dir, "output directory")->required();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "parallel points (default: the core count)")
+      ->check(CLI::Range(1, 1024));
+  sweep_cmd->add_option("--shard", shard, "run slice I of N (0-based): I/N");
+  sweep_cmd->add_option("--merge", sweep.merge_dirs, "join the shard directories into --out");
+  sweep_cmd->add_option("--emit-slurm", sweep.emit_slurm,
+                        "write a Slurm job-array script running the shards, run nothing");
+  sweep_cmd->add_option("--slices", sweep.slices,
+                        "array tasks of --emit-slurm without --shard 0/N (default 4)")
+      ->check(CLI::Range(1, 100000));
+
+  raycross::SceneCommandOptions scene;
+  CLI::App* scene_cmd =
+      app.add_subcommand("scene", "write a scene's objects (e.g. a generated scene) as a table");
+  scene_cmd->add_option("--scene", scene.scene_path, "scene YAML")->required();
+  scene_cmd->add_option("--scene-set", scene.scene_overrides, "override a scene key: key=value");
+  scene_cmd->add_option("--out", scene.out_path,
+                        "object table (CSV); a scene YAML using it is written beside it")
+      ->required();
+
   try {
     app.parse(argc, argv);
+    if (*sweep_cmd && !shard.empty() &&
+        !parse_shard(shard, sweep.shard_index, sweep.shard_count))
+      throw CLI::ValidationError("--shard", "expected I/N with 0 <= I < N, got " + shard);
+    if (*sweep_cmd && sweep.sweep_file.empty() && sweep.merge_dirs.empty())
+      throw CLI::ValidationError("sweep", "give a sweep file, or --merge DIR...");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -40,5 +90,11 @@ int sc_main(int argc, char* argv[]) {
     return 2;
   }
   if (*run_cmd) return raycross::run_command(run, std::cout, std::cerr);
+  if (*sweep_cmd) {
+    sweep.self_binary = "/proc/self/exe";
+    sweep.progress_bar = isatty(STDERR_FILENO) != 0;
+    return raycross::sweep_command(sweep, std::cout, std::cerr);
+  }
+  if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
   return 2;
 }

@@ -4,7 +4,7 @@
 # and slurmd on this machine with every file (keys, sockets, state, logs) in a temporary
 # directory and private ports, submits the emitted job array for a small sweep, waits (bounded),
 # merges the shards, compares the merged sweep.csv with a local run of the same sweep (all
-# columns but wall_seconds) and stops the daemons again. Not part of ctest or CI.
+# columns but wall_seconds) and stops the daemons again. `.ci/run` runs it after the suite.
 #
 # Usage: tools/slurm/one_node_test.sh [SWEEP.yaml]   (default: configs/sweeps/smoke.yaml)
 # Needs build/raycross (tools/setup.sh). Exit 0 when the merged result matches.

@@ -41,6 +41,7 @@ add_library(raycross_core STATIC
   sc_models/reference.cpp
   sc_models/timing.cpp
   sc_models/bottleneck.cpp
+  sc_models/number_format.cpp
 )
 target_include_directories(raycross_core PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
 target_link_libraries(raycross_core PUBLIC raycross_options glm::glm yaml-cpp
@@ -101,5 +102,6 @@ if(RAYCROSS_TESTS)
   raycross_test(test_system)
   raycross_test(test_cli)
   raycross_test(test_sweep)
+  raycross_test(test_number_format)
   raycross_test(test_paper_reproduction)
 endif()

@@ -1,10 +1,17 @@
 // Kernel of block CR: ray (in object coordinates) against one convex polyhedron, face by face
 // in the prototype's order (SPEC §1; Haines' test with the paper's P0BL dot products).
+//
+// Generic over the datapath arithmetic (number_format.h): the face's normal and first vertex are
+// rounded into the format, d = -(n . p0) is a P0BL as in the block (timing.h), then
+// dev = n . o + d, div = n . v and t = (-dev) / div, each operation rounded. In fp64 that d is
+// bit for bit the stored face.d (scene.h: plane_offset uses the same order), so the fp64
+// datapath reads it instead. The two-argument overload is the fp64 datapath.
 #pragma once
 
 #include <cmath>
 #include <limits>
 
+#include "number_format.h"
 #include "scene.h"
 #include "to_core.h"
 
@@ -17,35 +24,16 @@ struct CrResult {
   double t0 = 0.0;      // t_in when crossed
 };
 
-inline CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
-  double t_in = -std::numeric_limits<double>::infinity();
-  double t_out = std::numeric_limits<double>::infinity();
-  int gin = -1;
-  bool missed = false;
-  const int faces = static_cast<int>(proto.faces.size());
-  for (int f = 0; f < faces && !missed; ++f) {
-    const Face& face = proto.faces[static_cast<std::size_t>(f)];
-    const double dev = p0bl(face.normal, ray.origin) + face.d;
-    const double div = p0bl(face.normal, ray.direction);
-    if (std::isnan(dev) || std::isnan(div)) {
-      missed = true;
-    } else if (div == 0.0) {
-      // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
-      if (dev > 0.0) missed = true;
-    } else {
-      const double t = -dev / div;
-      if (std::isnan(t)) {
-        missed = true;
-      } else if (div < 0.0) {
-        if (t > t_in) {  // strict: on a tie the first face in order stays
-          t_in = t;
-          gin = f;
-        }
-      } else if (t < t_out) {
-        t_out = t;
-      }
-    }
-  }
+// The plane offset d of a face in the datapath's format, given its normal n in the format.
+template <class A>
+inline double face_offset(const A& a, const Face& face, const glm::dvec3& n) {
+  if (a.identity()) return face.d;
+  return a.neg(p0bl(a, n, in3(a, face.p0)));
+}
+
+// The interval state after the faces and the decision of SPEC §1 on it (shared by the CR
+// variants so that they decide alike).
+inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
   CrResult r;
   if (missed) return r;
   if (t_in < t_out) {
@@ -58,6 +46,45 @@ inline CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
     }
   }
   return r;
+}
+
+template <class A>
+inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray) {
+  double t_in = -std::numeric_limits<double>::infinity();
+  double t_out = std::numeric_limits<double>::infinity();
+  int gin = -1;
+  bool missed = false;
+  const int faces = static_cast<int>(proto.faces.size());
+  for (int f = 0; f < faces && !missed; ++f) {
+    const Face& face = proto.faces[static_cast<std::size_t>(f)];
+    const glm::dvec3 n = in3(a, face.normal);
+    const double dev = a.add(p0bl(a, n, ray.origin), face_offset(a, face, n));
+    const double div = p0bl(a, n, ray.direction);
+    // A reduced format can overflow into inf - inf: NaN anywhere is a miss, never a hit.
+    if (std::isnan(dev) || std::isnan(div)) {
+      missed = true;
+    } else if (div == 0.0) {
+      // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
+      if (dev > 0.0) missed = true;
+    } else {
+      const double t = a.div(a.neg(dev), div);
+      if (std::isnan(t)) {
+        missed = true;
+      } else if (div < 0.0) {
+        if (t > t_in) {  // strict: on a tie the first face in order stays
+          t_in = t;
+          gin = f;
+        }
+      } else if (t < t_out) {
+        t_out = t;
+      }
+    }
+  }
+  return cr_decide(missed, t_in, t_out, gin);
+}
+
+inline CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
+  return cr_test(Fp64Arith{}, proto, ray);
 }
 
 }  // namespace raycross

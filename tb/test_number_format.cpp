@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "bench.h"
+#include "cr_core.h"
 #include "number_format.h"
 
 namespace raycross {
@@ -300,6 +302,178 @@ TEST(NumberFormat, ParseNamesAndRejectBadLayouts) {
   EXPECT_THROW(NumberFormat::fixed(0, 8), std::invalid_argument);
   EXPECT_EQ(NumberFormat::fixed(20, 16).name(), "fixed(20.16,nearest_even,saturate)");
   EXPECT_NE(NumberFormat::fixed(20, 16), NumberFormat::fixed(20, 17));
+}
+
+// The kernels as they were written for plain double, kept here verbatim as the fixed point the
+// generic kernels must reproduce in fp64.
+namespace plain {
+
+RotationMatrix mtr2_matrix(const PoseSinCos& a) {
+  const double sp = a.psi.sin, cp = a.psi.cos;
+  const double st = a.theta.sin, ct = a.theta.cos;
+  const double sg = a.gamma.sin, cg = a.gamma.cos;
+  RotationMatrix d;
+  d.row[0] = {ct * cp, ct * sp, -st};
+  d.row[1] = {sg * st * cp - cg * sp, sg * st * sp + cg * cp, sg * ct};
+  d.row[2] = {cg * st * cp + sg * sp, cg * st * sp - sg * cp, cg * ct};
+  return d;
+}
+
+double p0bl(const glm::dvec3& a, const glm::dvec3& b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
+
+LocalRay to_transform(const RotationMatrix& d, const glm::dvec3& origin,
+                      const glm::dvec3& direction, const glm::dvec3& position) {
+  const glm::dvec3 w = origin - position;
+  return {{p0bl(d.row[0], w), p0bl(d.row[1], w), p0bl(d.row[2], w)},
+          {p0bl(d.row[0], direction), p0bl(d.row[1], direction), p0bl(d.row[2], direction)}};
+}
+
+CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
+  double t_in = -std::numeric_limits<double>::infinity();
+  double t_out = std::numeric_limits<double>::infinity();
+  int gin = -1;
+  bool missed = false;
+  const int faces = static_cast<int>(proto.faces.size());
+  for (int f = 0; f < faces && !missed; ++f) {
+    const Face& face = proto.faces[static_cast<std::size_t>(f)];
+    const double dev = p0bl(face.normal, ray.origin) + face.d;
+    const double div = p0bl(face.normal, ray.direction);
+    if (std::isnan(dev) || std::isnan(div)) {
+      missed = true;
+    } else if (div == 0.0) {
+      if (dev > 0.0) missed = true;
+    } else {
+      const double t = -dev / div;
+      if (std::isnan(t)) {
+        missed = true;
+      } else if (div < 0.0) {
+        if (t > t_in) {
+          t_in = t;
+          gin = f;
+        }
+      } else if (t < t_out) {
+        t_out = t;
+      }
+    }
+  }
+  CrResult r;
+  if (missed) return r;
+  if (t_in < t_out) {
+    if (t_in >= 0.0) {
+      r.cross = true;
+      r.gin = gin;
+      r.t0 = t_in;
+    } else if (t_out > 0.0) {
+      r.inside = true;
+    }
+  }
+  return r;
+}
+
+}  // namespace plain
+
+void expect_same_bits(const glm::dvec3& a, const glm::dvec3& b) {
+  ASSERT_EQ(bits(a.x), bits(b.x));
+  ASSERT_EQ(bits(a.y), bits(b.y));
+  ASSERT_EQ(bits(a.z), bits(b.z));
+}
+
+// A random convex polyhedron: the box with its corners cut by random planes (convex by
+// construction; the kernel needs no closed loop, only planes).
+Prototype random_polyhedron(std::mt19937_64& rng) {
+  Prototype p = tb::box_prototype("cut", 1, 1.5, 0.75);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 6; ++k) {
+    glm::dvec3 n{g(rng), g(rng), g(rng)};
+    n /= std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    Face f;
+    f.normal = n;
+    f.p0 = n * 1.1;
+    f.d = plane_offset(f.normal, f.p0);
+    p.faces.push_back(f);
+  }
+  return p;
+}
+
+TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> angle(-720.0, 720.0), pos(-20.0, 20.0), dir(-1.0, 1.0);
+  const Arith runtime_fp64(NumberFormat::fp64());
+  int crossed = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const PoseSinCos pose{sincos_degrees(angle(rng)), sincos_degrees(angle(rng)),
+                          sincos_degrees(angle(rng))};
+    const RotationMatrix want = plain::mtr2_matrix(pose);
+    const RotationMatrix got = mtr2_matrix(pose);
+    const RotationMatrix got_rt = mtr2_matrix(runtime_fp64, pose);
+    for (int r = 0; r < 3; ++r) {
+      expect_same_bits(got.row[r], want.row[r]);
+      expect_same_bits(got_rt.row[r], want.row[r]);
+    }
+    const glm::dvec3 o{pos(rng), pos(rng), pos(rng)}, p{pos(rng) / 4, pos(rng) / 4, pos(rng) / 4};
+    // Aim near the object so that a good share of the rays hit.
+    const glm::dvec3 v = (p - o) + glm::dvec3{dir(rng), dir(rng), dir(rng)} * 2.0;
+    const LocalRay lw = plain::to_transform(want, o, v, p);
+    const LocalRay l = to_transform(got, o, v, p);
+    const LocalRay l_rt = to_transform(runtime_fp64, got_rt, o, v, p);
+    expect_same_bits(l.origin, lw.origin);
+    expect_same_bits(l.direction, lw.direction);
+    expect_same_bits(l_rt.origin, lw.origin);
+    expect_same_bits(l_rt.direction, lw.direction);
+    const Prototype proto = random_polyhedron(rng);
+    const CrResult cw = plain::cr_test(proto, lw);
+    for (const CrResult& c : {cr_test(proto, l), cr_test(runtime_fp64, proto, l_rt),
+                              cr_test(Arith(NumberFormat::fp64()), proto, lw)}) {
+      ASSERT_EQ(c.cross, cw.cross);
+      ASSERT_EQ(c.inside, cw.inside);
+      ASSERT_EQ(c.gin, cw.gin);
+      ASSERT_EQ(bits(c.t0), bits(cw.t0));
+    }
+    crossed += cw.cross;
+  }
+  EXPECT_GT(crossed, 2000);  // the comparison covered hits, not only misses
+}
+
+const Prototype kCube = tb::box_prototype("cube", 1, 1, 1);  // +x -x +y -y +z -z
+
+CrResult local_test(const NumberFormat& f, glm::dvec3 o, glm::dvec3 v,
+                    const Prototype& proto = kCube) {
+  const Arith a(f);
+  const RotationMatrix d = mtr2_matrix(a, {sincos_degrees(0), sincos_degrees(0), sincos_degrees(0)});
+  return cr_test(a, proto, to_transform(a, d, o, v, {0, 0, 0}));
+}
+
+TEST(GenericKernels, ReducedFormatsKeepExactCasesExact) {
+  for (const NumberFormat& f : {NumberFormat::fp32(), NumberFormat::fp16(), NumberFormat::bf16(),
+                                NumberFormat::fixed(20, 16)}) {
+    const CrResult r = local_test(f, {-5, 0, 0}, {1, 0, 0});
+    EXPECT_TRUE(r.cross) << f.name();
+    EXPECT_EQ(r.gin, 1) << f.name();
+    EXPECT_EQ(r.t0, 4.0) << f.name();
+    EXPECT_FALSE(local_test(f, {-3, -1, 0}, {1, 1, 0}).cross) << f.name();  // grazing an edge
+  }
+}
+
+TEST(GenericKernels, OverflowInAReducedFormatIsAMissNeverAHit) {
+  // o = (-1e7, 0, 0) overflows fp16 to -inf; 0 * inf in the transform is NaN: a miss.
+  EXPECT_FALSE(local_test(NumberFormat::fp16(), {-1e7, 0, 0}, {1, 0, 0}).cross);
+  EXPECT_FALSE(local_test(NumberFormat::fp16(), {-1e7, 0, 0}, {1, 0, 0}).inside);
+  EXPECT_TRUE(local_test(NumberFormat::fp32(), {-1e7, 0, 0}, {1, 0, 0}).cross);
+  // Saturating fixed point has no NaN: the origin clamps to -2^19, n . o = 2^19 clamps to the
+  // largest word, and t comes out wrong but as a hit.
+  const CrResult q = local_test(NumberFormat::fixed(20, 16), {-1e7, 0, 0}, {1, 0, 0});
+  EXPECT_TRUE(q.cross);
+  EXPECT_EQ(q.t0, 524287.0 - std::ldexp(1.0, -16));
+}
+
+TEST(GenericKernels, Fp32MissesAThinSlabFarAway) {
+  // Slab 2e-6 thick seen from 1000 units: fp32 rounds both planes' t to 1000 (t_in == t_out).
+  const Prototype slab = tb::box_prototype("slab", 1e-6, 1, 1);
+  EXPECT_TRUE(local_test(NumberFormat::fp64(), {-1e3, 0.3, 0.2}, {1, 0, 0}, slab).cross);
+  EXPECT_FALSE(local_test(NumberFormat::fp32(), {-1e3, 0.3, 0.2}, {1, 0, 0}, slab).cross);
+  EXPECT_TRUE(local_test(NumberFormat::fp32(), {-10, 0.3, 0.2}, {1, 0, 0}, slab).cross);
 }
 
 }  // namespace

@@ -42,6 +42,8 @@ add_library(raycross_core STATIC
   sc_models/timing.cpp
   sc_models/bottleneck.cpp
   sc_models/number_format.cpp
+  sc_models/elaboration.cpp
+  sc_models/resources.cpp
 )
 target_include_directories(raycross_core PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
 target_link_libraries(raycross_core PUBLIC raycross_options glm::glm yaml-cpp
@@ -52,7 +54,6 @@ add_library(raycross_sc STATIC
   sc_models/tracing.cpp
   sc_models/rom.cpp
   sc_models/mtr2.cpp
-  sc_models/to.cpp
   sc_models/cr.cpp
   sc_models/lane.cpp
   sc_models/distributor.cpp

@@ -55,3 +55,49 @@ trace:                  # VCD output (also enabled by --vcd FILE)
   lanes: 8              # trace lanes 0..7; or a list of lane indices, e.g. [0, 255, 511]
   start_cycle: 0        # first cycle recorded
   end_cycle: 0          # last cycle recorded; 0: to the end of the run
+
+elaboration:
+  prune: true           # build only the hardware the scene uses (docs/elaboration.md);
+                        # false (or --no-prune): the full architecture, for comparison
+
+capacity:               # what the full architecture is sized for (counters, face storage);
+                        # a scene beyond it is an error
+  objects: 4294967296   # objects per scene
+  faces: 4096           # faces of the largest prototype
+  prototypes: 65536     # distinct prototypes
+
+# Area (um^2 per instance) and energy (pJ per operation, or per bit accessed) that turn the
+# resource and action counts into stats.json's `resources` (docs/elaboration.md). 45 nm, 0.9 V.
+# fp16 and fp32 adders and multipliers, and memory access energy: M. Horowitz, "Computing's
+# energy problem (and what we can do about it)", ISSCC 2014, pp. 10-14. fp64 scaled from fp32
+# (multiplier by the significand width squared, (53/24)^2; adder by the width, 2x); bf16 from
+# fp16 (8- against 11-bit significand). Divider: radix 2, one quotient bit per cycle, a
+# (p+2)-bit subtractor and three (p+2)-bit registers, energy of p+2 subtractions. Comparator:
+# an integer subtraction of the word width (Horowitz: 32-bit add, 137 um^2, 0.1 pJ).
+# register_bit: Nangate 45 nm Open Cell Library DFF_X1. memory_bit: 45 nm 6T SRAM cell
+# (0.346 um^2, Mistry et al., IEDM 2007), 10 pJ per 64-bit read of an 8 KB SRAM (Horowitz).
+cost:
+  formats:
+    fp64:
+      mul: {area_um2: 37552, energy_pj: 18.04}
+      add: {area_um2: 8368, energy_pj: 1.8}
+      div: {area_um2: 981, energy_pj: 9.45}
+      cmp: {area_um2: 274, energy_pj: 0.2}
+    fp32:
+      mul: {area_um2: 7700, energy_pj: 3.7}
+      add: {area_um2: 4184, energy_pj: 0.9}
+      div: {area_um2: 464, energy_pj: 2.11}
+      cmp: {area_um2: 137, energy_pj: 0.1}
+    fp16:
+      mul: {area_um2: 1640, energy_pj: 1.1}
+      add: {area_um2: 1360, energy_pj: 0.4}
+      div: {area_um2: 232, energy_pj: 0.53}
+      cmp: {area_um2: 67, energy_pj: 0.05}
+    bf16:
+      mul: {area_um2: 867, energy_pj: 0.58}
+      add: {area_um2: 1360, energy_pj: 0.4}
+      div: {area_um2: 179, energy_pj: 0.31}
+      cmp: {area_um2: 67, energy_pj: 0.05}
+  register_bit: {area_um2: 4.522, energy_pj: 0}     # FIFO and register bits
+  memory_bit: {area_um2: 0.346, energy_pj: 0.15625} # ROM and face-storage bits; energy per
+                                                    # bit read, and per FIFO bit moved

@@ -53,3 +53,12 @@ trace:
   lanes: 8
   start_cycle: 0
   end_cycle: 0
+
+elaboration:
+  prune: true           # the paper's scenes use every block; see configs/default.yaml
+
+capacity:               # sized for the paper's databases: 5 million objects of up to 36 faces
+  objects: 5000000
+  faces: 36
+  prototypes: 16
+# cost: the built-in table of configs/default.yaml

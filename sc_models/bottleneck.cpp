@@ -13,9 +13,9 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
   const std::uint64_t rays = scene.rays.size();
   const std::uint64_t groups = group_count(objects, kpr);
   const std::uint64_t width = static_cast<std::uint64_t>(config.cross.distribution_width);
-  const Cycles mtr2_latency = timing.rom_latency + timing.mtr2_compute();
+  const Cycles mtr2_latency = timing.mtr2_latency();
   const Cycles mtr2_interval = config.mtr2.pipelined ? 1 : mtr2_latency;
-  const Cycles to_interval = config.to.pipelined ? 1 : timing.to();
+  const Cycles to_interval = config.to.pipelined ? 1 : timing.to_latency();
 
   // Per lane: the summed intervals of the objects it handles for one ray.
   std::vector<Cycles> cr_per_lane(std::min(kpr, objects), 0);
@@ -31,8 +31,10 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
 
   std::vector<ResourceBound> b;
   b.push_back({"lane CR", "top.cross.lane_*.cr", rays * busiest_cr});
-  b.push_back({"lane MTR2", "top.cross.lane_*.mtr2", rays * busiest_count * mtr2_interval});
-  b.push_back({"lane TO", "top.cross.lane_*.to", rays * busiest_count * to_interval});
+  if (timing.mtr2_built)
+    b.push_back({"lane MTR2", "top.cross.lane_*.mtr2", rays * busiest_count * mtr2_interval});
+  if (timing.to_form != ToForm::none)
+    b.push_back({"lane TO", "top.cross.lane_*.to", rays * busiest_count * to_interval});
 
   Cycles distribution = static_cast<Cycles>(config.cross.d1_latency);
   for (std::uint64_t g = 0; g < groups; ++g) {
@@ -46,7 +48,7 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
                                 : rays * objects * timing.cmp;
   b.push_back({"comparator", "top.cross.comparator", comparator});
 
-  if (config.rom.ports > 0)
+  if (config.rom.ports > 0 && timing.mtr2_built)
     b.push_back({"ROM ports", "top.rom",
                  (rays * objects * 3 + static_cast<Cycles>(config.rom.ports) - 1) /
                      static_cast<Cycles>(config.rom.ports)});
@@ -62,7 +64,7 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
       const Cycles compare = config.cross.comparator == ComparatorKind::tree
                                  ? timing.tree_latency()
                                  : n * timing.cmp;
-      serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency + timing.to() +
+      serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency + timing.to_latency() +
                 slowest + compare;
     }
     b.push_back({"group serialisation", "top.cross",

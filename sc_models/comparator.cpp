@@ -7,7 +7,7 @@ namespace raycross {
 Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
                        sc_core::sc_semaphore* group_slots, RayOutcomes& outcomes)
     : sc_core::sc_module(name),
-      result_in("result_in", static_cast<std::size_t>(ctx.config.kpr)),
+      result_in("result_in", static_cast<std::size_t>(ctx.plan.lanes)),
       m_ctx(ctx),
       m_group_slots(group_slots),
       m_outcomes(outcomes),

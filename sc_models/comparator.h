@@ -18,6 +18,7 @@
 #include "block_stats.h"
 #include "comparator_core.h"
 #include "model_context.h"
+#include "resource_reporter.h"
 #include "transactions.h"
 
 namespace raycross {
@@ -30,13 +31,16 @@ struct RayOutcomes {
   Cycles last_cycle = 0;
 };
 
-class Comparator : public sc_core::sc_module {
+class Comparator : public sc_core::sc_module, public ResourceReporter {
  public:
   Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
              sc_core::sc_semaphore* group_slots, RayOutcomes& outcomes);
 
   sc_core::sc_vector<sc_core::sc_fifo_in<ObjectResult>> result_in;
   BlockStats stats;
+  ResourceCount resources() const override {
+    return comparator_resources(m_ctx.config, m_ctx.plan);
+  }
 
  private:
   struct GroupMin {

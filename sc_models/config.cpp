@@ -52,11 +52,47 @@ StageConfig read_stage(const YamlReader& r, const YAML::Node& root, const char* 
   return stage;
 }
 
+// One {area_um2, energy_pj} entry; absent keys keep the default.
+OperatorCost read_cost(const YamlReader& r, const YAML::Node& n, const std::string& path,
+                       OperatorCost cost) {
+  r.require_map(n, path, {"area_um2", "energy_pj"});
+  for (const char* key : {"area_um2", "energy_pj"}) {
+    const YAML::Node v = r.optional(n, path, key);
+    if (!v) continue;
+    const std::string where = YamlReader::child(path, key);
+    const double x = r.finite_double(v, where);
+    if (!(x >= 0.0)) r.fail(v, where, where + " must be >= 0");
+    (std::string(key) == "area_um2" ? cost.area_um2 : cost.energy_pj) = x;
+  }
+  return cost;
+}
+
+void read_cost_table(const YamlReader& r, const YAML::Node& n, CostConfig& cost) {
+  if (const YAML::Node f = r.optional(n, "cost", "formats")) {
+    r.require_map(f, "cost.formats", {"fp64", "fp32", "fp16", "bf16"});
+    for (auto& [name, table] : cost.formats) {
+      const YAML::Node t = r.optional(f, "cost.formats", name.c_str());
+      if (!t) continue;
+      const std::string path = "cost.formats." + name;
+      r.require_map(t, path, {"mul", "add", "div", "cmp"});
+      const std::pair<const char*, OperatorCost*> ops[] = {
+          {"mul", &table.mul}, {"add", &table.add}, {"div", &table.div}, {"cmp", &table.cmp}};
+      for (const auto& [op, slot] : ops)
+        if (const YAML::Node o = r.optional(t, path, op))
+          *slot = read_cost(r, o, YamlReader::child(path, op), *slot);
+    }
+  }
+  if (const YAML::Node b = r.optional(n, "cost", "register_bit"))
+    cost.register_bit = read_cost(r, b, "cost.register_bit", cost.register_bit);
+  if (const YAML::Node b = r.optional(n, "cost", "memory_bit"))
+    cost.memory_bit = read_cost(r, b, "cost.memory_bit", cost.memory_bit);
+}
+
 Config validate(const YamlReader& r, const YAML::Node& root, const std::string& file) {
   Config c;
   c.file = file;
   r.require_map(root, "", {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr",
-                           "cross", "fifo", "trace", "sim"});
+                           "cross", "fifo", "trace", "sim", "elaboration", "capacity", "cost"});
 
   c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
   if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
@@ -159,10 +195,48 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
         r.fail(e, "trace.end_cycle", "trace.end_cycle must be 0 or >= trace.start_cycle");
     }
   }
+
+  if (const YAML::Node n = section(r, root, "elaboration", {"prune"}))
+    c.prune = read_bool(r, n, "elaboration", "prune", c.prune);
+
+  if (const YAML::Node n = section(r, root, "capacity", {"objects", "faces", "prototypes"})) {
+    c.capacity.line = yaml_line(n);
+    if (const YAML::Node o = r.optional(n, "capacity", "objects"))
+      c.capacity.objects =
+          static_cast<std::uint64_t>(r.integer(o, "capacity.objects", 1, std::int64_t{1} << 40));
+    c.capacity.faces = read_int(r, n, "capacity", "faces", 4, 1 << 20, c.capacity.faces);
+    c.capacity.prototypes =
+        read_int(r, n, "capacity", "prototypes", 1, 1 << 24, c.capacity.prototypes);
+  }
+
+  if (const YAML::Node n = section(r, root, "cost", {"formats", "register_bit", "memory_bit"}))
+    read_cost_table(r, n, c.cost);
   return c;
 }
 
 }  // namespace
+
+CostConfig cost_defaults() {
+  // 45 nm, 0.9 V. fp16/fp32 adders and multipliers: M. Horowitz, "Computing's energy problem
+  // (and what we can do about it)", ISSCC 2014, pp. 10-14. fp64 scaled from fp32 (multiplier
+  // by the significand width squared, (53/24)^2; adder by the width, 2x), bf16 from fp16 (8- vs
+  // 11-bit significand). Divider: radix 2, one quotient bit per cycle: a (p+2)-bit integer
+  // subtractor and three (p+2)-bit registers; energy (p+2) subtractions. Comparator: an integer
+  // subtraction of the word width (Horowitz: 32-bit add 137 um^2, 0.1 pJ). Register bit:
+  // Nangate 45 nm Open Cell Library DFF_X1 (4.522 um^2). Memory bit: 45 nm 6T SRAM cell
+  // (0.346 um^2, Mistry et al., IEDM 2007); energy per bit accessed from Horowitz's 8 KB SRAM,
+  // 10 pJ per 64-bit read.
+  CostConfig c;
+  c.formats = {
+      {"fp64", {{37552, 18.04}, {8368, 1.8}, {981, 9.45}, {274, 0.2}}},
+      {"fp32", {{7700, 3.7}, {4184, 0.9}, {464, 2.11}, {137, 0.1}}},
+      {"fp16", {{1640, 1.1}, {1360, 0.4}, {232, 0.53}, {67, 0.05}}},
+      {"bf16", {{867, 0.58}, {1360, 0.4}, {179, 0.31}, {67, 0.05}}},
+  };
+  c.register_bit = {4.522, 0.0};
+  c.memory_bit = {0.346, 10.0 / 64.0};
+  return c;
+}
 
 
 Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides) {
@@ -212,6 +286,20 @@ nlohmann::json config_to_json(const Config& c) {
                 {"lanes", c.trace.lanes},
                 {"start_cycle", c.trace.start_cycle},
                 {"end_cycle", c.trace.end_cycle}};
+  j["elaboration"] = {{"prune", c.prune}};
+  j["capacity"] = {{"objects", c.capacity.objects},
+                   {"faces", c.capacity.faces},
+                   {"prototypes", c.capacity.prototypes}};
+  const auto cost_json = [](const OperatorCost& o) {
+    return nlohmann::json{{"area_um2", o.area_um2}, {"energy_pj", o.energy_pj}};
+  };
+  nlohmann::json formats = nlohmann::json::object();
+  for (const auto& [name, f] : c.cost.formats)
+    formats[name] = {{"mul", cost_json(f.mul)}, {"add", cost_json(f.add)},
+                     {"div", cost_json(f.div)}, {"cmp", cost_json(f.cmp)}};
+  j["cost"] = {{"formats", formats},
+               {"register_bit", cost_json(c.cost.register_bit)},
+               {"memory_bit", cost_json(c.cost.memory_bit)}};
   return j;
 }
 

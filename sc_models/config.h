@@ -60,6 +60,40 @@ struct TraceConfig {
   std::uint64_t end_cycle = 0;     // last cycle recorded; 0: until the end
 };
 
+// What the full architecture is sized for (what --no-prune builds): counters and face storage.
+struct CapacityConfig {
+  std::uint64_t objects = 4294967296ull;  // objects per scene (object index range)
+  int faces = 4096;                       // faces of the largest prototype
+  int prototypes = 65536;                 // distinct prototypes
+  int line = 0;                           // line of the `capacity` key, 0 when absent
+};
+
+// Area and energy of one operator instance / one operation.
+struct OperatorCost {
+  double area_um2 = 0.0;
+  double energy_pj = 0.0;
+};
+
+struct FormatCost {
+  OperatorCost mul, add, div, cmp;
+};
+
+// The per-operator table that turns resource and action counts into area and energy. The
+// defaults (cost_defaults() in config.cpp) are cited in configs/default.yaml.
+struct CostConfig {
+  std::vector<std::pair<std::string, FormatCost>> formats;  // by arith.format name
+  OperatorCost register_bit;  // one flip-flop; energy per bit written
+  OperatorCost memory_bit;    // one SRAM/ROM cell; energy per bit read or written
+  const FormatCost* find(const std::string& format) const {
+    for (const auto& [name, cost] : formats)
+      if (name == format) return &cost;
+    return nullptr;
+  }
+};
+
+// The built-in cost table (Horowitz, ISSCC 2014, 45 nm; see configs/default.yaml).
+CostConfig cost_defaults();
+
 struct Config {
   std::string file;             // where it came from, for messages
   int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
@@ -74,6 +108,9 @@ struct Config {
   CrossConfig cross;
   int fifo_depth = 2;           // every FIFO between blocks
   TraceConfig trace;
+  bool prune = true;            // build only what the scene uses (elaboration.h)
+  CapacityConfig capacity;
+  CostConfig cost = cost_defaults();
 };
 
 // Config overrides are `--set key=value` (key_override.h).

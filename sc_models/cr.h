@@ -6,19 +6,55 @@
 //   latency = interval = F*L + CMP.
 // - pipelined: one face enters per cycle after a fill of L: latency = L + (F - 1) + CMP, and the
 //   next object enters F cycles after the previous one.
+//
+// Fed by TO (In = LocalRayJob) or, when TO is elided because every pose is the identity,
+// straight from the lane's job FIFO with the ray as it is (In = ObjectJob).
 #pragma once
 
+#include <algorithm>
+
 #include "lane_stage.h"
+#include "resource_reporter.h"
 #include "transactions.h"
 
 namespace raycross {
 
-class Cr : public LaneStage<LocalRayJob, ObjectResult> {
+// Most objects a pipelined CR holds at once (latency / interval, largest for few faces).
+std::size_t cr_pipeline_slots(const ModelContext& ctx);
+
+template <class In>
+class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
+  using Base = LaneStage<In, ObjectResult>;
+
  public:
-  Cr(sc_core::sc_module_name name, const ModelContext& ctx, bool traced);
+  CrBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)
+      : Base(name, ctx, ctx.config.cr.timing == CrTiming::pipelined, cr_pipeline_slots(ctx),
+             traced) {}
+
+  ResourceCount resources() const override {
+    return cr_resources(this->m_ctx.config, this->m_ctx.plan);
+  }
 
  private:
-  Timed process(const LocalRayJob& job) override;
+  static const ObjectJob& job(const LocalRayJob& l) { return l.job; }
+  static const ObjectJob& job(const ObjectJob& j) { return j; }
+  static LocalRay local(const LocalRayJob& l, const ModelContext&) { return l.ray; }
+  static LocalRay local(const ObjectJob& j, const ModelContext& ctx) {
+    const Ray& ray = ctx.scene.rays[j.ray];
+    return {ray.origin, ray.direction};
+  }
+
+  typename Base::Timed process(const In& input) override {
+    const ModelContext& ctx = this->m_ctx;
+    const ObjectJob& j = job(input);
+    const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];
+    const auto faces = static_cast<std::uint32_t>(proto.faces.size());
+    return {{j, cr_test(proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
+            ctx.timing.cr_interval(faces)};
+  }
 };
+
+using Cr = CrBlock<LocalRayJob>;            // after TO
+using CrDirect = CrBlock<ObjectJob>;        // TO elided: the ray as it is
 
 }  // namespace raycross

@@ -7,7 +7,7 @@ namespace raycross {
 Distributor::Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
                          sc_core::sc_semaphore* group_slots)
     : sc_core::sc_module(name),
-      job_out("job_out", static_cast<std::size_t>(ctx.config.kpr)),
+      job_out("job_out", static_cast<std::size_t>(ctx.plan.lanes)),
       m_ctx(ctx),
       m_group_slots(group_slots) {
   SC_HAS_PROCESS(Distributor);

@@ -13,11 +13,12 @@
 
 #include "block_stats.h"
 #include "model_context.h"
+#include "resource_reporter.h"
 #include "transactions.h"
 
 namespace raycross {
 
-class Distributor : public sc_core::sc_module {
+class Distributor : public sc_core::sc_module, public ResourceReporter {
  public:
   Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
               sc_core::sc_semaphore* group_slots);
@@ -25,6 +26,7 @@ class Distributor : public sc_core::sc_module {
   sc_core::sc_vector<sc_core::sc_fifo_out<ObjectJob>> job_out;
   BlockStats stats;
   std::uint64_t groups = 0;  // K_gr computed by D1
+  ResourceCount resources() const override { return distributor_resources(m_ctx.plan); }
 
  private:
   void thread();

@@ -130,11 +130,14 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   const Cycles cmp = timing.cmp;
   const bool tree = c.cross.comparator == ComparatorKind::tree;
 
-  // The same pipeline capacities as the modules (mtr2.cpp, to.cpp, cr.cpp).
-  const Cycles mtr2_latency = timing.rom_latency + timing.mtr2_compute();
+  // The blocks the plan builds (elaboration.h), with the same pipeline capacities as the
+  // modules (mtr2.cpp, to.h, cr.cpp).
+  const ElaborationPlan& plan = ctx.plan;
+  const bool has_to = plan.to != ToForm::none;
+  const Cycles mtr2_latency = timing.mtr2_latency();
   const std::size_t mtr2_slots =
       static_cast<std::size_t>(timing.rom_latency + 3 + timing.mtr2_compute()) + 1;
-  const std::size_t to_slots = static_cast<std::size_t>(timing.to()) + 1;
+  const std::size_t to_slots = static_cast<std::size_t>(timing.to_latency()) + 1;
   Cycles cr_slots = 1;
   for (const Prototype& p : scene.prototypes) {
     const auto f = static_cast<std::uint32_t>(p.faces.size());
@@ -143,8 +146,8 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   }
 
   std::vector<LaneState> lanes;
-  lanes.reserve(static_cast<std::size_t>(kpr));
-  for (std::uint64_t j = 0; j < kpr; ++j)
+  lanes.reserve(plan.lanes);
+  for (std::uint64_t j = 0; j < plan.lanes; ++j)
     lanes.emplace_back(ctx, mtr2_slots, to_slots, static_cast<std::size_t>(cr_slots) + 1);
 
   Measurements out;
@@ -163,7 +166,7 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   std::vector<Cycles> merge_reads(tree_slots, 0);          // when the merge took group q
   Cycles merge_done = 0;
 
-  const Cycles to_latency = timing.to();
+  const Cycles to_latency = timing.to_latency();
   const Cycles to_interval = c.to.pipelined ? 1 : to_latency;
   const Cycles mtr2_interval = c.mtr2.pipelined ? 1 : mtr2_latency;
 
@@ -205,18 +208,29 @@ Measurements run_fast_engine(const ModelContext& ctx) {
 
         const auto faces = static_cast<std::uint32_t>(
             scene.prototypes[scene.objects[object].prototype].faces.size());
-        const StageTimes::Pass m = lane.mtr2.pass(dispatched, mtr2_latency, mtr2_interval,
-                                                  lane.matrix.space(), lane.m.mtr2);
-        lane.job.read(m.read);
-        lane.matrix.wrote(m.wrote);
-        const StageTimes::Pass t =
-            lane.to.pass(m.wrote, to_latency, to_interval, lane.local_ray.space(), lane.m.to);
-        lane.matrix.read(t.read);
-        lane.local_ray.wrote(t.wrote);
-        const StageTimes::Pass r = lane.cr.pass(t.wrote, timing.cr_latency(faces),
+        // Each built block reads the FIFO the previous one wrote (the job FIFO first).
+        FifoTimes* source = &lane.job;
+        Cycles available = dispatched;
+        if (plan.mtr2) {
+          const StageTimes::Pass m = lane.mtr2.pass(available, mtr2_latency, mtr2_interval,
+                                                    lane.matrix.space(), lane.m.mtr2);
+          source->read(m.read);
+          lane.matrix.wrote(m.wrote);
+          source = &lane.matrix;
+          available = m.wrote;
+        }
+        if (has_to) {
+          const StageTimes::Pass t =
+              lane.to.pass(available, to_latency, to_interval, lane.local_ray.space(), lane.m.to);
+          source->read(t.read);
+          lane.local_ray.wrote(t.wrote);
+          source = &lane.local_ray;
+          available = t.wrote;
+        }
+        const StageTimes::Pass r = lane.cr.pass(available, timing.cr_latency(faces),
                                                 timing.cr_interval(faces), lane.result.space(),
                                                 lane.m.cr);
-        lane.local_ray.read(r.read);
+        source->read(r.read);
         lane.result.wrote(r.wrote);
 
         // Comparator: takes lane j's result when both are ready.
@@ -263,13 +277,15 @@ Measurements run_fast_engine(const ModelContext& ctx) {
     }
   }
 
-  out.rom.reads = 3 * objects * scene.rays.size();
-  out.rom.port_cycles_used = out.rom.reads;
+  if (plan.rom) {
+    out.rom.reads = 3 * objects * scene.rays.size();
+    out.rom.port_cycles_used = out.rom.reads;
+  }
   out.lanes.reserve(lanes.size());
   for (LaneState& lane : lanes) {
     lane.m.job_fifo_high_water = lane.job.high_water();
-    lane.m.matrix_fifo_high_water = lane.matrix.high_water();
-    lane.m.local_ray_fifo_high_water = lane.local_ray.high_water();
+    lane.m.matrix_fifo_high_water = plan.mtr2 ? lane.matrix.high_water() : 0;
+    lane.m.local_ray_fifo_high_water = has_to ? lane.local_ray.high_water() : 0;
     lane.m.result_fifo_high_water = lane.result.high_water();
     out.lanes.push_back(lane.m);
   }

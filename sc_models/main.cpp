@@ -49,6 +49,8 @@ int sc_main(int argc, char* argv[]) {
                       "override a scene key: key=value, e.g. objects.generate.count=1000");
   run_cmd->add_option("--vcd", run.vcd_path, "write a VCD trace to FILE");
   run_cmd->add_flag("--strict", run.strict, "exit non-zero when a ray differs from the reference");
+  run_cmd->add_flag("--no-prune", run.no_prune,
+                    "build the full architecture, not only what the scene uses");
 
   raycross::SweepOptions sweep;
   std::string shard;

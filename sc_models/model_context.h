@@ -1,5 +1,6 @@
-// What every block of one elaborated model shares: the resolved config, the block timings, the
-// scene with its per-object ROM lookups, the clock period and the tracer (null when off).
+// What every block of one elaborated model shares: the resolved config, the scene with its
+// per-object ROM lookups, the elaboration plan (what is built), the block timings of that
+// architecture, the clock period and the tracer (null when off).
 #pragma once
 
 #include <vector>
@@ -7,6 +8,7 @@
 #include <systemc>
 
 #include "config.h"
+#include "elaboration.h"
 #include "reference.h"
 #include "scene.h"
 #include "timing.h"
@@ -16,12 +18,18 @@ namespace raycross {
 
 struct ModelContext {
   ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
-      : config(c), timing(c), scene(s), lookups(rom_lookups(s, rom)), period(clock) {}
+      : config(c),
+        scene(s),
+        lookups(rom_lookups(s, rom)),
+        plan(plan_elaboration(c, s, lookups)),
+        timing(c, plan),
+        period(clock) {}
 
   const Config& config;
-  BlockTiming timing;
   const Scene& scene;
   std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
+  ElaborationPlan plan;
+  BlockTiming timing;
   sc_core::sc_time period;
   Tracer* tracer = nullptr;
   std::vector<bool> traced_lanes;   // per lane: is it in the VCD

@@ -8,15 +8,17 @@
 #pragma once
 
 #include "lane_stage.h"
+#include "resource_reporter.h"
 #include "rom.h"
 #include "transactions.h"
 
 namespace raycross {
 
-class Mtr2 : public LaneStage<ObjectJob, MatrixJob> {
+class Mtr2 : public LaneStage<ObjectJob, MatrixJob>, public ResourceReporter {
  public:
   Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
        bool traced);
+  ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
 
  private:
   Timed process(const ObjectJob& job) override;

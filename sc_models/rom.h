@@ -17,6 +17,7 @@
 #include <systemc>
 
 #include "model_context.h"
+#include "resource_reporter.h"
 
 namespace raycross {
 
@@ -27,7 +28,7 @@ struct RomStats {
   std::uint64_t max_wait = 0;
 };
 
-class Rom : public sc_core::sc_module {
+class Rom : public sc_core::sc_module, public ResourceReporter {
  public:
   static constexpr unsigned kReadsPerObject = 3;
 
@@ -40,6 +41,7 @@ class Rom : public sc_core::sc_module {
   const PoseSinCos& lookup(std::uint32_t object) const { return m_ctx.lookups[object]; }
 
   RomStats stats;
+  ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }
 
  private:
   struct Request {

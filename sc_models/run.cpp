@@ -17,6 +17,7 @@
 #include "fast_engine.h"
 #include "input_error.h"
 #include "reference.h"
+#include "resources.h"
 #include "scene.h"
 #include "top.h"
 
@@ -111,12 +112,14 @@ struct LaneTotals {
   int job_hw = 0, matrix_hw = 0, local_hw = 0, result_hw = 0;
 };
 
-json collect_stats(const Measurements& m, const BlockTiming& timing, const Config& config,
+json collect_stats(const Measurements& m, const ModelContext& ctx, const Config& config,
                    const Scene& scene, const Scoreboard& sb, double sim_seconds,
                    double wall_seconds, const std::string& config_path,
                    const std::string& scene_path) {
   const RayOutcomes& out = m.outcomes;
   const Cycles cycles = out.last_cycle;
+  const BlockTiming& timing = ctx.timing;
+  const ElaborationPlan& plan = ctx.plan;
   json j;
   j["raycross_version"] = RAYCROSS_VERSION;
   j["engine"] = m.engine;
@@ -126,6 +129,7 @@ json collect_stats(const Measurements& m, const BlockTiming& timing, const Confi
   j["rays"] = scene.rays.size();
   j["objects"] = scene.objects.size();
   j["kpr"] = config.kpr;
+  j["lanes_built"] = plan.lanes;
   j["groups"] = m.groups;
   j["cycles_per_ray"] =
       scene.rays.empty() ? 0.0 : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
@@ -145,7 +149,7 @@ json collect_stats(const Measurements& m, const BlockTiming& timing, const Confi
   json t;
   t["p0bl"] = timing.p0bl();
   t["mtr2_compute"] = timing.mtr2_compute();
-  t["to"] = timing.to();
+  t["to"] = timing.to_latency();
   t["cr_face"] = timing.cr_face();
   t["comparator_tree"] = timing.tree_latency();
   json per_proto = json::object();
@@ -160,12 +164,12 @@ json collect_stats(const Measurements& m, const BlockTiming& timing, const Confi
 
   json blocks;
   const RomStats& rs = m.rom;
-  blocks["top.rom"] = {
+  if (plan.rom) blocks["top.rom"] = {
       {"reads", rs.reads},
       {"port_cycles_used", rs.port_cycles_used},
       {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
                                    (static_cast<double>(cycles) *
-                                    (config.rom.ports ? config.rom.ports : 3 * config.kpr))
+                                    (config.rom.ports ? config.rom.ports : 3 * plan.lanes))
                              : 0.0},
       {"wait_cycles", rs.wait_cycles},
       {"max_wait", rs.max_wait}};
@@ -184,30 +188,48 @@ json collect_stats(const Measurements& m, const BlockTiming& timing, const Confi
     totals.local_hw = std::max(totals.local_hw, lane.local_ray_fifo_high_water);
     totals.result_hw = std::max(totals.result_hw, lane.result_fifo_high_water);
     const std::uint64_t busiest = std::max({lane.mtr2.busy, lane.to.busy, lane.cr.busy});
-    lanes.push_back({{"lane", i},
-                     {"utilisation", cycles ? static_cast<double>(busiest) / cycles : 0.0},
-                     {"mtr2", lane.mtr2.to_json(cycles)},
-                     {"to", lane.to.to_json(cycles)},
-                     {"cr", lane.cr.to_json(cycles)},
-                     {"fifo_high_water",
-                      {{"job_fifo", lane.job_fifo_high_water},
-                       {"matrix_fifo", lane.matrix_fifo_high_water},
-                       {"local_ray_fifo", lane.local_ray_fifo_high_water},
-                       {"result_fifo", lane.result_fifo_high_water}}}});
+    // Only the blocks and FIFOs the lane has.
+    json l = {{"lane", i}, {"utilisation", cycles ? static_cast<double>(busiest) / cycles : 0.0}};
+    json hw = {{"job_fifo", lane.job_fifo_high_water}};
+    if (plan.mtr2) {
+      l["mtr2"] = lane.mtr2.to_json(cycles);
+      hw["matrix_fifo"] = lane.matrix_fifo_high_water;
+    }
+    if (plan.to != ToForm::none) {
+      l["to"] = lane.to.to_json(cycles);
+      hw["local_ray_fifo"] = lane.local_ray_fifo_high_water;
+    }
+    l["cr"] = lane.cr.to_json(cycles);
+    hw["result_fifo"] = lane.result_fifo_high_water;
+    l["fifo_high_water"] = hw;
+    lanes.push_back(l);
   }
   // Summed over lanes: utilisation is then the mean lane utilisation of the block.
-  const Cycles lane_cycles = cycles * static_cast<Cycles>(config.kpr);
-  blocks["top.cross.lane_*.mtr2"] = totals.mtr2.to_json(lane_cycles);
-  blocks["top.cross.lane_*.to"] = totals.to.to_json(lane_cycles);
+  const Cycles lane_cycles = cycles * static_cast<Cycles>(plan.lanes);
+  json high_water = {{"job_fifo", totals.job_hw}};
+  if (plan.mtr2) {
+    blocks["top.cross.lane_*.mtr2"] = totals.mtr2.to_json(lane_cycles);
+    high_water["matrix_fifo"] = totals.matrix_hw;
+  }
+  if (plan.to != ToForm::none) {
+    blocks["top.cross.lane_*.to"] = totals.to.to_json(lane_cycles);
+    high_water["local_ray_fifo"] = totals.local_hw;
+  }
   blocks["top.cross.lane_*.cr"] = totals.cr.to_json(lane_cycles);
+  high_water["result_fifo"] = totals.result_hw;
   j["blocks"] = blocks;
   j["lanes"] = lanes;
-  j["fifos"] = {{"depth", config.fifo_depth},
-                {"high_water",
-                 {{"job_fifo", totals.job_hw},
-                  {"matrix_fifo", totals.matrix_hw},
-                  {"local_ray_fifo", totals.local_hw},
-                  {"result_fifo", totals.result_hw}}}};
+  j["fifos"] = {{"depth", config.fifo_depth}, {"high_water", high_water}};
+  json elided = json::array();
+  for (const Elision& e : plan.elided)
+    elided.push_back({{"block", e.block}, {"rule", e.rule}, {"reason", e.reason}});
+  j["elaboration"] = {{"pruned", plan.pruned},
+                      {"lanes", plan.lanes},
+                      {"to", plan.to == ToForm::rotate      ? "rotate"
+                             : plan.to == ToForm::translate ? "translate"
+                                                            : "none"}};
+  j["elided"] = elided;
+  j["resources"] = resources_json(config, plan, scene);
   const std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
   const ResourceBound& limit = limiting(bounds);
   json bound_list = json::array();
@@ -241,12 +263,20 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
   out << "  rays hit " << s["rays_hit"] << ", objects crossed " << s["objects_crossed"]
       << ", origin inside " << s["inside"] << "\n";
   const json& b = s["blocks"];
-  out << "  busy: distributor " << pct(b["top.cross.distributor"]["utilisation"].get<double>())
-      << ", lane MTR2 " << pct(b["top.cross.lane_*.mtr2"]["utilisation"].get<double>())
-      << ", TO " << pct(b["top.cross.lane_*.to"]["utilisation"].get<double>()) << ", CR "
-      << pct(b["top.cross.lane_*.cr"]["utilisation"].get<double>()) << ", comparator "
-      << pct(b["top.cross.comparator"]["utilisation"].get<double>()) << ", ROM ports "
-      << pct(b["top.rom"]["utilisation"].get<double>()) << "\n";
+  // An elided block is named as such rather than shown idle.
+  const auto busy = [&](const char* key) {
+    return b.contains(key) ? pct(b[key]["utilisation"].get<double>()) : std::string("not built");
+  };
+  out << "  busy: distributor " << busy("top.cross.distributor") << ", lane MTR2 "
+      << busy("top.cross.lane_*.mtr2") << ", TO " << busy("top.cross.lane_*.to") << ", CR "
+      << busy("top.cross.lane_*.cr") << ", comparator " << busy("top.cross.comparator")
+      << ", ROM ports " << busy("top.rom") << "\n";
+  const json& res = s["resources"];
+  out << "  built: " << res["built"]["lanes"] << " lanes, " << s["elided"].size()
+      << " elisions; area " << std::setprecision(3) << res["built"]["area_um2"].get<double>() / 1e6
+      << " mm^2 (full " << res["full"]["area_um2"].get<double>() / 1e6 << "), energy "
+      << std::setprecision(1) << res["built"]["energy_per_ray_pj"].get<double>() / 1e3
+      << " nJ per ray (full " << res["full"]["energy_per_ray_pj"].get<double>() / 1e3 << ")\n";
   const json& bn = s["bottleneck"];
   out << "  bottleneck: " << bn["block"].get<std::string>() << " (its bound is "
       << pct(bn["utilisation"].get<double>()) << " of the cycles)\n";
@@ -268,12 +298,14 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   try {
     std::vector<ConfigOverride> overrides;
     for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
+    if (o.no_prune) overrides.push_back({"elaboration.prune", "false"});
     config = load_config(o.config_path, overrides);
     std::vector<KeyOverride> scene_overrides;
     for (const std::string& s : o.scene_overrides)
       scene_overrides.push_back(parse_override(s, "--scene-set"));
     const auto load_start = std::chrono::steady_clock::now();
     scene = load_scene(o.scene_path, scene_overrides);
+    check_capacity(config, scene);
     load_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
   } catch (const InputError& e) {
@@ -331,7 +363,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     results_file.write(results_csv(measured.outcomes.results));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    json stats = collect_stats(measured, ctx.timing, config, scene, sb, sim_seconds, wall,
+    json stats = collect_stats(measured, ctx, config, scene, sb, sim_seconds, wall,
                                o.config_path, o.scene_path);
     stats["reference_seconds"] = reference_seconds;
     stats["scene_load_seconds"] = load_seconds;

@@ -19,6 +19,7 @@ struct RunOptions {
   std::vector<std::string> scene_overrides;  // scene "key=value"
   std::string vcd_path;                // --vcd FILE; empty: the config decides
   bool strict = false;                 // a scoreboard mismatch fails the run
+  bool no_prune = false;               // build the full architecture (elaboration.prune: false)
 };
 
 // results.csv of SPEC §3: header, then one row per ray; t with 17 significant digits.

@@ -10,7 +10,15 @@ BlockTiming::BlockTiming(const Config& c)
       rom_latency(static_cast<Cycles>(c.rom.latency)),
       rom_ports(static_cast<Cycles>(c.rom.ports)),
       cr_pipelined(c.cr.timing == CrTiming::pipelined),
-      kpr(static_cast<std::uint32_t>(c.kpr)) {}
+      kpr(static_cast<std::uint32_t>(c.kpr)),
+      lanes(kpr) {}
+
+BlockTiming::BlockTiming(const Config& c, const ElaborationPlan& plan) : BlockTiming(c) {
+  lanes = plan.lanes;
+  mtr2_built = plan.mtr2;
+  to_form = plan.to;
+  comparator_merge = plan.comparator_merge;
+}
 
 Cycles BlockTiming::cr_latency(std::uint32_t faces) const {
   if (cr_pipelined) return cr_face() + (faces - 1) + cr_decide();
@@ -22,7 +30,9 @@ Cycles BlockTiming::cr_interval(std::uint32_t faces) const {
   return cr_pipelined ? faces : cr_latency(faces);
 }
 
-Cycles BlockTiming::tree_latency() const { return (ceil_log2(kpr) + 1) * cmp; }
+Cycles BlockTiming::tree_latency() const {
+  return (ceil_log2(lanes) + (comparator_merge ? 1 : 0)) * cmp;
+}
 
 std::uint32_t ceil_log2(std::uint64_t n) {
   std::uint32_t bits = 0;

@@ -6,13 +6,17 @@
 #include <cstdint>
 
 #include "config.h"
+#include "elaboration.h"
 
 namespace raycross {
 
 using Cycles = std::uint64_t;
 
 struct BlockTiming {
+  // The full architecture of the config.
   explicit BlockTiming(const Config& config);
+  // The architecture a plan builds: elided blocks take no cycles.
+  BlockTiming(const Config& config, const ElaborationPlan& plan);
 
   // P0BL: three parallel products, then two additions in sequence.
   Cycles p0bl() const { return mul + 2 * add; }
@@ -29,13 +33,23 @@ struct BlockTiming {
   Cycles cr_latency(std::uint32_t faces) const;
   // Cycles between two objects entering CR.
   Cycles cr_interval(std::uint32_t faces) const;
-  // Pipelined comparator tree over kpr lanes plus the merge with the earlier groups' minimum.
+  // Pipelined comparator tree over the lanes plus the merge with the earlier groups' minimum.
   Cycles tree_latency() const;
+  // ROM read + MTR2 as built, without ROM contention (0 when MTR2 is elided).
+  Cycles mtr2_latency() const { return mtr2_built ? rom_latency + mtr2_compute() : 0; }
+  // TO as built: the full to(), only the subtraction O - P, or nothing.
+  Cycles to_latency() const {
+    return to_form == ToForm::rotate ? to() : to_form == ToForm::translate ? add : 0;
+  }
 
   Cycles mul, add, div, cmp;
   Cycles rom_latency, rom_ports;
   bool cr_pipelined;
   std::uint32_t kpr;
+  std::uint32_t lanes;            // lanes built (kpr, or fewer when pruned)
+  bool mtr2_built = true;
+  ToForm to_form = ToForm::rotate;
+  bool comparator_merge = true;
 };
 
 // ceil(log2(n)) for n >= 1.

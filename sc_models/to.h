@@ -3,19 +3,55 @@
 // Timing contract. Latency to() = A1 + P0BL = A1 + (M1 + 2*A1): the subtraction O - P, then the
 // six dot products of CC and CCV1 in parallel. Not pipelined by default; `to.pipelined`
 // accepts one object per cycle.
+//
+// Built in one of three ways (elaboration.h): after MTR2, reading its matrix (In = MatrixJob);
+// with MTR2 elided, straight from the lane's job FIFO with the scene's constant D
+// (In = ObjectJob); or, when that D is the identity, as O - P alone (latency A1).
 #pragma once
 
 #include "lane_stage.h"
+#include "resource_reporter.h"
 #include "transactions.h"
 
 namespace raycross {
 
-class To : public LaneStage<MatrixJob, LocalRayJob> {
+template <class In>
+class ToBlock : public LaneStage<In, LocalRayJob>, public ResourceReporter {
+  using Base = LaneStage<In, LocalRayJob>;
+
  public:
-  To(sc_core::sc_module_name name, const ModelContext& ctx, bool traced);
+  ToBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)
+      : Base(name, ctx, ctx.config.to.pipelined,
+             static_cast<std::size_t>(ctx.timing.to_latency()) + 1, traced) {}
+
+  ResourceCount resources() const override {
+    return to_resources(this->m_ctx.config, this->m_ctx.plan.to);
+  }
 
  private:
-  Timed process(const MatrixJob& job) override;
+  static const RotationMatrix& matrix(const MatrixJob& m, const ModelContext&) { return m.d; }
+  static const RotationMatrix& matrix(const ObjectJob&, const ModelContext& ctx) {
+    return *ctx.plan.constant_matrix;
+  }
+  static const ObjectJob& job(const MatrixJob& m) { return m.job; }
+  static const ObjectJob& job(const ObjectJob& j) { return j; }
+
+  typename Base::Timed process(const In& input) override {
+    const ModelContext& ctx = this->m_ctx;
+    const ObjectJob& j = job(input);
+    const Ray& ray = ctx.scene.rays[j.ray];
+    const Object& obj = ctx.scene.objects[j.object];
+    const Cycles latency = ctx.timing.to_latency();
+    // With D = I (and the plan's conditions) the rotation returns its input bit for bit.
+    const LocalRay local = ctx.plan.to == ToForm::translate
+                               ? LocalRay{ray.origin - obj.position, ray.direction}
+                               : to_transform(matrix(input, ctx), ray.origin, ray.direction,
+                                              obj.position);
+    return {{j, local}, latency, ctx.config.to.pipelined ? 1 : latency};
+  }
 };
+
+using To = ToBlock<MatrixJob>;              // after MTR2
+using ToConstant = ToBlock<ObjectJob>;      // MTR2 elided: the scene's constant D
 
 }  // namespace raycross

@@ -33,6 +33,9 @@ const ModelContext& with_tracer(ModelContext& ctx, Tracer* tracer, const Config&
   if (tracer) ctx.traced_lanes = traced_lane_mask(config);
   return ctx;
 }
+std::unique_ptr<Rom> make_rom(const ModelContext& ctx) {
+  return ctx.plan.rom ? std::make_unique<Rom>("rom", ctx) : nullptr;
+}
 }  // namespace
 
 Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
@@ -40,8 +43,8 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
     : sc_core::sc_module(name),
       m_rom_values(config.rom),
       m_ctx(config, scene, m_rom_values, clock_period(config)),
-      rom("rom", with_tracer(m_ctx, make_tracer(options, config, m_tracer), config)),
-      cross("cross", m_ctx, rom, m_outcomes) {
+      rom(make_rom(with_tracer(m_ctx, make_tracer(options, config, m_tracer), config))),
+      cross("cross", m_ctx, rom.get(), m_outcomes) {
   m_outcomes.results.resize(scene.rays.size());
   m_outcomes.resolved_at.resize(scene.rays.size(), 0);
 }
@@ -51,17 +54,17 @@ Measurements Top::measurements() const {
   m.engine = "threads";
   m.outcomes = m_outcomes;
   m.groups = cross.distributor.groups;
-  m.rom = rom.stats;
+  if (rom) m.rom = rom->stats;
   m.distributor = cross.distributor.stats;
   m.comparator = cross.comparator.stats;
   for (const Lane& lane : cross.lanes) {
     LaneMeasurements l;
-    l.mtr2 = lane.mtr2.stats;
-    l.to = lane.to.stats;
-    l.cr = lane.cr.stats;
+    l.mtr2 = lane.mtr2_stats();
+    l.to = lane.to_stats();
+    l.cr = lane.cr_stats();
     l.job_fifo_high_water = lane.job_fifo.high_water();
-    l.matrix_fifo_high_water = lane.matrix_fifo.high_water();
-    l.local_ray_fifo_high_water = lane.local_ray_fifo.high_water();
+    l.matrix_fifo_high_water = lane.matrix_fifo_high_water();
+    l.local_ray_fifo_high_water = lane.local_ray_fifo_high_water();
     l.result_fifo_high_water = lane.result_fifo.high_water();
     m.lanes.push_back(l);
   }

@@ -1,5 +1,5 @@
-// The elaborated accelerator: the shared ROM and CROSS with its lanes, plus the optional VCD
-// tracer. One Top per process (SystemC elaborates once).
+// The elaborated accelerator: the shared ROM (when the scene needs one) and CROSS with its
+// lanes, plus the optional VCD tracer. One Top per process (SystemC elaborates once).
 #pragma once
 
 #include <memory>
@@ -37,7 +37,7 @@ class Top : public sc_core::sc_module {
   RayOutcomes m_outcomes;
 
  public:
-  Rom rom;
+  std::unique_ptr<Rom> rom;  // null when the plan elides it
   Cross cross;
 };
 

@@ -143,6 +143,7 @@ inline Config timing_config() {
   c.rom.ports = 3;
   c.cross.d1_latency = 5;
   c.fifo_depth = 2;
+  c.prune = false;  // the full architecture: the closed forms are its timing
   return c;
 }
 

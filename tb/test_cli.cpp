@@ -70,10 +70,12 @@ TEST(Cli, RunWritesResultsAndStats) {
     ASSERT_TRUE(s["blocks"].contains(block)) << block;
     const json& b = s["blocks"][block];
     EXPECT_EQ(b["busy"].get<long>() + b["stall_in"].get<long>() + b["stall_out"].get<long>(),
-              s["cycles"].get<long>() * (std::string(block).find('*') != std::string::npos ? 8 : 1))
+              s["cycles"].get<long>() * (std::string(block).find('*') != std::string::npos ? 2 : 1))
         << block;
   }
-  EXPECT_EQ(s["lanes"].size(), 8u);
+  // Two objects: the scene needs two of the eight lanes (elaboration.h).
+  EXPECT_EQ(s["lanes_built"], 2);
+  EXPECT_EQ(s["lanes"].size(), 2u);
   EXPECT_NE(o.out.find("cycles"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(tmp / "out/trace.vcd"));
 }

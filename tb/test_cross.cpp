@@ -154,18 +154,18 @@ TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
   for (const Lane& lane : top.cross.lanes) {
     // CR is the slowest block: everything in front of it fills up, nothing behind it does.
     EXPECT_EQ(lane.job_fifo.high_water(), 2);
-    EXPECT_EQ(lane.matrix_fifo.high_water(), 2);
-    EXPECT_EQ(lane.local_ray_fifo.high_water(), 2);
+    EXPECT_EQ(lane.matrix_fifo->high_water(), 2);
+    EXPECT_EQ(lane.local_ray_fifo->high_water(), 2);
     EXPECT_EQ(lane.result_fifo.high_water(), 1);
-    EXPECT_EQ(lane.job_fifo.fill() + lane.matrix_fifo.fill() + lane.local_ray_fifo.fill() +
+    EXPECT_EQ(lane.job_fifo.fill() + lane.matrix_fifo->fill() + lane.local_ray_fifo->fill() +
                   lane.result_fifo.fill(),
               0);
-    EXPECT_EQ(lane.cr.stats.items, 6u);
-    EXPECT_EQ(lane.cr.stats.busy, 6u * (6 * kFace + 1));
+    EXPECT_EQ(lane.cr->stats.items, 6u);
+    EXPECT_EQ(lane.cr->stats.busy, 6u * (6 * kFace + 1));
     // Six objects per lane: CR holds one, TO one (stalled), the FIFOs between them four, so
     // MTR2 never waits for space.
-    EXPECT_GT(lane.to.stats.stall_out, 0u);
-    EXPECT_EQ(lane.mtr2.stats.stall_out, 0u);
+    EXPECT_GT(lane.to->stats.stall_out, 0u);
+    EXPECT_EQ(lane.mtr2->stats.stall_out, 0u);
   }
 }
 
@@ -179,9 +179,9 @@ TEST(CrossRom, SharedPortsDelayContendingLanes) {
   const Scene s = tb::cube_row_scene(4);
   Top top("top", c, s);
   top.simulate();
-  EXPECT_EQ(top.rom.stats.reads, 12u);
+  EXPECT_EQ(top.rom->stats.reads, 12u);
   // Waits 0+1+2 (first lane) ... 9+10+11 (last lane) = 66.
-  EXPECT_EQ(top.rom.stats.wait_cycles, 66u);
+  EXPECT_EQ(top.rom->stats.wait_cycles, 66u);
   const std::uint64_t lane_tail = kTo + 6 * kFace + 1;
   // The last lane's data arrives at d1 + 11 + rom latency; results then reach the comparator
   // in lane order, 3 cycles apart, the last compare ending one cycle after it.

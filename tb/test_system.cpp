@@ -96,11 +96,12 @@ namespace {
 
 TEST(SystemScale, FourThousandLanesElaborateAndAgreeWithTheReference) {
   Config config = load_config(tb::source_path("configs/default.yaml"),
-                              {{"kpr", "4096"}, {"cr.timing", "pipelined"}});
+                              {{"kpr", "4096"}, {"cr.timing", "pipelined"},
+                               {"elaboration.prune", "false"}});
   const Scene scene = load_scene(tb::source_path("scenes/mixed50.yaml"));
   Top top("top", config, scene);
   ASSERT_EQ(top.cross.lanes.size(), 4096u);
-  EXPECT_STREQ(top.cross.lanes[4095].cr.name(), "top.cross.lane_4095.cr");
+  EXPECT_STREQ(top.cross.lanes[4095].cr->name(), "top.cross.lane_4095.cr");
   top.simulate();
   const SinCosRom rom(config.rom);
   const std::vector<NearestHit> expected = ReferenceModel(scene, rom).trace_all();
@@ -110,8 +111,8 @@ TEST(SystemScale, FourThousandLanesElaborateAndAgreeWithTheReference) {
     EXPECT_EQ(top.outcomes().results[r].t, expected[r].t) << r;
   }
   // Only the first 50 lanes ever receive an object.
-  EXPECT_EQ(top.cross.lanes[49].cr.stats.items, scene.rays.size());
-  EXPECT_EQ(top.cross.lanes[50].cr.stats.items, 0u);
+  EXPECT_EQ(top.cross.lanes[49].cr->stats.items, scene.rays.size());
+  EXPECT_EQ(top.cross.lanes[50].cr->stats.items, 0u);
 }
 
 }  // namespace

@@ -1,0 +1,208 @@
+#include "elaboration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_set>
+
+#include "comparator_core.h"
+#include "input_error.h"
+#include "rom_core.h"
+
+namespace raycross {
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_bits(const SinCos& a, const SinCos& b) {
+  return same_bits(a.sin, b.sin) && same_bits(a.cos, b.cos);
+}
+
+bool same_bits(const PoseSinCos& a, const PoseSinCos& b) {
+  return same_bits(a.psi, b.psi) && same_bits(a.theta, b.theta) && same_bits(a.gamma, b.gamma);
+}
+
+bool negative_zero(double x) { return x == 0.0 && std::signbit(x); }
+
+// D is the identity such that D w == w bit for bit for every w without -0.0 components: a
+// P0BL (w_r * 1 + w_s * z1) + w_t * z2 with z1, z2 = +-0 returns w_r unless w_r is -0.0.
+bool identity_matrix(const RotationMatrix& d) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double v = d.row[r][c];
+      if (r == c ? v != 1.0 : v != 0.0) return false;
+    }
+  return true;
+}
+
+// O - P cannot overflow for any ray and object (an infinite w would turn w * 0 into NaN in
+// the full TO but not in a translating one).
+bool differences_finite(const Scene& scene) {
+  double origin = 0.0, position = 0.0;
+  for (const Ray& ray : scene.rays)
+    for (int c = 0; c < 3; ++c) origin = std::max(origin, std::fabs(ray.origin[c]));
+  for (const Object& o : scene.objects)
+    for (int c = 0; c < 3; ++c) position = std::max(position, std::fabs(o.position[c]));
+  return origin + position < 0x1p1023;
+}
+
+bool any_negative_zero_in_rays(const Scene& scene) {
+  for (const Ray& ray : scene.rays)
+    for (int c = 0; c < 3; ++c)
+      if (negative_zero(ray.origin[c]) || negative_zero(ray.direction[c])) return true;
+  return false;
+}
+
+std::uint32_t largest_prototype(const Scene& scene) {
+  std::vector<bool> used(scene.prototypes.size(), false);
+  for (const Object& o : scene.objects) used[o.prototype] = true;
+  std::uint32_t faces = 0;
+  for (std::size_t p = 0; p < scene.prototypes.size(); ++p)
+    if (used[p]) faces = std::max(faces, static_cast<std::uint32_t>(scene.prototypes[p].faces.size()));
+  return faces;
+}
+
+std::uint64_t used_prototypes(const Scene& scene) {
+  std::vector<bool> used(scene.prototypes.size(), false);
+  for (const Object& o : scene.objects) used[o.prototype] = true;
+  return static_cast<std::uint64_t>(std::count(used.begin(), used.end(), true));
+}
+
+// Table nodes the scene's angles read.
+std::uint64_t rom_nodes_read(const Config& config, const Scene& scene) {
+  const SinCosRom rom(config.rom);
+  std::vector<bool> read(rom.entries(), false);
+  for (const Object& o : scene.objects)
+    for (int a = 0; a < 3; ++a) read[rom.index_of(o.angles_deg[a])] = true;
+  return static_cast<std::uint64_t>(std::count(read.begin(), read.end(), true));
+}
+
+std::string count(std::uint64_t n, const char* what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void check_capacity(const Config& config, const Scene& scene) {
+  const auto fail = [&](const std::string& what) {
+    throw InputError(config.file, config.capacity.line,
+                     what + " (scene " + scene.file + "); raise the config's capacity");
+  };
+  if (scene.objects.size() > config.capacity.objects)
+    fail("the scene has " + std::to_string(scene.objects.size()) +
+         " objects, more than capacity.objects = " + std::to_string(config.capacity.objects));
+  if (scene.prototypes.size() > static_cast<std::size_t>(config.capacity.prototypes))
+    fail("the scene has " + std::to_string(scene.prototypes.size()) +
+         " prototypes, more than capacity.prototypes = " +
+         std::to_string(config.capacity.prototypes));
+  for (const Prototype& p : scene.prototypes)
+    if (p.faces.size() > static_cast<std::size_t>(config.capacity.faces))
+      fail("prototype '" + p.name + "' has " + std::to_string(p.faces.size()) +
+           " faces, more than capacity.faces = " + std::to_string(config.capacity.faces));
+}
+
+ElaborationPlan full_architecture(const Config& config) {
+  ElaborationPlan p;
+  p.pruned = false;
+  p.lanes = static_cast<std::uint32_t>(config.kpr);
+  p.face_slots = static_cast<std::uint32_t>(config.capacity.faces);
+  p.rom_entries = static_cast<std::uint64_t>(config.rom.entries);
+  p.max_objects = config.capacity.objects;
+  p.max_groups = group_count(config.capacity.objects, static_cast<std::uint64_t>(config.kpr));
+  p.prototypes = static_cast<std::uint64_t>(config.capacity.prototypes);
+  return p;
+}
+
+ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
+                                 const std::vector<PoseSinCos>& lookups) {
+  ElaborationPlan p = full_architecture(config);
+  if (!config.prune) return p;
+  p.pruned = true;
+  const std::uint64_t objects = scene.objects.size();
+  const std::uint64_t kpr = static_cast<std::uint64_t>(config.kpr);
+
+  // rom+mtr2: one pose for the whole scene.
+  const bool constant_pose =
+      !lookups.empty() && std::all_of(lookups.begin(), lookups.end(), [&](const PoseSinCos& l) {
+        return same_bits(l, lookups.front());
+      });
+  if (constant_pose) {
+    p.rom = false;
+    p.mtr2 = false;
+    p.constant_matrix = mtr2_matrix(lookups.front());
+    const std::string why = "every object reads the same sin/cos (one pose for the whole scene): "
+                            "D is a constant register";
+    p.elided.push_back({"top.rom", "rom+mtr2", why});
+    p.elided.push_back({"top.cross.lane_*.mtr2", "rom+mtr2", why});
+    p.rom_entries = 0;
+
+    if (identity_matrix(*p.constant_matrix) && !any_negative_zero_in_rays(scene)) {
+      const bool at_origin = std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
+        return o.position.x == 0.0 && o.position.y == 0.0 && o.position.z == 0.0;
+      });
+      if (at_origin) {
+        p.to = ToForm::none;
+        p.elided.push_back({"top.cross.lane_*.to", "to",
+                            "identity poses (D = I, every position 0): the ray is already in "
+                            "object coordinates"});
+      } else if (differences_finite(scene)) {
+        p.to = ToForm::translate;
+        p.elided.push_back({"top.cross.lane_*.to.rotate", "to.rotate",
+                            "D = I and no ray has a -0.0 component: D (O - P) = O - P and "
+                            "D V = V; TO only translates"});
+      }
+    }
+  }
+
+  // lanes: no lane would ever receive an object.
+  if (objects < kpr) {
+    p.lanes = static_cast<std::uint32_t>(std::max<std::uint64_t>(objects, 1));
+    p.elided.push_back({"top.cross.lane_" + std::to_string(p.lanes) + ".." +
+                            std::to_string(kpr - 1),
+                        "lanes",
+                        count(objects, "object") + " for kpr " + std::to_string(kpr) +
+                            ": only " + count(p.lanes, "lane") + " built"});
+  }
+
+  // merge: the tree's merge with earlier groups has nothing to merge with.
+  const std::uint64_t groups = group_count(objects, kpr);
+  if (config.cross.comparator == ComparatorKind::tree && groups <= 1) {
+    p.comparator_merge = false;
+    p.elided.push_back({"top.cross.comparator.merge", "merge",
+                        "one group per ray: no earlier groups' minimum to merge with"});
+  }
+
+  // faces, counters: sized to the scene.
+  const std::uint32_t faces = largest_prototype(scene);
+  if (faces < p.face_slots) {
+    p.elided.push_back({"top.cross.lane_*.cr.faces", "faces",
+                        "face storage and counters for " + count(faces, "face") + " (the largest "
+                        "prototype used), not capacity.faces = " + std::to_string(p.face_slots)});
+    p.face_slots = faces;
+  }
+  const std::uint64_t prototypes = used_prototypes(scene);
+  if (objects < p.max_objects || groups < p.max_groups || prototypes < p.prototypes) {
+    p.elided.push_back({"top.cross.counters", "counters",
+                        "object, group and prototype counters sized to " +
+                            count(objects, "object") + ", " + count(groups, "group") + " and " +
+                            count(prototypes, "prototype")});
+    p.max_objects = objects;
+    p.max_groups = groups;
+    p.prototypes = prototypes;
+  }
+
+  // rom.entries: only the table nodes the scene reads.
+  if (p.rom && config.rom.values == RomValues::table) {
+    const std::uint64_t nodes = rom_nodes_read(config, scene);
+    if (nodes < p.rom_entries) {
+      p.elided.push_back({"top.rom.entries", "rom.entries",
+                          "the scene reads " + count(nodes, "table node") + " of " +
+                              std::to_string(p.rom_entries) + ": the ROM keeps only those"});
+      p.rom_entries = nodes;
+    }
+  }
+  return p;
+}
+
+}  // namespace raycross

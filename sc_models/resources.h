@@ -1,0 +1,73 @@
+// Resource, area and energy accounting of an elaborated architecture. Each block's count is a
+// function of its structure (the same functions the SystemC modules report from, so a walk of
+// the elaborated hierarchy sums to architecture_resources()); the per-operator cost table of
+// the config turns counts into area and per-ray action counts into energy. docs/elaboration.md
+// lists what each block holds.
+#pragma once
+
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "config.h"
+#include "elaboration.h"
+#include "scene.h"
+
+namespace raycross {
+
+struct ResourceCount {
+  std::uint64_t multipliers = 0, adders = 0, dividers = 0, comparators = 0;
+  std::uint64_t rom_bits = 0;          // sin/cos tables
+  std::uint64_t face_memory_bits = 0;  // face planes stored per lane
+  std::uint64_t fifo_bits = 0;         // FIFO slots x transaction width
+  std::uint64_t register_bits = 0;     // block output and state registers, counters
+
+  ResourceCount& operator+=(const ResourceCount& o);
+  bool operator==(const ResourceCount& o) const;
+  ResourceCount times(std::uint64_t n) const;
+  nlohmann::json to_json() const;
+};
+
+// Word width of the datapath format in bits.
+unsigned word_bits(const Config& config);
+// Bits of a counter or index over n values (at least 1).
+unsigned index_bits(std::uint64_t n);
+
+// Transaction widths in bits (transactions.h), for the FIFOs that carry them.
+struct TransactionBits {
+  unsigned object_job, matrix_job, local_ray_job, object_result;
+};
+TransactionBits transaction_bits(const Config& config, const ElaborationPlan& plan);
+
+// Per block, one instance.
+ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan);  // all ROM copies
+ResourceCount mtr2_resources(const Config& config);
+ResourceCount constant_matrix_resources(const Config& config);  // D held when MTR2 is elided
+ResourceCount to_resources(const Config& config, ToForm form);
+ResourceCount cr_resources(const Config& config, const ElaborationPlan& plan);
+ResourceCount lane_fifo_resources(const Config& config, const ElaborationPlan& plan);
+ResourceCount distributor_resources(const ElaborationPlan& plan);
+ResourceCount comparator_resources(const Config& config, const ElaborationPlan& plan);
+
+// The whole architecture the plan builds.
+ResourceCount architecture_resources(const Config& config, const ElaborationPlan& plan);
+
+// Operations performed by one run of the scene on the plan's architecture.
+struct ActionCounts {
+  std::uint64_t mul = 0, add = 0, div = 0, cmp = 0;
+  std::uint64_t rom_bits_read = 0;
+  std::uint64_t fifo_bits_moved = 0;  // written and read again
+  nlohmann::json to_json() const;
+};
+ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene);
+
+// Area in um^2 and energy in pJ from the config's cost table for its arith.format.
+double area_um2(const Config& config, const ResourceCount& r);
+double energy_pj(const Config& config, const ActionCounts& a);
+
+// stats.json's `resources` (built and full: counts and area) and `energy` (per ray and in
+// total, for both) objects.
+nlohmann::json resources_json(const Config& config, const ElaborationPlan& plan,
+                              const Scene& scene);
+
+}  // namespace raycross

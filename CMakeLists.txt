@@ -42,6 +42,7 @@ add_library(raycross_core STATIC
   sc_models/timing.cpp
   sc_models/bottleneck.cpp
   sc_models/number_format.cpp
+  sc_models/divider_core.cpp
   sc_models/elaboration.cpp
   sc_models/resources.cpp
 )
@@ -104,5 +105,6 @@ if(RAYCROSS_TESTS)
   raycross_test(test_cli)
   raycross_test(test_sweep)
   raycross_test(test_number_format)
+  raycross_test(test_divider)
   raycross_test(test_paper_reproduction)
 endif()

@@ -17,6 +17,7 @@ find_package(glm REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Boost REQUIRED)
 
 # Warnings and sanitizers travel with the targets, not through global flags.
 add_library(raycross_options INTERFACE)
@@ -43,12 +44,13 @@ add_library(raycross_core STATIC
   sc_models/bottleneck.cpp
   sc_models/number_format.cpp
   sc_models/divider_core.cpp
+  sc_models/exact_reference.cpp
   sc_models/elaboration.cpp
   sc_models/resources.cpp
 )
 target_include_directories(raycross_core PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
 target_link_libraries(raycross_core PUBLIC raycross_options glm::glm yaml-cpp
-                      nlohmann_json::nlohmann_json PkgConfig::SystemC)
+                      nlohmann_json::nlohmann_json PkgConfig::SystemC Boost::headers)
 
 # SystemC modules and the run driver.
 add_library(raycross_sc STATIC
@@ -106,5 +108,6 @@ if(RAYCROSS_TESTS)
   raycross_test(test_sweep)
   raycross_test(test_number_format)
   raycross_test(test_divider)
+  raycross_test(test_exact_reference)
   raycross_test(test_paper_reproduction)
 endif()

@@ -45,6 +45,7 @@ add_library(raycross_core STATIC
   sc_models/number_format.cpp
   sc_models/divider_core.cpp
   sc_models/exact_reference.cpp
+  sc_models/error_metrics.cpp
   sc_models/elaboration.cpp
   sc_models/resources.cpp
 )
@@ -109,5 +110,6 @@ if(RAYCROSS_TESTS)
   raycross_test(test_number_format)
   raycross_test(test_divider)
   raycross_test(test_exact_reference)
+  raycross_test(test_error_metrics)
   raycross_test(test_paper_reproduction)
 endif()

@@ -1,0 +1,92 @@
+// Error metrics of a datapath against the exact reference (kernel-free): an accumulator fed
+// one ray at a time with the model's result (NearestHit, as the comparator reports it) and the
+// exact one (exact_reference.h), and its `error` object for stats.json.
+//
+// Fields (to_json() keys):
+// - format: the datapath format the t errors are measured in (ulps of that format).
+// - rays: rays compared.
+// - hit_disagree, false_hits, false_misses: {count, of, rate, upper95}. A false hit is a ray the
+//   model hits and the exact reference misses; a false miss the reverse; hit_disagree is both.
+//   `of` is the number of trials (rays), rate = count / of, upper95 the one-sided 95% upper
+//   confidence bound on the rate (exact Clopper-Pearson; with count 0 it is 1 - 0.05^(1/of),
+//   about 3 / of: the rule of three). With of = 0 the rate is 0 and the bound 1.
+// - object_disagree: {count, of, ...} over rays both hit: the nearest objects differ, leaving
+//   out rays where the exact winner ties exactly with another object (object_tie_disagree
+//   counts those; the lowest-index rule then decides, and a rounded t may break it otherwise).
+// - face_disagree: {count, of, ...} over rays both hit on the same object: the entry faces
+//   differ, leaving out exact entry ties (face_tie_disagree counts those).
+// - t_compared: rays both hit on the same object; on them:
+//   t_rel_max, t_rel_rms: |t - t_exact| / |t_exact| (max, root mean square; null if infinite);
+//   t_ulps_max, t_ulps_median: |t - t_exact| in ulps of the format at t_exact (ulps_between).
+// - nonfinite_t: rays the model hits with a NaN or infinite t (counted in the t metrics too).
+// - flip_band: the largest exact margin of any ray with a hit disagreement (0 when none): the
+//   g* of the error notes, in units of the normalised margin (exact_reference.h).
+// - margin_bins: hit disagreements by the exact margin of the ray, decade bins [0, 1e-16),
+//   [1e-16, 1e-15), ..., [0.1, 1), [1, inf]: each {lo, hi, rays, flips, rate}, hi null for the
+//   last. A datapath with a flip band g* shows flips only in the bins below g*.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "comparator_core.h"
+#include "exact_reference.h"
+#include "number_format.h"
+
+namespace raycross {
+
+// One-sided 95% upper confidence bound on a rate with `failures` of `trials` (exact
+// Clopper-Pearson); 1 when trials is 0.
+double upper_bound_95(std::uint64_t failures, std::uint64_t trials);
+
+class ErrorMetrics {
+ public:
+  // Bin k (0..17) holds margins in [lower_edge(k), lower_edge(k + 1)); the last is [1, inf].
+  static constexpr int kMarginBins = 18;
+  static double lower_edge(int bin);
+  static int bin_of(double margin);
+
+  explicit ErrorMetrics(const NumberFormat& format = NumberFormat{});
+
+  void add(const NearestHit& model, const ExactRayResult& exact);
+  // Adds another accumulator's rays (same format), e.g. from another shard of the rays.
+  void merge(const ErrorMetrics& other);
+
+  std::uint64_t rays() const { return m_rays; }
+  std::uint64_t false_hits() const { return m_false_hits; }
+  std::uint64_t false_misses() const { return m_false_misses; }
+  std::uint64_t hit_disagree() const { return m_false_hits + m_false_misses; }
+  std::uint64_t both_hit() const { return m_both_hit; }
+  std::uint64_t object_disagree() const { return m_object_disagree; }
+  std::uint64_t object_tie_disagree() const { return m_object_tie_disagree; }
+  std::uint64_t same_object() const { return m_same_object; }
+  std::uint64_t face_disagree() const { return m_face_disagree; }
+  std::uint64_t face_tie_disagree() const { return m_face_tie_disagree; }
+  std::uint64_t t_compared() const { return static_cast<std::uint64_t>(m_t_ulps.size()); }
+  std::uint64_t nonfinite_t() const { return m_nonfinite_t; }
+  double t_rel_max() const { return m_t_rel_max; }
+  double t_rel_rms() const;
+  double t_ulps_max() const { return m_t_ulps_max; }
+  double t_ulps_median() const;
+  double flip_band() const { return m_flip_band; }
+  std::uint64_t bin_rays(int bin) const { return m_bin_rays[static_cast<std::size_t>(bin)]; }
+  std::uint64_t bin_flips(int bin) const { return m_bin_flips[static_cast<std::size_t>(bin)]; }
+
+  nlohmann::json to_json() const;
+
+ private:
+  NumberFormat m_format;
+  std::uint64_t m_rays = 0;
+  std::uint64_t m_false_hits = 0, m_false_misses = 0;
+  std::uint64_t m_both_hit = 0, m_object_disagree = 0, m_object_tie_disagree = 0;
+  std::uint64_t m_same_object = 0, m_face_disagree = 0, m_face_tie_disagree = 0;
+  std::uint64_t m_nonfinite_t = 0;
+  double m_t_rel_max = 0.0, m_t_rel_sq_sum = 0.0, m_t_ulps_max = 0.0;
+  std::vector<double> m_t_ulps;  // kept for the median
+  double m_flip_band = 0.0;
+  std::vector<std::uint64_t> m_bin_rays, m_bin_flips;
+};
+
+}  // namespace raycross

@@ -1,0 +1,194 @@
+// Error metrics: counts, rates, confidence bounds, t errors and margin bins on synthetic rays
+// with known answers, and end to end on a shipped scene (fp64 agrees exactly, fp16 flips only
+// near the decision boundary).
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "error_metrics.h"
+#include "reference.h"
+
+namespace raycross {
+namespace {
+
+ExactRayResult exact_hit(std::int64_t object, int face, double t, double margin = 0.5) {
+  ExactRayResult e;
+  e.hit = true;
+  e.object = object;
+  e.face = face;
+  e.t = t;
+  e.hits = 1;
+  e.margin = margin;
+  return e;
+}
+
+ExactRayResult exact_miss(double margin = 1.0) {
+  ExactRayResult e;
+  e.margin = margin;
+  return e;
+}
+
+NearestHit model_hit(std::int64_t object, int face, double t) {
+  NearestHit h;
+  h.hit = true;
+  h.object = object;
+  h.face = face;
+  h.t = t;
+  h.hits = 1;
+  return h;
+}
+
+TEST(ErrorMetrics, UpperBoundsAreClopperPearson) {
+  EXPECT_NEAR(upper_bound_95(0, 1000), 1 - std::pow(0.05, 1e-3), 1e-12);
+  EXPECT_NEAR(upper_bound_95(0, 1000000) * 1e6, 2.9957, 1e-3);  // the rule of three
+  EXPECT_NEAR(upper_bound_95(1, 10), 0.3942, 1e-3);             // tabulated one-sided bound
+  EXPECT_NEAR(upper_bound_95(5, 100), 0.1024, 1e-3);
+  EXPECT_EQ(upper_bound_95(0, 0), 1.0);
+  EXPECT_EQ(upper_bound_95(7, 7), 1.0);
+  EXPECT_LT(upper_bound_95(2, 100), upper_bound_95(3, 100));
+}
+
+TEST(ErrorMetrics, MarginBinsAreDecades) {
+  EXPECT_EQ(ErrorMetrics::bin_of(0.0), 0);
+  EXPECT_EQ(ErrorMetrics::bin_of(5e-17), 0);
+  EXPECT_EQ(ErrorMetrics::bin_of(1e-16), 1);
+  EXPECT_EQ(ErrorMetrics::bin_of(3e-8), 9);  // [1e-8, 1e-7)
+  EXPECT_EQ(ErrorMetrics::bin_of(0.99), 16);
+  EXPECT_EQ(ErrorMetrics::bin_of(1.0), 17);
+  EXPECT_EQ(ErrorMetrics::bin_of(std::numeric_limits<double>::infinity()), 17);
+}
+
+TEST(ErrorMetrics, SyntheticRaysWithKnownAnswers) {
+  ErrorMetrics m(NumberFormat::fp32());
+  // 1000 rays: 980 agreeing misses at margin 1, 3 false hits at margin 3e-8, 2 false misses at
+  // margin 2e-3, and 15 both-hit rays with known t, object and face outcomes.
+  for (int i = 0; i < 980; ++i) m.add(NearestHit{}, exact_miss());
+  for (int i = 0; i < 3; ++i) m.add(model_hit(0, 0, 1.0), exact_miss(3e-8));
+  for (int i = 0; i < 2; ++i) m.add(NearestHit{}, exact_hit(0, 0, 1.0, 2e-3));
+  const double two = 2.0, off = std::ldexp(1.0, -21);  // 2 ulps of fp32 at 2 (ulp 2^-22)
+  for (int i = 0; i < 9; ++i) m.add(model_hit(1, 2, two), exact_hit(1, 2, two));  // exact t
+  m.add(model_hit(1, 2, two + 4 * off), exact_hit(1, 2, two));                    // 8 ulps
+  m.add(model_hit(1, 3, two), exact_hit(1, 2, two));                              // face
+  ExactRayResult tie = exact_hit(1, 2, two);
+  tie.entry_tie = true;
+  m.add(model_hit(1, 4, two), tie);  // a face differing at an exact tie: not an error
+  m.add(model_hit(2, 0, two), exact_hit(1, 2, two));  // object
+  ExactRayResult otie = exact_hit(1, 2, two);
+  otie.object_tie = true;
+  m.add(model_hit(3, 0, two), otie);
+  // t carried as t + t_lo: the model's 2 against an exact 2 + 2^-22 is 1 ulp.
+  ExactRayResult lo = exact_hit(1, 2, two);
+  lo.t_lo = std::ldexp(1.0, -22);
+  m.add(model_hit(1, 2, two), lo);
+
+  EXPECT_EQ(m.rays(), 1000u);
+  EXPECT_EQ(m.false_hits(), 3u);
+  EXPECT_EQ(m.false_misses(), 2u);
+  EXPECT_EQ(m.hit_disagree(), 5u);
+  EXPECT_EQ(m.both_hit(), 15u);
+  EXPECT_EQ(m.object_disagree(), 1u);
+  EXPECT_EQ(m.object_tie_disagree(), 1u);
+  EXPECT_EQ(m.same_object(), 13u);
+  EXPECT_EQ(m.face_disagree(), 1u);
+  EXPECT_EQ(m.face_tie_disagree(), 1u);
+  EXPECT_EQ(m.t_compared(), 13u);
+  EXPECT_EQ(m.t_ulps_max(), 8.0);
+  EXPECT_EQ(m.t_ulps_median(), 0.0);
+  EXPECT_DOUBLE_EQ(m.t_rel_max(), 4 * off / two);
+  const double rms = std::sqrt((std::pow(4 * off / two, 2) + std::pow(std::ldexp(1.0, -23), 2)) / 13);
+  EXPECT_DOUBLE_EQ(m.t_rel_rms(), rms);
+  EXPECT_EQ(m.flip_band(), 2e-3);
+  EXPECT_EQ(m.bin_flips(ErrorMetrics::bin_of(3e-8)), 3u);
+  EXPECT_EQ(m.bin_flips(ErrorMetrics::bin_of(2e-3)), 2u);
+  EXPECT_EQ(m.bin_rays(ErrorMetrics::bin_of(1.0)), 980u);
+  EXPECT_EQ(m.bin_flips(ErrorMetrics::bin_of(1.0)), 0u);
+
+  const nlohmann::json j = m.to_json();
+  EXPECT_EQ(j["format"], "fp32");
+  EXPECT_EQ(j["rays"], 1000);
+  EXPECT_EQ(j["false_hits"]["count"], 3);
+  EXPECT_DOUBLE_EQ(j["hit_disagree"]["rate"].get<double>(), 0.005);
+  EXPECT_NEAR(j["hit_disagree"]["upper95"].get<double>(), 0.0105, 5e-4);
+  EXPECT_EQ(j["face_disagree"]["of"], 13);
+  EXPECT_EQ(j["t_ulps_max"], 8.0);
+  ASSERT_EQ(j["margin_bins"].size(), 18u);
+  EXPECT_EQ(j["margin_bins"][9]["flips"], 3);
+  EXPECT_EQ(j["margin_bins"][9]["lo"], 1e-8);
+  EXPECT_TRUE(j["margin_bins"][17]["hi"].is_null());
+  EXPECT_DOUBLE_EQ(j["margin_bins"][9]["rate"].get<double>(), 1.0);
+}
+
+TEST(ErrorMetrics, NoDisagreementGivesTheRuleOfThreeBound) {
+  ErrorMetrics m;
+  for (int i = 0; i < 300; ++i) m.add(NearestHit{}, exact_miss());
+  const nlohmann::json j = m.to_json();
+  EXPECT_EQ(j["hit_disagree"]["count"], 0);
+  EXPECT_NEAR(j["hit_disagree"]["upper95"].get<double>(), 3.0 / 300, 1e-4);
+  EXPECT_EQ(j["flip_band"], 0.0);
+  EXPECT_EQ(j["t_compared"], 0);
+}
+
+TEST(ErrorMetrics, MergeEqualsOneAccumulator) {
+  ErrorMetrics all(NumberFormat::fp16()), a(NumberFormat::fp16()), b(NumberFormat::fp16());
+  for (int i = 0; i < 50; ++i) {
+    const NearestHit h = model_hit(0, i % 3, 1.0 + i * std::ldexp(1.0, -10));
+    const ExactRayResult e = i % 7 ? exact_hit(0, 0, 1.0) : exact_miss(1e-3);
+    all.add(h, e);
+    (i < 20 ? a : b).add(h, e);
+  }
+  a.merge(b);
+  EXPECT_EQ(a.to_json(), all.to_json());
+}
+
+// SPEC §1 through the generic kernels in one datapath format: what the model computes.
+NearestHit trace_in(const Arith& a, const Scene& s, const std::vector<PoseSinCos>& poses,
+                    const Ray& ray) {
+  NearestHit best;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const RotationMatrix d = mtr2_matrix(a, poses[i]);
+    const LocalRay local = to_transform(a, d, ray.origin, ray.direction, s.objects[i].position);
+    offer(best, static_cast<std::int64_t>(i), cr_test(a, s.prototypes[s.objects[i].prototype], local));
+  }
+  return best;
+}
+
+TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
+  const Scene s = load_scene(std::string(RAYCROSS_SOURCE_DIR) + "/scenes/mixed50.yaml");
+  const std::vector<PoseSinCos> poses = rom_lookups(s, SinCosRom{RomConfig{}});
+  const ExactReference exact(s, poses);
+  ErrorMetrics fp64(NumberFormat::fp64()), fp16(NumberFormat::fp16()), bf16(NumberFormat::bf16());
+  const Arith a64(NumberFormat::fp64()), a16(NumberFormat::fp16()), ab16(NumberFormat::bf16());
+  for (std::size_t k = 0; k < s.rays.size(); k += 3) {
+    const ExactRayResult e = exact.trace(s.rays[k]);
+    fp64.add(trace_in(a64, s, poses, s.rays[k]), e);
+    fp16.add(trace_in(a16, s, poses, s.rays[k]), e);
+    bf16.add(trace_in(ab16, s, poses, s.rays[k]), e);
+  }
+  EXPECT_EQ(fp64.hit_disagree(), 0u);
+  EXPECT_EQ(fp64.object_disagree(), 0u);
+  EXPECT_EQ(fp64.face_disagree(), 0u);
+  EXPECT_LE(fp64.t_ulps_median(), 1.0);
+  EXPECT_LT(fp64.t_rel_max(), 1e-13);
+  // fp16 (u = 2^-11): t errors of a few ulps of fp16 typically, and hit flips only for rays
+  // within a band of the decision boundary, never at margins near 1.
+  EXPECT_GT(fp16.t_rel_max(), 1e-5);
+  EXPECT_LT(fp16.t_rel_rms(), 0.05);
+  EXPECT_LT(fp16.flip_band(), 0.5);
+  EXPECT_EQ(fp16.bin_flips(ErrorMetrics::kMarginBins - 1), 0u);
+  // bf16 (u = 2^-8) flips rays, more often the nearer they are to the boundary, and none with
+  // a margin of 0.3 or more.
+  EXPECT_GT(bf16.hit_disagree(), 0u);
+  EXPECT_LT(bf16.flip_band(), 0.3);
+  const int b3 = ErrorMetrics::bin_of(1e-3), b2 = ErrorMetrics::bin_of(1e-2);
+  EXPECT_GT(static_cast<double>(bf16.bin_flips(b3)) / static_cast<double>(bf16.bin_rays(b3)),
+            static_cast<double>(bf16.bin_flips(b2)) / static_cast<double>(bf16.bin_rays(b2)));
+  EXPECT_GT(bf16.t_rel_max(), fp16.t_rel_max());
+  std::printf("fp16 on mixed50: %s\n", fp16.to_json().dump().c_str());
+  std::printf("bf16 on mixed50: %s\n", bf16.to_json().dump().c_str());
+}
+
+}  // namespace
+}  // namespace raycross

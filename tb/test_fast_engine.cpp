@@ -29,6 +29,7 @@ Config random_config(std::mt19937& rng) {
   c.cross.group_overhead = pick(0, 3);
   c.cross.groups_in_flight = pick(0, 3);
   c.cross.d1_latency = pick(0, 5);
+  c.prune = pick(0, 1) == 1;  // both the full and the scene-driven architecture
   return c;
 }
 
@@ -38,16 +39,23 @@ Scene random_scene(std::mt19937& rng) {
   s.file = "random";
   for (int faces : {6, 7, 9, 14}) s.prototypes.push_back(tb::padded_box(static_cast<std::size_t>(faces)));
   const int objects = pick(1, 40);
+  // Scenes that let elaboration drop blocks: one pose for all (no ROM, no MTR2), and
+  // identity poses (no TO either).
+  const int kind = pick(0, 2);
+  const bool zero_angles = kind >= 1, at_origin = kind == 2;
   for (int i = 0; i < objects; ++i) {
     Object o;
     o.prototype = static_cast<std::uint32_t>(pick(0, 3));
     o.position = {pick(-2, 2) * 0.5, pick(-2, 2) * 0.5, 4.0 + 3.0 * i};
     o.angles_deg = {15.0 * pick(0, 23), 15.0 * pick(0, 23), 15.0 * pick(0, 23)};
+    if (zero_angles) o.angles_deg = {0, 0, 0};
+    if (at_origin) o.position = {0, 0, 0};
     s.objects.push_back(o);
   }
   const int rays = pick(1, 4);
   for (int r = 0; r < rays; ++r)
-    s.rays.push_back({{0.1 * r, -0.05 * r, 0}, {0.02 * pick(-2, 2), 0.01 * r, 1}});
+    s.rays.push_back({{0.1 * r, 0.05 * r, at_origin ? -20.0 : 0.0},
+                      {0.02 * pick(-2, 2), 0.01 * r, 1}});
   return s;
 }
 

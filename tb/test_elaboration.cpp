@@ -1,0 +1,434 @@
+// Scene-driven elaboration: each rule on a scene that triggers it and on one that does not;
+// pruned results equal the full architecture's bit for bit; cycles drop exactly where a removed
+// block was on the critical path; the resource report matches the elaborated hierarchy.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <functional>
+#include <typeinfo>
+
+#include "bench.h"
+#include "cli_util.h"
+#include "fast_engine.h"
+#include "input_error.h"
+#include "resources.h"
+#include "top.h"
+
+namespace raycross {
+namespace {
+
+using tb::cube_row_scene;
+
+Config pruned(Config c) {
+  c.prune = true;
+  return c;
+}
+
+ElaborationPlan plan_of(const Config& c, const Scene& s) {
+  const SinCosRom rom(c.rom);
+  return plan_elaboration(c, s, rom_lookups(s, rom));
+}
+
+bool has_rule(const ElaborationPlan& p, const std::string& rule) {
+  for (const Elision& e : p.elided)
+    if (e.rule == rule) return true;
+  return false;
+}
+
+// A row of cubes along +z (cube_row_scene) with the angles of object i set by `angle(i)`.
+Scene posed_row(std::size_t count, const std::function<glm::dvec3(std::size_t)>& angle) {
+  Scene s = cube_row_scene(count);
+  for (std::size_t i = 0; i < count; ++i) s.objects[i].angles_deg = angle(i);
+  return s;
+}
+
+Scene distinct_poses(std::size_t count) {
+  return posed_row(count, [](std::size_t i) {
+    return glm::dvec3(7.0 * static_cast<double>(i + 1), 3.0, 5.0);
+  });
+}
+
+// Objects at the origin with zero angles, seen by rays from -z.
+Scene identity_scene(std::size_t count) {
+  Scene s = cube_row_scene(count);
+  for (Object& o : s.objects) o.position = {0, 0, 0};
+  for (Ray& r : s.rays) r.origin.z = -20.0;
+  return s;
+}
+
+// ---- the rules, decided on the scene alone ----------------------------------------------------
+
+TEST(ElaborationRules, OnePoseForTheSceneDropsTheRomAndMtr2) {
+  const Config c = pruned(tb::timing_config());
+  const ElaborationPlan zero = plan_of(c, cube_row_scene(4));  // all angles zero
+  EXPECT_FALSE(zero.rom);
+  EXPECT_FALSE(zero.mtr2);
+  ASSERT_TRUE(zero.constant_matrix.has_value());
+  EXPECT_TRUE(has_rule(zero, "rom+mtr2"));
+  // The same non-zero pose for every object: still one matrix, but TO keeps rotating.
+  const ElaborationPlan same =
+      plan_of(c, posed_row(4, [](std::size_t) { return glm::dvec3(30, 0, 45); }));
+  EXPECT_FALSE(same.mtr2);
+  EXPECT_EQ(same.to, ToForm::rotate);
+  EXPECT_FALSE(has_rule(same, "to.rotate"));
+  // Two poses: the ROM and MTR2 are needed.
+  const ElaborationPlan two = plan_of(c, distinct_poses(2));
+  EXPECT_TRUE(two.rom);
+  EXPECT_TRUE(two.mtr2);
+  EXPECT_FALSE(has_rule(two, "rom+mtr2"));
+}
+
+TEST(ElaborationRules, IdentityRotationLeavesTheTranslationOnly) {
+  const Config c = pruned(tb::timing_config());
+  const ElaborationPlan p = plan_of(c, cube_row_scene(3));
+  EXPECT_EQ(p.to, ToForm::translate);
+  EXPECT_TRUE(has_rule(p, "to.rotate"));
+  // A -0.0 in a ray would come out of D V as +0.0: the rotation stays.
+  Scene negative_zero = cube_row_scene(3);
+  negative_zero.rays[0].direction.x = -0.0;
+  EXPECT_EQ(plan_of(c, negative_zero).to, ToForm::rotate);
+  // O - P overflowing to infinity would make w * 0 NaN in the full TO only.
+  Scene far = cube_row_scene(3);
+  far.rays[0].origin.x = 1.7e308;
+  far.objects[0].position.x = -1.7e308;
+  EXPECT_EQ(plan_of(c, far).to, ToForm::rotate);
+}
+
+TEST(ElaborationRules, IdentityPosesNeedNoTo) {
+  const Config c = pruned(tb::timing_config());
+  const ElaborationPlan p = plan_of(c, identity_scene(3));
+  EXPECT_EQ(p.to, ToForm::none);
+  EXPECT_TRUE(has_rule(p, "to"));
+  Scene moved = identity_scene(3);
+  moved.objects[2].position = {0, 0, 1};
+  EXPECT_EQ(plan_of(c, moved).to, ToForm::translate);
+}
+
+TEST(ElaborationRules, FewerObjectsThanKprBuildOnlyThoseLanes) {
+  Config c = pruned(tb::timing_config());
+  c.kpr = 16;
+  const ElaborationPlan few = plan_of(c, distinct_poses(5));
+  EXPECT_EQ(few.lanes, 5u);
+  EXPECT_TRUE(has_rule(few, "lanes"));
+  const ElaborationPlan enough = plan_of(c, distinct_poses(16));
+  EXPECT_EQ(enough.lanes, 16u);
+  EXPECT_FALSE(has_rule(enough, "lanes"));
+}
+
+TEST(ElaborationRules, OneGroupPerRayNeedsNoMergeInTheTree) {
+  Config c = pruned(tb::timing_config());
+  c.kpr = 8;
+  c.cross.comparator = ComparatorKind::tree;
+  EXPECT_FALSE(plan_of(c, distinct_poses(8)).comparator_merge);
+  EXPECT_TRUE(plan_of(c, distinct_poses(9)).comparator_merge);
+  c.cross.comparator = ComparatorKind::sequential;
+  EXPECT_FALSE(has_rule(plan_of(c, distinct_poses(8)), "merge"));
+}
+
+TEST(ElaborationRules, FaceStorageAndCountersFollowTheScene) {
+  Config c = pruned(tb::timing_config());
+  c.capacity.faces = 64;
+  const ElaborationPlan p = plan_of(c, distinct_poses(3));  // 6-face boxes
+  EXPECT_EQ(p.face_slots, 6u);
+  EXPECT_TRUE(has_rule(p, "faces"));
+  EXPECT_EQ(p.max_objects, 3u);
+  EXPECT_EQ(p.prototypes, 1u);
+  EXPECT_TRUE(has_rule(p, "counters"));
+  c.capacity.faces = 6;
+  EXPECT_FALSE(has_rule(plan_of(c, distinct_poses(3)), "faces"));
+}
+
+TEST(ElaborationRules, ATableRomKeepsOnlyTheNodesTheSceneReads) {
+  Config c = pruned(tb::timing_config());
+  c.rom.values = RomValues::table;
+  c.rom.entries = 360;
+  // Angles (7 (i+1), 3, 5): nodes 7, 14, 21 and the shared 3 and 5.
+  const ElaborationPlan p = plan_of(c, distinct_poses(3));
+  EXPECT_EQ(p.rom_entries, 5u);
+  EXPECT_TRUE(has_rule(p, "rom.entries"));
+  c.rom.entries = 4;  // every node read (0, 90, 180, 270 cover the angles' rounding)
+  Scene all = posed_row(4, [](std::size_t i) { return glm::dvec3(90.0 * static_cast<double>(i), 0, 0); });
+  all.objects[0].angles_deg.y = 1.0;  // two poses keep the ROM
+  EXPECT_FALSE(has_rule(plan_of(c, all), "rom.entries"));
+  // The ideal ROM has no nodes to drop.
+  c.rom.values = RomValues::ideal;
+  EXPECT_FALSE(has_rule(plan_of(c, distinct_poses(3)), "rom.entries"));
+}
+
+TEST(ElaborationRules, WithoutPruningEverythingIsBuilt) {
+  Config c = tb::timing_config();
+  c.prune = false;
+  c.kpr = 16;
+  const ElaborationPlan p = plan_of(c, identity_scene(2));
+  EXPECT_FALSE(p.pruned);
+  EXPECT_TRUE(p.elided.empty());
+  EXPECT_EQ(p.lanes, 16u);
+  EXPECT_TRUE(p.rom && p.mtr2);
+  EXPECT_EQ(p.to, ToForm::rotate);
+  EXPECT_EQ(p.face_slots, static_cast<std::uint32_t>(c.capacity.faces));
+}
+
+TEST(ElaborationRules, ASceneBeyondTheCapacityIsAnInputError) {
+  Config c = tb::timing_config();
+  c.capacity.faces = 5;
+  c.capacity.line = 12;
+  try {
+    check_capacity(c, cube_row_scene(2));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 12);
+    EXPECT_NE(e.reason().find("capacity.faces = 5"), std::string::npos) << e.reason();
+  }
+  c.capacity.faces = 6;
+  c.capacity.objects = 1;
+  EXPECT_THROW(check_capacity(c, cube_row_scene(2)), InputError);
+  c.capacity.objects = 2;
+  EXPECT_NO_THROW(check_capacity(c, cube_row_scene(2)));
+}
+
+// ---- the pruned model against the full one --------------------------------------------------
+
+bool same_bits(const NearestHit& a, const NearestHit& b) {
+  return a.hit == b.hit && a.object == b.object && a.face == b.face && a.hits == b.hits &&
+         a.inside == b.inside && std::memcmp(&a.t, &b.t, sizeof a.t) == 0;
+}
+
+// Both architectures elaborated side by side in one simulation. Shared-port ROMs arbitrate
+// once nothing else is pending in a cycle, so two of them in one kernel would wait on each
+// other: the ROMs here are private (rom.ports = 0), which the closed forms assume anyway.
+struct SideBySide {
+  SideBySide(const Config& c, const Scene& s)
+      : pruned_config(private_rom(pruned(c))), full_config(private_rom(no_prune(c))), scene(s),
+        built("built", pruned_config, scene), full("full", full_config, scene) {
+    sc_core::sc_start();
+  }
+  static Config no_prune(Config c) {
+    c.prune = false;
+    return c;
+  }
+  static Config private_rom(Config c) {
+    c.rom.ports = 0;
+    return c;
+  }
+  Config pruned_config, full_config;
+  Scene scene;
+  Top built, full;
+};
+
+void expect_identical_results(const RayOutcomes& a, const RayOutcomes& b) {
+  ASSERT_EQ(a.results.size(), b.results.size());
+  for (std::size_t r = 0; r < a.results.size(); ++r)
+    EXPECT_TRUE(same_bits(a.results[r], b.results[r])) << "ray " << r;
+}
+
+// Cycles of the fast engine on one architecture (several per process are fine).
+Cycles fast_cycles(const Config& c, const Scene& s) {
+  const SinCosRom rom(c.rom);
+  const ModelContext ctx(c, s, rom, tb::period());
+  return run_fast_engine(ctx).outcomes.last_cycle;
+}
+
+// The paper's way of working (one group at a time): the lane latency is paid once per group,
+// so removing ROM + MTR2 and TO's rotation saves K_gr (ROM + MTR2 + P0BL) cycles.
+TEST(ElaborationCycles, NoMtr2AndTranslationOnlyShortenEveryGroup) {
+  Config c = tb::timing_config();
+  c.kpr = 4;
+  c.cross.groups_in_flight = 1;
+  const Scene s = cube_row_scene(12, 6, 2);
+  SideBySide run(c, s);
+  EXPECT_FALSE(run.built.context().plan.mtr2);
+  EXPECT_EQ(run.built.context().plan.to, ToForm::translate);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+  const BlockTiming& t = run.full.context().timing;
+  const Cycles saved_per_group = t.rom_latency + t.mtr2_compute() + t.p0bl();
+  const Cycles groups = 2 * 3;  // two rays, three groups each
+  EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
+            groups * saved_per_group);
+  EXPECT_EQ(fast_cycles(run.pruned_config, s), run.built.outcomes().last_cycle);
+}
+
+// One lane, sequential CR the bottleneck, objects streaming through the FIFOs: MTR2 and TO's
+// rotation are off the critical path except for the first object, so only the fill shrinks.
+TEST(ElaborationCycles, OffTheCriticalPathOnlyTheFillShrinks) {
+  Config c = tb::timing_config();
+  c.kpr = 1;
+  const Scene s = cube_row_scene(10);
+  SideBySide run(c, s);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+  const BlockTiming& t = run.full.context().timing;
+  EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
+            t.rom_latency + t.mtr2_compute() + t.p0bl());
+}
+
+TEST(ElaborationCycles, IdentityPosesSkipTheWholeTo) {
+  Config c = tb::timing_config();
+  c.kpr = 3;
+  c.cross.groups_in_flight = 1;
+  const Scene s = identity_scene(6);
+  SideBySide run(c, s);
+  EXPECT_EQ(run.built.context().plan.to, ToForm::none);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+  const BlockTiming& t = run.full.context().timing;
+  EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
+            2 * (t.rom_latency + t.mtr2_compute() + t.to()));
+  EXPECT_EQ(fast_cycles(run.pruned_config, s), run.built.outcomes().last_cycle);
+}
+
+// Unused lanes never held an object: with a sequential comparator nothing changes; a tree over
+// fewer inputs, without the merge, is shallower.
+TEST(ElaborationCycles, FewerLanesChangeCyclesOnlyThroughTheTreeDepth) {
+  Config c = tb::timing_config();
+  c.kpr = 64;
+  c.rom.ports = 0;  // private ROMs: the fast engine's case
+  const Scene s = distinct_poses(5);
+  {
+    SideBySide run(c, s);
+    EXPECT_EQ(run.built.cross.lanes.size(), 5u);
+    EXPECT_EQ(run.full.cross.lanes.size(), 64u);
+    expect_identical_results(run.built.outcomes(), run.full.outcomes());
+    EXPECT_EQ(run.built.outcomes().last_cycle, run.full.outcomes().last_cycle);
+  }
+  c.cross.comparator = ComparatorKind::tree;
+  const Cycles full = fast_cycles(SideBySide::no_prune(c), s);
+  const Cycles built = fast_cycles(pruned(c), s);
+  // ceil(log2 64) + 1 merge = 7 levels against ceil(log2 5) = 3.
+  EXPECT_EQ(full - built, 4 * static_cast<Cycles>(c.latency.cmp));
+}
+
+TEST(ElaborationCycles, SizingRulesChangeNoCycle) {
+  Config c = tb::timing_config();
+  c.kpr = 2;
+  c.rom.values = RomValues::table;
+  c.rom.entries = 360;
+  const Scene s = distinct_poses(6);  // only faces, counters and ROM nodes can be trimmed
+  SideBySide run(c, s);
+  const ElaborationPlan& p = run.built.context().plan;
+  EXPECT_TRUE(has_rule(p, "faces") && has_rule(p, "counters") && has_rule(p, "rom.entries"));
+  EXPECT_TRUE(p.rom && p.mtr2);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+  EXPECT_EQ(run.built.outcomes().last_cycle, run.full.outcomes().last_cycle);
+  const ResourceCount built = architecture_resources(run.pruned_config, p);
+  const ResourceCount full = architecture_resources(run.full_config, run.full.context().plan);
+  EXPECT_LT(built.rom_bits, full.rom_bits);
+  EXPECT_LT(built.face_memory_bits, full.face_memory_bits);
+  EXPECT_LT(built.register_bits, full.register_bits);
+  EXPECT_EQ(built.multipliers, full.multipliers);
+}
+
+// ---- the report against the hierarchy --------------------------------------------------------
+
+void walk(sc_core::sc_object* object, const std::function<void(sc_core::sc_object*)>& visit) {
+  visit(object);
+  for (sc_core::sc_object* child : object->get_child_objects()) walk(child, visit);
+}
+
+struct Census {
+  ResourceCount sum;
+  std::map<std::string, int> kinds;  // module class -> instances
+};
+
+Census census(Top& top) {
+  Census c;
+  walk(&top, [&](sc_core::sc_object* o) {
+    if (auto* r = dynamic_cast<ResourceReporter*>(o)) c.sum += r->resources();
+    if (dynamic_cast<Mtr2*>(o)) ++c.kinds["mtr2"];
+    if (dynamic_cast<To*>(o) || dynamic_cast<ToConstant*>(o)) ++c.kinds["to"];
+    if (dynamic_cast<Cr*>(o) || dynamic_cast<CrDirect*>(o)) ++c.kinds["cr"];
+    if (dynamic_cast<Rom*>(o)) ++c.kinds["rom"];
+    if (dynamic_cast<Lane*>(o)) ++c.kinds["lane"];
+  });
+  return c;
+}
+
+void expect_report_matches_hierarchy(Top& top) {
+  const ModelContext& ctx = top.context();
+  const Census c = census(top);
+  EXPECT_EQ(c.sum, architecture_resources(ctx.config, ctx.plan)) << c.sum.to_json().dump();
+  const int lanes = static_cast<int>(ctx.plan.lanes);
+  EXPECT_EQ(c.kinds.count("lane") ? c.kinds.at("lane") : 0, lanes);
+  EXPECT_EQ(c.kinds.count("mtr2") ? c.kinds.at("mtr2") : 0, ctx.plan.mtr2 ? lanes : 0);
+  EXPECT_EQ(c.kinds.count("to") ? c.kinds.at("to") : 0, ctx.plan.to != ToForm::none ? lanes : 0);
+  EXPECT_EQ(c.kinds.at("cr"), lanes);
+  EXPECT_EQ(c.kinds.count("rom") ? c.kinds.at("rom") : 0, ctx.plan.rom ? 1 : 0);
+}
+
+TEST(ElaborationReport, CountsMatchTheElaboratedHierarchy) {
+  Config c = SideBySide::private_rom(tb::timing_config());
+  c.kpr = 6;
+  c.cross.comparator = ComparatorKind::tree;
+  // Four architectures in one elaboration: each rule's removal shows in the hierarchy.
+  const Scene rotated = distinct_poses(4), translated = cube_row_scene(8), identity = identity_scene(3);
+  const Config fc = SideBySide::no_prune(c), pc = pruned(c);  // Top keeps a reference
+  Top full("full", fc, rotated);
+  Top few_lanes("few_lanes", pc, rotated);
+  Top no_mtr2("no_mtr2", pc, translated);
+  Top no_to("no_to", pc, identity);
+  EXPECT_EQ(sc_core::sc_find_object("no_mtr2.rom"), nullptr);
+  EXPECT_EQ(sc_core::sc_find_object("no_mtr2.cross.lane_0.mtr2"), nullptr);
+  EXPECT_NE(sc_core::sc_find_object("no_mtr2.cross.lane_0.to"), nullptr);
+  EXPECT_EQ(sc_core::sc_find_object("no_to.cross.lane_0.to"), nullptr);
+  EXPECT_NE(sc_core::sc_find_object("no_to.cross.lane_0.cr"), nullptr);
+  EXPECT_EQ(sc_core::sc_find_object("few_lanes.cross.lane_4"), nullptr);
+  EXPECT_NE(sc_core::sc_find_object("full.cross.lane_5.mtr2"), nullptr);
+  for (Top* top : {&full, &few_lanes, &no_mtr2, &no_to}) {
+    SCOPED_TRACE(top->name());
+    expect_report_matches_hierarchy(*top);
+  }
+  sc_core::sc_start();
+  // And the pruned tops still compute what the full architecture would.
+  for (Top* top : {&few_lanes, &no_mtr2, &no_to})
+    EXPECT_EQ(top->outcomes().resolved, top->outcomes().results.size()) << top->name();
+}
+
+TEST(ElaborationReport, ActionCountsMatchTheBlocksItems) {
+  Config c = pruned(tb::timing_config());
+  c.kpr = 3;
+  const Scene s = cube_row_scene(7, 9, 2);
+  Top top("top", c, s);
+  top.simulate();
+  const ActionCounts a = run_actions(c, top.context().plan, s);
+  std::uint64_t to_items = 0, cr_items = 0;
+  for (const Lane& lane : top.cross.lanes) {
+    to_items += lane.to_stats().items;
+    cr_items += lane.cr_stats().items;
+  }
+  // TO translates (3 adds per object); CR: 7 adds per face; MTR2 is not built.
+  EXPECT_EQ(to_items, 14u);
+  EXPECT_EQ(cr_items, 14u);
+  EXPECT_EQ(a.add, to_items * 3 + cr_items * 9 * 7);
+  EXPECT_EQ(a.mul, cr_items * 9 * 9);
+  EXPECT_EQ(a.div, cr_items * 9);
+  EXPECT_EQ(a.rom_bits_read, 0u);
+}
+
+// ---- the command line --------------------------------------------------------------------------
+
+TEST(ElaborationCli, NoPruneGivesTheSameResultsAndReportsBothArchitectures) {
+  tb::TempDir tmp;
+  for (const char* scene : {"scenes/mixed50.yaml", "scenes/checks/axis_cube.yaml"}) {
+    SCOPED_TRACE(scene);
+    const std::vector<std::string> base = {"run", "--config", tb::source_path("configs/default.yaml"),
+                                           "--scene", tb::source_path(scene), "--out"};
+    std::vector<std::string> a = base, b = base;
+    a.push_back((tmp / "pruned").string());
+    b.push_back((tmp / "full").string());
+    b.push_back("--no-prune");
+    ASSERT_EQ(tb::run_raycross(a, tmp).status, 0);
+    ASSERT_EQ(tb::run_raycross(b, tmp).status, 0);
+    EXPECT_EQ(tb::slurp(tmp / "pruned/results.csv"), tb::slurp(tmp / "full/results.csv"));
+    const auto ps = nlohmann::json::parse(tb::slurp(tmp / "pruned/stats.json"));
+    const auto fs = nlohmann::json::parse(tb::slurp(tmp / "full/stats.json"));
+    EXPECT_EQ(fs["elided"].size(), 0u);
+    EXPECT_GT(ps["elided"].size(), 0u);
+    EXPECT_EQ(fs["config"]["elaboration"]["prune"], false);
+    // The full side of both reports is the same architecture.
+    EXPECT_EQ(ps["resources"]["full"], fs["resources"]["full"]);
+    EXPECT_EQ(fs["resources"]["built"], fs["resources"]["full"]);
+    EXPECT_LT(ps["resources"]["built"]["area_um2"].get<double>(),
+              ps["resources"]["full"]["area_um2"].get<double>());
+    EXPECT_LE(ps["cycles"].get<std::uint64_t>(), fs["cycles"].get<std::uint64_t>());
+  }
+}
+
+}  // namespace
+}  // namespace raycross

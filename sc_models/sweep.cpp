@@ -403,7 +403,8 @@ std::string json_field(const json& parent, const char* key) {
 
 const char* const kStatColumns =
     "cycles,cycles_per_ray,rays,objects,kpr,bottleneck,bottleneck_utilisation,wall_seconds,"
-    "config_hash,version,seed";
+    "config_hash,version,seed,lanes_built,area_um2,energy_per_ray_pj,full_area_um2,"
+    "full_energy_per_ray_pj";
 
 std::string csv_header(const Sweep& s) {
   std::string h = "point";
@@ -425,6 +426,13 @@ std::string csv_row(const Sweep& s, const Point& p, const json& stats) {
          json_field(bottleneck, "utilisation") + "," + json_field(stats, "wall_seconds") + "," +
          (stats.contains("config") ? hash_hex(stats["config"].dump()) : std::string()) + "," +
          json_field(stats, "raycross_version") + "," + json_field(stats, "scene_seed");
+  // Resources of the built and of the full architecture (resources.h).
+  const json resources = stats.contains("resources") ? stats["resources"] : json();
+  const json built = resources.contains("built") ? resources["built"] : json();
+  const json full = resources.contains("full") ? resources["full"] : json();
+  row += "," + json_field(stats, "lanes_built") + "," + json_field(built, "area_um2") + "," +
+         json_field(built, "energy_per_ray_pj") + "," + json_field(full, "area_um2") + "," +
+         json_field(full, "energy_per_ray_pj");
   return row + "\n";
 }
 

@@ -34,7 +34,8 @@ using Row = std::vector<std::string>;
 
 const std::vector<std::string> kStatColumns = {
     "cycles", "cycles_per_ray", "rays",     "objects", "kpr",  "bottleneck",
-    "bottleneck_utilisation",   "wall_seconds", "config_hash", "version", "seed"};
+    "bottleneck_utilisation",   "wall_seconds", "config_hash", "version", "seed",
+    "lanes_built", "area_um2", "energy_per_ray_pj", "full_area_um2", "full_energy_per_ray_pj"};
 
 std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;

@@ -1,3 +1,4 @@
+#include "atomic_file.h"
 #include "run.h"
 
 #include <chrono>
@@ -34,32 +35,6 @@ std::string format_t(double t) {
   return buf;
 }
 
-// Writes a file under a temporary name; publish() renames it into place, so an interrupted
-// or failed run never leaves a half-written output.
-class PendingFile {
- public:
-  explicit PendingFile(fs::path path) : m_path(std::move(path)), m_tmp(m_path) {
-    m_tmp += ".partial";
-  }
-  ~PendingFile() {
-    std::error_code ec;
-    if (!m_published) fs::remove(m_tmp, ec);
-  }
-  void write(const std::string& content) {
-    std::ofstream os(m_tmp, std::ios::binary | std::ios::trunc);
-    os << content;
-    os.close();
-    if (!os) throw std::runtime_error("cannot write " + m_tmp.string());
-  }
-  void publish() {
-    fs::rename(m_tmp, m_path);
-    m_published = true;
-  }
-
- private:
-  fs::path m_path, m_tmp;
-  bool m_published = false;
-};
 
 }  // namespace
 

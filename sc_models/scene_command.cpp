@@ -1,3 +1,4 @@
+#include "atomic_file.h"
 #include "scene_command.h"
 
 #include <filesystem>
@@ -11,25 +12,6 @@
 namespace raycross {
 
 namespace fs = std::filesystem;
-
-namespace {
-// Written under a temporary name and renamed, so a failure leaves no half-written file.
-void write_atomically(const fs::path& path, const std::string& content) {
-  fs::path tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    os << content;
-    os.close();
-    if (!os) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path.string(), 0, "cannot write the file");
-    }
-  }
-  fs::rename(tmp, path);
-}
-}  // namespace
 
 int scene_command(const SceneCommandOptions& o, std::ostream& out, std::ostream& err) {
   try {
@@ -46,8 +28,12 @@ int scene_command(const SceneCommandOptions& o, std::ostream& out, std::ostream&
       std::error_code ec;
       fs::create_directories(csv.parent_path(), ec);
     }
-    write_atomically(csv, object_table_csv(scene));
-    write_atomically(yaml, scene_yaml_with_table(scene, csv.filename().string()));
+    try {
+      write_atomically(csv, object_table_csv(scene));
+      write_atomically(yaml, scene_yaml_with_table(scene, csv.filename().string()));
+    } catch (const std::runtime_error& e) {
+      throw InputError(o.out_path, 0, e.what());
+    }
     out << "wrote " << scene.objects.size() << " objects to " << csv.string() << " and the scene "
         << yaml.string() << "\n";
     return 0;

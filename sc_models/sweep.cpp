@@ -1,3 +1,4 @@
+#include "atomic_file.h"
 #include "sweep.h"
 
 #include <fcntl.h>
@@ -343,18 +344,6 @@ Sweep sweep_from_manifest(const json& m) {
   return s;
 }
 
-// Writes under a temporary name, then renames: readers and a kill never see a torn file.
-void write_atomically(const fs::path& path, const std::string& content) {
-  fs::path tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    os << content;
-    os.close();
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 std::optional<json> read_json(const fs::path& path) {
   std::ifstream is(path, std::ios::binary);

@@ -69,6 +69,8 @@ struct ExactRayResult {
   NearestHit nearest() const;  // as the comparator reports it (t rounded to double)
 };
 
+// Holds a reference to the scene (which must outlive it) and the exact per-object matrices and
+// per-prototype planes, computed once.
 class ExactReference {
  public:
   // sin/cos are the given per-object values (e.g. rom_lookups(scene, rom)), taken exactly.

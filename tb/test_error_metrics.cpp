@@ -143,18 +143,6 @@ TEST(ErrorMetrics, MergeEqualsOneAccumulator) {
   EXPECT_EQ(a.to_json(), all.to_json());
 }
 
-// SPEC §1 through the generic kernels in one datapath format: what the model computes.
-NearestHit trace_in(const Arith& a, const Scene& s, const std::vector<PoseSinCos>& poses,
-                    const Ray& ray) {
-  NearestHit best;
-  for (std::size_t i = 0; i < s.objects.size(); ++i) {
-    const RotationMatrix d = mtr2_matrix(a, poses[i]);
-    const LocalRay local = to_transform(a, d, ray.origin, ray.direction, s.objects[i].position);
-    offer(best, static_cast<std::int64_t>(i), cr_test(a, s.prototypes[s.objects[i].prototype], local));
-  }
-  return best;
-}
-
 TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
   const Scene s = load_scene(std::string(RAYCROSS_SOURCE_DIR) + "/scenes/mixed50.yaml");
   const std::vector<PoseSinCos> poses = rom_lookups(s, SinCosRom{RomConfig{}});
@@ -163,9 +151,17 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
   const Arith a64(NumberFormat::fp64()), a16(NumberFormat::fp16()), ab16(NumberFormat::bf16());
   for (std::size_t k = 0; k < s.rays.size(); k += 3) {
     const ExactRayResult e = exact.trace(s.rays[k]);
-    fp64.add(trace_in(a64, s, poses, s.rays[k]), e);
-    fp16.add(trace_in(a16, s, poses, s.rays[k]), e);
-    bf16.add(trace_in(ab16, s, poses, s.rays[k]), e);
+    fp64.add(trace_in_datapath(a64, s, poses, s.rays[k]), e);
+    fp16.add(trace_in_datapath(a16, s, poses, s.rays[k]), e);
+    bf16.add(trace_in_datapath(ab16, s, poses, s.rays[k]), e);
+  }
+  for (std::size_t k = 0; k < s.rays.size(); k += 97) {  // the helper is the reference in fp64
+    const NearestHit want = ReferenceModel(s, poses).trace(s.rays[k]);
+    const NearestHit got = trace_in_datapath(Fp64Arith{}, s, poses, s.rays[k]);
+    EXPECT_EQ(got.object, want.object);
+    EXPECT_EQ(got.face, want.face);
+    EXPECT_EQ(got.t, want.t);
+    EXPECT_EQ(got.hits, want.hits);
   }
   EXPECT_EQ(fp64.hit_disagree(), 0u);
   EXPECT_EQ(fp64.object_disagree(), 0u);

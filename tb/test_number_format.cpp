@@ -246,7 +246,7 @@ TEST(NumberFormat, FixedDivisionIsExactlyRounded) {
     for (int i = 0; i < 20000; ++i) {
       const std::int64_t x = word(rng) >> (i % 12), y = word(rng) >> (i % 17);
       if (y == 0) continue;
-      const std::int64_t q = std::clamp<std::int64_t>(round_quotient(x << 8, y, mode),
+      const std::int64_t q = std::clamp<std::int64_t>(round_quotient(x * 256, y, mode),
                                                       -(1 << 19), (1 << 19) - 1);
       ASSERT_EQ(a.div(std::ldexp(x, -8), std::ldexp(y, -8)), std::ldexp(q, -8))
           << to_string(mode) << " " << x << "/" << y;

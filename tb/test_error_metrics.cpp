@@ -155,7 +155,7 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
     fp16.add(trace_in_datapath(a16, s, poses, s.rays[k]), e);
     bf16.add(trace_in_datapath(ab16, s, poses, s.rays[k]), e);
   }
-  for (std::size_t k = 0; k < s.rays.size(); k += 97) {  // the helper is the reference in fp64
+  for (std::size_t k = 0; k < s.rays.size(); k += 97) {  // fp64: the reference model
     const NearestHit want = ReferenceModel(s, poses).trace(s.rays[k]);
     const NearestHit got = trace_in_datapath(Fp64Arith{}, s, poses, s.rays[k]);
     EXPECT_EQ(got.object, want.object);

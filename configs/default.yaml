@@ -13,14 +13,38 @@ sim:
   engine: auto          # threads: a SystemC thread per block; fast: the same model as exact
                         # recurrences (no VCD, private ROMs only); auto: fast where it applies
 
-arith:
-  format: fp64          # datapath number format (fp64: IEEE double, round to nearest even)
+arith:                  # the datapath's number format, rounded after every operation
+  format: fp64          # fp64, fp32, fp16, bf16 (IEEE, round to nearest even, the format's
+                        # range and subnormals) or fixed (two's complement, sc_fix)
+  int_bits: 20          # fixed: integer bits including the sign (int_bits + frac_bits <= 53)
+  frac_bits: 24         # fixed: fractional bits
+  rounding: nearest_even  # fixed: nearest_even, nearest, truncate (towards -inf), truncate_zero
+  overflow: saturate    # fixed: saturate or wrap
 
 latency:                # unit latencies the block latencies are built from (see docs/timing.md)
   mul: 3                # M1, one multiplier
   add: 1                # A1, one adder
   div: 12               # the divider of t = -dev/div
   cmp: 1                # one comparator
+  by_format:            # per format, the row of the active arith.format replaces these
+    fp64: {mul: 3, add: 1, div: 12, cmp: 1}
+    fp32: {mul: 2, add: 1, div: 8, cmp: 1}
+    fp16: {mul: 1, add: 1, div: 5, cmp: 1}
+    bf16: {mul: 1, add: 1, div: 4, cmp: 1}
+    fixed: {mul: 1, add: 1, div: 6, cmp: 1}
+
+divider:                # the divider of t = -dev/div (docs/numerics.md)
+  kind: exact           # exact: correctly rounded, latency.div cycles;
+                        # newton_raphson: 1 + iterations (2 mul + add) + mul cycles;
+                        # digit_recurrence: ceil(quotient_bits / bits_per_cycle) + 1 cycles
+  seed_bits: 8          # newton_raphson: seed table of 2^seed_bits entries
+  iterations: 2         # newton_raphson: refinement steps
+  quotient_bits: 24     # digit_recurrence: quotient bits (truncated)
+  bits_per_cycle: 1     # digit_recurrence: radix-2 stages per cycle
+
+error:                  # stats.json `error`: the model against an exact rational reference
+  rays: 256             # rays compared, evenly spaced over the scene's; 0: no report
+  max_pairs: 20000      # fewer rays when rays x objects would exceed this (none: skipped)
 
 rom:                    # sin/cos for MTR2, shared by all lanes
   values: ideal         # ideal: exact to double precision; table: `entries` quantised words
@@ -98,6 +122,12 @@ cost:
       add: {area_um2: 1360, energy_pj: 0.4}
       div: {area_um2: 179, energy_pj: 0.31}
       cmp: {area_um2: 67, energy_pj: 0.05}
+    fixed:              # 32-bit integer units, scaled to int_bits + frac_bits: multiplier and
+                        # divider by (bits/32)^2, adder and comparator by bits/32
+      mul: {area_um2: 3495, energy_pj: 3.1}
+      add: {area_um2: 137, energy_pj: 0.1}
+      div: {area_um2: 607, energy_pj: 3.61}
+      cmp: {area_um2: 137, energy_pj: 0.1}
   register_bit: {area_um2: 4.522, energy_pj: 0}     # FIFO and register bits
   memory_bit: {area_um2: 0.346, energy_pj: 0.15625} # ROM and face-storage bits; energy per
                                                     # bit read, and per FIFO bit moved

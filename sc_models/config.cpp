@@ -69,7 +69,7 @@ OperatorCost read_cost(const YamlReader& r, const YAML::Node& n, const std::stri
 
 void read_cost_table(const YamlReader& r, const YAML::Node& n, CostConfig& cost) {
   if (const YAML::Node f = r.optional(n, "cost", "formats")) {
-    r.require_map(f, "cost.formats", {"fp64", "fp32", "fp16", "bf16"});
+    r.require_map(f, "cost.formats", {"fp64", "fp32", "fp16", "bf16", "fixed"});
     for (auto& [name, table] : cost.formats) {
       const YAML::Node t = r.optional(f, "cost.formats", name.c_str());
       if (!t) continue;
@@ -92,7 +92,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   Config c;
   c.file = file;
   r.require_map(root, "", {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr",
-                           "cross", "fifo", "trace", "sim", "elaboration", "capacity", "cost"});
+                           "cross", "fifo", "trace", "sim", "elaboration", "capacity", "cost",
+                           "divider", "error"});
 
   c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
   if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
@@ -109,16 +110,75 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     }
   }
 
-  if (const YAML::Node n = section(r, root, "arith", {"format"})) {
+  if (const YAML::Node n = section(r, root, "arith",
+                                   {"format", "int_bits", "frac_bits", "rounding", "overflow"})) {
     if (const YAML::Node f = r.optional(n, "arith", "format"))
-      c.arith_format = r.choice(f, "arith.format", {"fp64"});
+      c.arith_format = r.choice(f, "arith.format", {"fp64", "fp32", "fp16", "bf16", "fixed"});
+    c.format = parse_number_format(c.arith_format);
+    NumberFormat& fmt = c.format;
+    fmt.int_bits = read_int(r, n, "arith", "int_bits", 1, 52, fmt.int_bits);
+    fmt.frac_bits = read_int(r, n, "arith", "frac_bits", 0, 52, fmt.frac_bits);
+    if (const YAML::Node m = r.optional(n, "arith", "rounding"))
+      fmt.rounding = parse_fixed_rounding(
+          r.choice(m, "arith.rounding", {"nearest_even", "nearest", "truncate", "truncate_zero"}));
+    if (const YAML::Node m = r.optional(n, "arith", "overflow"))
+      fmt.overflow = parse_fixed_overflow(r.choice(m, "arith.overflow", {"saturate", "wrap"}));
+    if (fmt.int_bits + fmt.frac_bits > 53)
+      r.fail(n, "arith", "arith: int_bits + frac_bits must be at most 53 (a word is held in a double)");
   }
 
-  if (const YAML::Node n = section(r, root, "latency", {"mul", "add", "div", "cmp"})) {
+  const char* const kUnits[] = {"mul", "add", "div", "cmp"};
+  if (const YAML::Node n = section(r, root, "latency", {"mul", "add", "div", "cmp", "by_format"})) {
     c.latency.mul = read_int(r, n, "latency", "mul", 1, kMaxCycles, c.latency.mul);
     c.latency.add = read_int(r, n, "latency", "add", 1, kMaxCycles, c.latency.add);
     c.latency.div = read_int(r, n, "latency", "div", 1, kMaxCycles, c.latency.div);
     c.latency.cmp = read_int(r, n, "latency", "cmp", 1, kMaxCycles, c.latency.cmp);
+    if (const YAML::Node t = r.optional(n, "latency", "by_format")) {
+      r.require_map(t, "latency.by_format", {"fp64", "fp32", "fp16", "bf16", "fixed"});
+      for (const char* name : {"fp64", "fp32", "fp16", "bf16", "fixed"}) {
+        const YAML::Node row = r.optional(t, "latency.by_format", name);
+        if (!row) continue;
+        const std::string path = std::string("latency.by_format.") + name;
+        r.require_map(row, path, {"mul", "add", "div", "cmp"});
+        LatencyConfig::FormatRow f;
+        f.format = name;
+        int* slots[] = {&f.mul, &f.add, &f.div, &f.cmp};
+        for (int u = 0; u < 4; ++u) *slots[u] = read_int(r, row, path, kUnits[u], 1, kMaxCycles, 0);
+        c.latency.by_format.push_back(f);
+      }
+    }
+  }
+  // The active format's row.
+  for (const LatencyConfig::FormatRow& f : c.latency.by_format) {
+    if (f.format != c.arith_format) continue;
+    if (f.mul) c.latency.mul = f.mul;
+    if (f.add) c.latency.add = f.add;
+    if (f.div) c.latency.div = f.div;
+    if (f.cmp) c.latency.cmp = f.cmp;
+  }
+
+  if (const YAML::Node n = section(r, root, "divider", {"kind", "seed_bits", "iterations",
+                                                         "quotient_bits", "bits_per_cycle"})) {
+    DividerConfig& d = c.divider;
+    if (const YAML::Node k = r.optional(n, "divider", "kind"))
+      d.kind = parse_divider_kind(
+          r.choice(k, "divider.kind", {"exact", "newton_raphson", "digit_recurrence"}));
+    d.seed_bits = read_int(r, n, "divider", "seed_bits", 1, 16, d.seed_bits);
+    d.iterations = read_int(r, n, "divider", "iterations", 0, 8, d.iterations);
+    d.quotient_bits = read_int(r, n, "divider", "quotient_bits", 1, 53, d.quotient_bits);
+    d.bits_per_cycle = read_int(r, n, "divider", "bits_per_cycle", 1, 53, d.bits_per_cycle);
+  }
+
+  if (c.format.kind == FormatKind::fixed && c.divider.kind == DividerKind::newton_raphson &&
+      c.format.int_bits < 3)
+    r.fail(root["divider"], "divider.kind",
+           "divider.kind newton_raphson in fixed point needs arith.int_bits >= 3 (it holds 2)");
+
+  if (const YAML::Node n = section(r, root, "error", {"rays", "max_pairs"})) {
+    c.error.rays = read_int(r, n, "error", "rays", 0, 1 << 30, c.error.rays);
+    if (const YAML::Node m = r.optional(n, "error", "max_pairs"))
+      c.error.max_pairs =
+          static_cast<std::uint64_t>(r.integer(m, "error.max_pairs", 1, std::int64_t{1} << 40));
   }
 
   if (const YAML::Node n =
@@ -232,6 +292,9 @@ CostConfig cost_defaults() {
       {"fp32", {{7700, 3.7}, {4184, 0.9}, {464, 2.11}, {137, 0.1}}},
       {"fp16", {{1640, 1.1}, {1360, 0.4}, {232, 0.53}, {67, 0.05}}},
       {"bf16", {{867, 0.58}, {1360, 0.4}, {179, 0.31}, {67, 0.05}}},
+      // Integer units of 32 bits (Horowitz), scaled to the word: multiplier and divider by
+      // (bits/32)^2, adder and comparator by bits/32 (resources.cpp).
+      {"fixed", {{3495, 3.1}, {137, 0.1}, {607, 3.61}, {137, 0.1}}},
   };
   c.register_bit = {4.522, 0.0};
   c.memory_bit = {0.346, 10.0 / 64.0};
@@ -262,11 +325,31 @@ nlohmann::json config_to_json(const Config& c) {
   j["sim"] = {{"engine", c.sim_engine == SimEngine::threads ? "threads"
                          : c.sim_engine == SimEngine::fast  ? "fast"
                                                             : "auto"}};
-  j["arith"] = {{"format", c.arith_format}};
+  j["arith"] = {{"format", c.arith_format},
+                {"int_bits", c.format.int_bits},
+                {"frac_bits", c.format.frac_bits},
+                {"rounding", to_string(c.format.rounding)},
+                {"overflow", to_string(c.format.overflow)}};
+  nlohmann::json by_format = nlohmann::json::object();
+  for (const LatencyConfig::FormatRow& f : c.latency.by_format) {
+    nlohmann::json row = nlohmann::json::object();
+    if (f.mul) row["mul"] = f.mul;
+    if (f.add) row["add"] = f.add;
+    if (f.div) row["div"] = f.div;
+    if (f.cmp) row["cmp"] = f.cmp;
+    by_format[f.format] = row;
+  }
   j["latency"] = {{"mul", c.latency.mul},
                   {"add", c.latency.add},
                   {"div", c.latency.div},
-                  {"cmp", c.latency.cmp}};
+                  {"cmp", c.latency.cmp},
+                  {"by_format", by_format}};
+  j["divider"] = {{"kind", to_string(c.divider.kind)},
+                  {"seed_bits", c.divider.seed_bits},
+                  {"iterations", c.divider.iterations},
+                  {"quotient_bits", c.divider.quotient_bits},
+                  {"bits_per_cycle", c.divider.bits_per_cycle}};
+  j["error"] = {{"rays", c.error.rays}, {"max_pairs", c.error.max_pairs}};
   j["rom"] = {{"values", rom_values_name(c.rom.values)},
               {"entries", c.rom.entries},
               {"word_frac_bits", c.rom.word_frac_bits},

@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "divider_config.h"
 #include "key_override.h"
+#include "number_format.h"
 
 namespace raycross {
 
@@ -21,11 +23,26 @@ enum class ComparatorKind { sequential, tree };  // one result per compare, or a
 // fast_engine.h, or the fast one whenever it supports the configuration.
 enum class SimEngine { automatic, threads, fast };
 
-struct LatencyConfig {
+struct UnitLatencies {
   int mul = 3;  // M1: one multiplier
   int add = 1;  // A1: one adder
-  int div = 12; // the divider of t = -dev/div
+  int div = 12; // the exact divider of t = -dev/div (the other dividers' follow from divider.*)
   int cmp = 1;  // one comparator
+};
+
+struct LatencyConfig : UnitLatencies {
+  // Per datapath format: the row of the active arith.format replaces the values it lists.
+  struct FormatRow {
+    std::string format;
+    int mul = 0, add = 0, div = 0, cmp = 0;  // 0: not listed
+  };
+  std::vector<FormatRow> by_format;
+};
+
+// The error report against the exact reference (error_metrics.h) on a sample of the rays.
+struct ErrorConfig {
+  int rays = 256;                       // rays compared, evenly spaced over the scene's; 0: off
+  std::uint64_t max_pairs = 20000;      // at most this many ray-object pairs (fewer rays)
 };
 
 struct RomConfig {
@@ -99,7 +116,10 @@ struct Config {
   int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
   double clock_period_ns = 1.0; // only scales the VCD time axis
   SimEngine sim_engine = SimEngine::automatic;
-  std::string arith_format = "fp64";
+  std::string arith_format = "fp64";  // the format's kind: fp64, fp32, fp16, bf16, fixed
+  NumberFormat format;                // the datapath format (number_format.h)
+  DividerConfig divider;              // the divider model of CR (divider_core.h)
+  ErrorConfig error;
   LatencyConfig latency;
   RomConfig rom;
   StageConfig mtr2;

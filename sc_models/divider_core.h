@@ -26,25 +26,12 @@
 #include <string>
 
 #include "cr_core.h"
+#include "divider_config.h"
 #include "number_format.h"
 
 namespace raycross {
 
-enum class DividerKind { exact, newton_raphson, digit_recurrence };
 
-struct DividerConfig {
-  DividerKind kind = DividerKind::exact;
-  int seed_bits = 8;       // newton_raphson: the seed table has 2^seed_bits entries (1..16)
-  int iterations = 2;      // newton_raphson: refinement steps (0..8)
-  int quotient_bits = 24;  // digit_recurrence: quotient bits produced (1..53)
-  int bits_per_cycle = 1;  // digit_recurrence: radix-2 stages evaluated per cycle (>= 1)
-};
-
-// Throws std::invalid_argument for parameters out of the ranges above.
-void validate(const DividerConfig& config);
-// "exact", "newton_raphson", "digit_recurrence".
-DividerKind parse_divider_kind(const std::string& name);
-const char* to_string(DividerKind kind);
 
 // Cycles of one division: exact_div for the exact divider, the formulas above otherwise.
 std::uint64_t divider_latency(const DividerConfig& config, std::uint64_t mul, std::uint64_t add,

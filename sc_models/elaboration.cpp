@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "comparator_core.h"
+#include "reference.h"
 #include "input_error.h"
 #include "rom_core.h"
 
@@ -36,15 +37,15 @@ bool identity_matrix(const RotationMatrix& d) {
   return true;
 }
 
-// O - P cannot overflow for any ray and object (an infinite w would turn w * 0 into NaN in
-// the full TO but not in a translating one).
-bool differences_finite(const Scene& scene) {
+// O, P and O - P cannot overflow in the datapath's format for any ray and object (an infinite
+// component w would turn w * 0 into NaN in the full TO but not in a translating one).
+bool differences_finite(const Scene& scene, const NumberFormat& format) {
   double origin = 0.0, position = 0.0;
   for (const Ray& ray : scene.rays)
     for (int c = 0; c < 3; ++c) origin = std::max(origin, std::fabs(ray.origin[c]));
   for (const Object& o : scene.objects)
     for (int c = 0; c < 3; ++c) position = std::max(position, std::fabs(o.position[c]));
-  return origin + position < 0x1p1023;
+  return origin + position < max_finite(format) / 2;
 }
 
 bool any_negative_zero_in_rays(const Scene& scene) {
@@ -130,14 +131,15 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   if (constant_pose) {
     p.rom = false;
     p.mtr2 = false;
-    p.constant_matrix = mtr2_matrix(lookups.front());
+    p.constant_matrix = mtr2_matrix(datapath(config), lookups.front());
     const std::string why = "every object reads the same sin/cos (one pose for the whole scene): "
                             "D is a constant register";
     p.elided.push_back({"top.rom", "rom+mtr2", why});
     p.elided.push_back({"top.cross.lane_*.mtr2", "rom+mtr2", why});
     p.rom_entries = 0;
 
-    if (identity_matrix(*p.constant_matrix) && !any_negative_zero_in_rays(scene)) {
+    if (identity_matrix(*p.constant_matrix) && !any_negative_zero_in_rays(scene) &&
+        differences_finite(scene, config.format)) {
       const bool at_origin = std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
         return o.position.x == 0.0 && o.position.y == 0.0 && o.position.z == 0.0;
       });
@@ -146,7 +148,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
         p.elided.push_back({"top.cross.lane_*.to", "to",
                             "identity poses (D = I, every position 0): the ray is already in "
                             "object coordinates"});
-      } else if (differences_finite(scene)) {
+      } else {
         p.to = ToForm::translate;
         p.elided.push_back({"top.cross.lane_*.to.rotate", "to.rotate",
                             "D = I and no ray has a -0.0 component: D (O - P) = O - P and "

@@ -7,9 +7,9 @@
 // Rules (docs/elaboration.md):
 //   rom+mtr2   every object reads the same sin/cos from the ROM (e.g. all angles zero): the
 //              matrix D is a constant of the scene, held in a register; no ROM, no MTR2.
-//   to.rotate  that constant D is the identity (diagonal exactly 1, the rest +-0) and no ray
-//              has a -0.0 component: D (O - P) = O - P and D V = V bit for bit; TO only
-//              translates (three adders, latency A1).
+//   to.rotate  that constant D is the identity (diagonal exactly 1, the rest +-0), no ray
+//              has a -0.0 component and no coordinate can overflow: D (O - P) = O - P and
+//              D V = V bit for bit; TO only translates (three adders, latency A1).
 //   to         and every position is zero: O - P = O as well; no TO at all.
 //   lanes      fewer objects than kpr: only K_ob lanes (one group per ray).
 //   merge      one group per ray: the tree comparator's merge with earlier groups is not built.

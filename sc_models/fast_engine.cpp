@@ -238,7 +238,7 @@ Measurements run_fast_engine(const ModelContext& ctx) {
         lane.result.read(taken);
         ++out.comparator.items;
         const CrResult result =
-            object_result(scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
+            object_result(ctx.arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
         if (tree) {
           cmp_time = taken;
           offer(group_best, static_cast<std::int64_t>(object), result);

@@ -20,6 +20,7 @@ struct ModelContext {
   ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
       : config(c),
         scene(s),
+        arith(datapath(c)),
         lookups(rom_lookups(s, rom)),
         plan(plan_elaboration(c, s, lookups)),
         timing(c, plan),
@@ -27,6 +28,7 @@ struct ModelContext {
 
   const Config& config;
   const Scene& scene;
+  DividerArith arith;               // the datapath: number format and divider
   std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
   ElaborationPlan plan;
   BlockTiming timing;

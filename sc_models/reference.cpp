@@ -17,26 +17,31 @@ std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
 
 CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
                        const Ray& ray) {
-  const Object& obj = scene.objects[object];
-  const RotationMatrix d = mtr2_matrix(pose);
-  const LocalRay local = to_transform(d, ray.origin, ray.direction, obj.position);
-  return cr_test(scene.prototypes[obj.prototype], local);
+  return object_result(Fp64Arith{}, scene, pose, object, ray);
 }
 
 ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom)
-    : m_scene(scene), m_own_lookups(rom_lookups(scene, rom)), m_lookups(m_own_lookups) {}
+    : m_scene(scene),
+      m_own_lookups(rom_lookups(scene, rom)),
+      m_lookups(m_own_lookups),
+      m_arith(NumberFormat::fp64(), DividerConfig{}) {}
 
 ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups)
-    : m_scene(scene), m_lookups(lookups) {}
+    : m_scene(scene), m_lookups(lookups), m_arith(NumberFormat::fp64(), DividerConfig{}) {}
+
+ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
+                               const DividerArith& arith)
+    : m_scene(scene), m_lookups(lookups), m_arith(arith) {}
 
 NearestHit ReferenceModel::trace(const Ray& ray) const {
   NearestHit best;
   for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
     const Object& obj = m_scene.objects[i];
     // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.
-    const RotationMatrix d = mtr2_matrix(m_lookups[i]);
-    const LocalRay local = to_transform(d, ray.origin, ray.direction, obj.position);
-    offer(best, static_cast<std::int64_t>(i), cr_test(m_scene.prototypes[obj.prototype], local));
+    const RotationMatrix d = mtr2_matrix(m_arith, m_lookups[i]);
+    const LocalRay local = to_transform(m_arith, d, ray.origin, ray.direction, obj.position);
+    offer(best, static_cast<std::int64_t>(i),
+          cr_test(m_arith, m_scene.prototypes[obj.prototype], local));
   }
   return best;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "comparator_core.h"
+#include "divider_core.h"
 #include "rom_core.h"
 #include "scene.h"
 
@@ -16,7 +17,21 @@ namespace raycross {
 // ROM, looked up once per object rather than once per ray and object.
 std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom);
 
-// Result of one object for one ray, through MTR2, TO and CR.
+// The configured datapath: its number format with its divider (fp64 and the exact divider:
+// plain double arithmetic).
+inline DividerArith datapath(const Config& config) {
+  return DividerArith(config.format, config.divider);
+}
+
+// Result of one object for one ray, through MTR2, TO and CR in the datapath `a`.
+template <class A>
+CrResult object_result(const A& a, const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                       const Ray& ray) {
+  const Object& obj = scene.objects[object];
+  const RotationMatrix d = mtr2_matrix(a, pose);
+  const LocalRay local = to_transform(a, d, ray.origin, ray.direction, obj.position);
+  return cr_test(a, scene.prototypes[obj.prototype], local);
+}
 CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
                        const Ray& ray);
 
@@ -25,6 +40,9 @@ class ReferenceModel {
   ReferenceModel(const Scene& scene, const SinCosRom& rom);
   // With the ROM lookups already made (the model's own, shared to save memory at scale).
   ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups);
+  // In a configured datapath (the golden model of a reduced-precision run).
+  ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
+                 const DividerArith& arith);
   NearestHit trace(const Ray& ray) const;
   std::vector<NearestHit> trace_all() const;
 
@@ -32,6 +50,7 @@ class ReferenceModel {
   const Scene& m_scene;
   std::vector<PoseSinCos> m_own_lookups;  // empty when shared
   const std::vector<PoseSinCos>& m_lookups;
+  DividerArith m_arith;
 };
 
 }  // namespace raycross

@@ -56,6 +56,8 @@ unsigned word_bits(const Config& config) {
   if (config.arith_format == "fp64") return 64;
   if (config.arith_format == "fp32") return 32;
   if (config.arith_format == "fp16" || config.arith_format == "bf16") return 16;
+  if (config.arith_format == "fixed")
+    return static_cast<unsigned>(config.format.int_bits + config.format.frac_bits);
   throw std::logic_error("word_bits: unknown format " + config.arith_format);
 }
 
@@ -233,15 +235,29 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
 }
 
 namespace {
-const FormatCost& format_cost(const Config& config) {
+// The cost row of the datapath format; a fixed-point row is for 32-bit units, scaled to the
+// word (multiplier and divider quadratically, adder and comparator linearly).
+FormatCost format_cost(const Config& config) {
   const FormatCost* f = config.cost.find(config.arith_format);
   if (!f) throw std::logic_error("no cost table for format " + config.arith_format);
-  return *f;
+  FormatCost c = *f;
+  if (config.arith_format == "fixed") {
+    const double s = word_bits(config) / 32.0;
+    for (OperatorCost* o : {&c.mul, &c.div}) {
+      o->area_um2 *= s * s;
+      o->energy_pj *= s * s;
+    }
+    for (OperatorCost* o : {&c.add, &c.cmp}) {
+      o->area_um2 *= s;
+      o->energy_pj *= s;
+    }
+  }
+  return c;
 }
 }  // namespace
 
 double area_um2(const Config& config, const ResourceCount& r) {
-  const FormatCost& f = format_cost(config);
+  const FormatCost f = format_cost(config);
   const CostConfig& c = config.cost;
   return static_cast<double>(r.multipliers) * f.mul.area_um2 +
          static_cast<double>(r.adders) * f.add.area_um2 +
@@ -252,7 +268,7 @@ double area_um2(const Config& config, const ResourceCount& r) {
 }
 
 double energy_pj(const Config& config, const ActionCounts& a) {
-  const FormatCost& f = format_cost(config);
+  const FormatCost f = format_cost(config);
   const CostConfig& c = config.cost;
   return static_cast<double>(a.mul) * f.mul.energy_pj + static_cast<double>(a.add) * f.add.energy_pj +
          static_cast<double>(a.div) * f.div.energy_pj + static_cast<double>(a.cmp) * f.cmp.energy_pj +

@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bottleneck.h"
+#include "error_metrics.h"
+#include "exact_reference.h"
 #include "fast_engine.h"
 #include "input_error.h"
 #include "reference.h"
@@ -223,6 +225,32 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   return j;
 }
 
+// The model's results against the exact reference on an evenly spaced sample of the rays, with
+// the ROM's own sin/cos (the datapath's error) and with high-precision ones (the total error).
+json error_report(const Config& config, const Scene& scene, const std::vector<PoseSinCos>& lookups,
+                  const std::vector<NearestHit>& model) {
+  const std::uint64_t rays = scene.rays.size(), objects = scene.objects.size();
+  std::uint64_t sample = std::min<std::uint64_t>(rays, static_cast<std::uint64_t>(config.error.rays));
+  if (objects > 0) sample = std::min<std::uint64_t>(sample, config.error.max_pairs / objects);
+  json j = {{"rays_sampled", sample}, {"of_rays", rays}};
+  if (sample == 0) {
+    j["skipped"] = config.error.rays == 0 ? "error.rays is 0"
+                                          : "rays x objects exceeds error.max_pairs for one ray";
+    return j;
+  }
+  const ExactReference datapath_exact(scene, lookups);
+  const ExactReference total_exact(scene);
+  ErrorMetrics datapath(config.format), total(config.format);
+  for (std::uint64_t i = 0; i < sample; ++i) {
+    const std::size_t r = static_cast<std::size_t>(i * rays / sample);
+    datapath.add(model[r], datapath_exact.trace(scene.rays[r]));
+    total.add(model[r], total_exact.trace(scene.rays[r]));
+  }
+  j["datapath"] = datapath.to_json();  // ROM values taken as exact: the arithmetic's error
+  j["total"] = total.to_json();        // against exact sin/cos: arithmetic and ROM together
+  return j;
+}
+
 void print_summary(std::ostream& out, const json& s, const RunOptions& o, const fs::path& dir,
                    const std::string& vcd) {
   const auto pct = [](double x) {
@@ -252,6 +280,17 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << " mm^2 (full " << res["full"]["area_um2"].get<double>() / 1e6 << "), energy "
       << std::setprecision(1) << res["built"]["energy_per_ray_pj"].get<double>() / 1e3
       << " nJ per ray (full " << res["full"]["energy_per_ray_pj"].get<double>() / 1e3 << ")\n";
+  const json& er = s["error"];
+  if (er.contains("total")) {
+    const json& t = er["total"];
+    out << "  error vs exact (" << er["rays_sampled"] << " rays, " << t["format"].get<std::string>()
+        << "): hits disagree " << t["hit_disagree"]["count"] << " (95% bound "
+        << pct(t["hit_disagree"]["upper95"].get<double>()) << "), objects "
+        << t["object_disagree"]["count"] << ", faces " << t["face_disagree"]["count"]
+        << ", t_rel_max " << std::scientific << std::setprecision(2)
+        << (t["t_rel_max"].is_number() ? t["t_rel_max"].get<double>() : 0.0) << std::fixed
+        << "\n";
+  }
   const json& bn = s["bottleneck"];
   out << "  bottleneck: " << bn["block"].get<std::string>() << " (its bound is "
       << pct(bn["utilisation"].get<double>()) << " of the cycles)\n";
@@ -328,7 +367,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const ModelContext& ctx = fast ? *fast_ctx : top->context();
 
     const auto ref_start = std::chrono::steady_clock::now();
-    const ReferenceModel reference(scene, ctx.lookups);
+    const ReferenceModel reference(scene, ctx.lookups, ctx.arith);
     const Scoreboard sb = check(measured.outcomes.results, reference.trace_all());
     const double reference_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - ref_start).count();
@@ -341,6 +380,10 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     json stats = collect_stats(measured, ctx, config, scene, sb, sim_seconds, wall,
                                o.config_path, o.scene_path);
     stats["reference_seconds"] = reference_seconds;
+    const auto error_start = std::chrono::steady_clock::now();
+    stats["error"] = error_report(config, scene, ctx.lookups, measured.outcomes.results);
+    stats["error_seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - error_start).count();
     stats["scene_load_seconds"] = load_seconds;
     stats_file.write(stats.dump(2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).

@@ -1,11 +1,14 @@
 #include "timing.h"
 
+#include "divider_core.h"
+
 namespace raycross {
 
 BlockTiming::BlockTiming(const Config& c)
     : mul(static_cast<Cycles>(c.latency.mul)),
       add(static_cast<Cycles>(c.latency.add)),
-      div(static_cast<Cycles>(c.latency.div)),
+      div(divider_latency(c.divider, static_cast<Cycles>(c.latency.mul),
+                          static_cast<Cycles>(c.latency.add), static_cast<Cycles>(c.latency.div))),
       cmp(static_cast<Cycles>(c.latency.cmp)),
       rom_latency(static_cast<Cycles>(c.rom.latency)),
       rom_ports(static_cast<Cycles>(c.rom.ports)),

@@ -43,10 +43,14 @@ class ToBlock : public LaneStage<In, LocalRayJob>, public ResourceReporter {
     const Object& obj = ctx.scene.objects[j.object];
     const Cycles latency = ctx.timing.to_latency();
     // With D = I (and the plan's conditions) the rotation returns its input bit for bit.
-    const LocalRay local = ctx.plan.to == ToForm::translate
-                               ? LocalRay{ray.origin - obj.position, ray.direction}
-                               : to_transform(matrix(input, ctx), ray.origin, ray.direction,
-                                              obj.position);
+    const DividerArith& a = ctx.arith;
+    LocalRay local;
+    if (ctx.plan.to == ToForm::translate) {
+      const glm::dvec3 o = in3(a, ray.origin), p = in3(a, obj.position);
+      local = {{a.sub(o.x, p.x), a.sub(o.y, p.y), a.sub(o.z, p.z)}, in3(a, ray.direction)};
+    } else {
+      local = to_transform(a, matrix(input, ctx), ray.origin, ray.direction, obj.position);
+    }
     return {{j, local}, latency, ctx.config.to.pipelined ? 1 : latency};
   }
 };

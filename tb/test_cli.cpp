@@ -215,6 +215,7 @@ json without_wall_time(json s) {
   s.erase("simulation_seconds");
   s.erase("reference_seconds");
   s.erase("scene_load_seconds");
+  s.erase("error_seconds");
   return s;
 }
 

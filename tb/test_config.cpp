@@ -222,7 +222,15 @@ TEST(ConfigReject, BadEnumValues) {
   EXPECT_CONFIG_ERROR("cr: {timing: fast}\n", 1, "cr.timing must be one of: sequential, pipelined");
   EXPECT_CONFIG_ERROR("rom:\n  values: exact\n", 2, "rom.values must be one of: ideal, table");
   EXPECT_CONFIG_ERROR("cross:\n  comparator: heap\n", 2, "cross.comparator must be one of");
-  EXPECT_CONFIG_ERROR("arith: {format: fp16}\n", 1, "arith.format must be one of: fp64");
+  EXPECT_CONFIG_ERROR("arith: {format: fp8}\n", 1,
+                      "arith.format must be one of: fp64, fp32, fp16, bf16, fixed");
+  EXPECT_CONFIG_ERROR("arith: {format: fixed, rounding: up}\n", 1, "arith.rounding");
+  EXPECT_CONFIG_ERROR("divider:\n  kind: srt\n", 2, "divider.kind must be one of");
+  EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 30, frac_bits: 30}\n", 1,
+                      "int_bits + frac_bits must be at most 53");
+  EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 2}\ndivider: {kind: newton_raphson}\n", 2,
+                      "needs arith.int_bits >= 3");
+  EXPECT_CONFIG_ERROR("latency:\n  by_format:\n    fp8: {mul: 1}\n", 3, "latency.by_format");
 }
 
 TEST(ConfigReject, OutOfRange) {
@@ -358,7 +366,7 @@ TEST(ConfigOverrides, BadValuesNameTheOverride) {
                         "trace.lanes[1]");
   EXPECT_OVERRIDE_ERROR("", sets({"rom={values: table, entries: 3}"}),
                         "--set rom={values: table, entries: 3}", "rom.entries");
-  EXPECT_OVERRIDE_ERROR("", sets({"arith.format=fp16"}), "--set arith.format=fp16", "fp64");
+  EXPECT_OVERRIDE_ERROR("", sets({"arith.format=fp8"}), "--set arith.format=fp8", "fp64");
   EXPECT_OVERRIDE_ERROR("", sets({"kpr="}), "--set kpr=", "kpr has no value");
   EXPECT_OVERRIDE_ERROR("", sets({"kpr=[1,"}), "--set kpr=[1,", "cannot parse the value");
   const std::optional<InputError> e = config_error("", sets({"kpr=0"}));
@@ -397,7 +405,8 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
   EXPECT_EQ(j.at("kpr"), 64);
   EXPECT_EQ(j.at("clock_period_ns"), 2.5);
   EXPECT_EQ(j.at("arith").at("format"), "fp64");
-  EXPECT_EQ(j.at("latency"), (nlohmann::json{{"mul", 4}, {"add", 2}, {"div", 20}, {"cmp", 3}}));
+  EXPECT_EQ(j.at("latency"), (nlohmann::json{{"mul", 4}, {"add", 2}, {"div", 20}, {"cmp", 3},
+                                             {"by_format", nlohmann::json::object()}}));
   EXPECT_EQ(j.at("rom"), (nlohmann::json{{"values", "table"},
                                          {"entries", 1024},
                                          {"word_frac_bits", 16},
@@ -418,7 +427,7 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
                                            {"start_cycle", 100},
                                            {"end_cycle", 2000}}));
   EXPECT_EQ(j.at("sim").at("engine"), "auto");
-  EXPECT_EQ(j.size(), 16u);
+  EXPECT_EQ(j.size(), 18u);
   const nlohmann::json d = config_to_json(Config());
   EXPECT_EQ(d.at("rom").at("values"), "ideal");
   EXPECT_EQ(d.at("cr").at("timing"), "sequential");

@@ -1,0 +1,25 @@
+// The divider model's parameters (divider_core.h has the models), apart so that the config can
+// hold them without the kernels.
+#pragma once
+
+#include <string>
+
+namespace raycross {
+
+enum class DividerKind { exact, newton_raphson, digit_recurrence };
+
+struct DividerConfig {
+  DividerKind kind = DividerKind::exact;
+  int seed_bits = 8;       // newton_raphson: the seed table has 2^seed_bits entries (1..16)
+  int iterations = 2;      // newton_raphson: refinement steps (0..8)
+  int quotient_bits = 24;  // digit_recurrence: quotient bits produced (1..53)
+  int bits_per_cycle = 1;  // digit_recurrence: radix-2 stages evaluated per cycle (>= 1)
+};
+
+// Throws std::invalid_argument for parameters out of the ranges above.
+void validate(const DividerConfig& config);
+// "exact", "newton_raphson", "digit_recurrence".
+DividerKind parse_divider_kind(const std::string& name);
+const char* to_string(DividerKind kind);
+
+}  // namespace raycross

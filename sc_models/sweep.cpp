@@ -393,7 +393,8 @@ std::string json_field(const json& parent, const char* key) {
 const char* const kStatColumns =
     "cycles,cycles_per_ray,rays,objects,kpr,bottleneck,bottleneck_utilisation,wall_seconds,"
     "config_hash,version,seed,lanes_built,area_um2,energy_per_ray_pj,full_area_um2,"
-    "full_energy_per_ray_pj";
+    "full_energy_per_ray_pj,error_rays,hit_disagree_rate,object_disagree_rate,"
+    "face_disagree_rate,t_rel_max,t_rel_rms,datapath_hit_disagree_rate,datapath_t_rel_max";
 
 std::string csv_header(const Sweep& s) {
   std::string h = "point";
@@ -422,6 +423,18 @@ std::string csv_row(const Sweep& s, const Point& p, const json& stats) {
   row += "," + json_field(stats, "lanes_built") + "," + json_field(built, "area_um2") + "," +
          json_field(built, "energy_per_ray_pj") + "," + json_field(full, "area_um2") + "," +
          json_field(full, "energy_per_ray_pj");
+  // The error report against the exact reference: total, then the datapath's share.
+  const auto part = [&](const char* side) {
+    return stats.contains("error") && stats["error"].contains(side) ? stats["error"][side] : json();
+  };
+  const json total = part("total"), datapath = part("datapath");
+  const auto rate_of = [](const json& e, const char* key) {
+    return e.contains(key) ? json_field(e[key], "rate") : std::string();
+  };
+  row += "," + json_field(total, "rays") + "," + rate_of(total, "hit_disagree") + "," +
+         rate_of(total, "object_disagree") + "," + rate_of(total, "face_disagree") + "," +
+         json_field(total, "t_rel_max") + "," + json_field(total, "t_rel_rms") + "," +
+         rate_of(datapath, "hit_disagree") + "," + json_field(datapath, "t_rel_max");
   return row + "\n";
 }
 

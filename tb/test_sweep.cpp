@@ -35,7 +35,9 @@ using Row = std::vector<std::string>;
 const std::vector<std::string> kStatColumns = {
     "cycles", "cycles_per_ray", "rays",     "objects", "kpr",  "bottleneck",
     "bottleneck_utilisation",   "wall_seconds", "config_hash", "version", "seed",
-    "lanes_built", "area_um2", "energy_per_ray_pj", "full_area_um2", "full_energy_per_ray_pj"};
+    "lanes_built", "area_um2", "energy_per_ray_pj", "full_area_um2", "full_energy_per_ray_pj",
+    "error_rays", "hit_disagree_rate", "object_disagree_rate", "face_disagree_rate", "t_rel_max",
+    "t_rel_rms", "datapath_hit_disagree_rate", "datapath_t_rel_max"};
 
 std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;

@@ -68,6 +68,7 @@ add_library(raycross_sc STATIC
   sc_models/run.cpp
   sc_models/sweep.cpp
   sc_models/scene_command.cpp
+  sc_models/stability.cpp
 )
 target_link_libraries(raycross_sc PUBLIC raycross_core)
 
@@ -114,4 +115,5 @@ if(RAYCROSS_TESTS)
   raycross_test(test_paper_reproduction)
   raycross_test(test_elaboration)
   raycross_test(test_datapath)
+  raycross_test(test_stability)
 endif()

@@ -10,6 +10,7 @@
 
 #include "run.h"
 #include "scene_command.h"
+#include "stability.h"
 #include "sweep.h"
 
 // The library's banner would precede every summary and every error. It is printed before
@@ -76,6 +77,14 @@ int sc_main(int argc, char* argv[]) {
                         "object table (CSV); a scene YAML using it is written beside it")
       ->required();
 
+  raycross::StabilityOptions stability;
+  stability.catalogue = "scenes/stiff/cases.yaml";
+  CLI::App* stability_cmd = app.add_subcommand(
+      "stability", "run the stiff and extreme cases in every datapath format");
+  stability_cmd->add_option("--catalogue", stability.catalogue,
+                            "the cases (default: scenes/stiff/cases.yaml)");
+  stability_cmd->add_option("--out", stability.out_csv, "also write the table as CSV");
+
   try {
     app.parse(argc, argv);
     if (*sweep_cmd && !shard.empty() &&
@@ -98,5 +107,6 @@ int sc_main(int argc, char* argv[]) {
     return raycross::sweep_command(sweep, std::cout, std::cerr);
   }
   if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
+  if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
   return 2;
 }

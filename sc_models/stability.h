@@ -1,0 +1,58 @@
+// `raycross stability`: the catalogue of stiff and extreme cases (scenes/stiff/cases.yaml) run
+// in every datapath format against the exact reference (high-precision sin/cos), as a table of
+// case, format, pass or fail and the worst error against the format's bound.
+//
+// A ray passes when the datapath agrees with the exact reference on hit or miss, on the nearest
+// object (unless the exact reference has a tie there, which the lowest-index rule decides) and
+// on the entry face (unless the exact entry faces tie), gives a finite t, and its t is within
+// the bound |t - t_exact| <= 64 u (|t_exact| + 1), u = 2^-p the format's unit roundoff (for
+// fixed point, 2^-frac_bits): a few dozen roundings, the count on the way to t. A case passes
+// when every ray does. Each case lists the formats that may fail it and why (the error bound
+// that does not hold there); a failure in any other format is unexpected.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "number_format.h"
+
+namespace raycross {
+
+struct StabilityCase {
+  std::string name;
+  std::string scene_file;                 // resolved path
+  std::string what;                       // one line: what the case exercises
+  std::vector<std::string> may_fail;      // format names allowed to fail
+  std::string why;                        // why those formats may fail
+};
+
+struct StabilityOutcome {
+  std::string case_name, format;
+  std::size_t rays = 0, failed_rays = 0;
+  double worst = 0.0;   // largest |t - t_exact| / bound over rays both hit on the same object
+  bool pass = false;
+  bool allowed = false;  // a failure the case allows for this format
+  std::string first_failure;  // what went wrong on the first failing ray
+};
+
+// Reads the catalogue; InputError (file:line) for a bad entry or a scene that does not load.
+std::vector<StabilityCase> load_stability_catalogue(const std::string& path);
+
+// The formats every case runs in: fp64, fp32, fp16, bf16 and Q20.24 fixed point.
+std::vector<NumberFormat> stability_formats();
+// The catalogue name of a format ("fixed" for any fixed layout).
+std::string stability_format_name(const NumberFormat& format);
+
+StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& format);
+
+struct StabilityOptions {
+  std::string catalogue;  // scenes/stiff/cases.yaml
+  std::string out_csv;    // optional: the table as CSV
+};
+
+// Prints the table; exit status 0 when every failure is an allowed one, 3 otherwise, 2 for
+// invalid input.
+int stability_command(const StabilityOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace raycross

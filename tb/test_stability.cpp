@@ -1,0 +1,181 @@
+// The stiff and extreme cases (scenes/stiff/cases.yaml) in every format: fp64 passes every
+// case, each reduced format fails only where its error bound says it may; the properties some
+// cases exist for; rejections at load; the `raycross stability` command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cli_util.h"
+#include "error_metrics.h"
+#include "input_error.h"
+#include "reference.h"
+#include "scene.h"
+#include "stability.h"
+
+namespace raycross {
+namespace {
+
+using tb::source_path;
+
+const std::vector<StabilityCase>& catalogue() {
+  static const std::vector<StabilityCase> cases =
+      load_stability_catalogue(source_path("scenes/stiff/cases.yaml"));
+  return cases;
+}
+
+class StiffCase : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(StiffCase, Fp64PassesAndReducedFormatsFailOnlyWhereAllowed) {
+  const StabilityCase& c = catalogue().at(GetParam());
+  SCOPED_TRACE(c.name);
+  for (const NumberFormat& f : stability_formats()) {
+    const StabilityOutcome o = run_stability_case(c, f);
+    SCOPED_TRACE(o.format);
+    if (f.kind == FormatKind::fp64) {
+      EXPECT_TRUE(o.pass) << o.first_failure;
+    } else if (!o.pass) {
+      EXPECT_TRUE(o.allowed) << o.first_failure;
+    }
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<std::size_t>& info) {
+  return catalogue().at(info.param).name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, StiffCase, ::testing::Range<std::size_t>(0, 19), case_name);
+
+TEST(StiffCatalogue, CoversTheListedCases) {
+  ASSERT_EQ(catalogue().size(), 19u);
+  for (const char* name : {"axis_div0", "in_face_plane", "along_edge", "through_vertex",
+                           "grazing_edge", "origin_on_face", "origin_inside", "behind",
+                           "negative_zero", "nearly_parallel", "far_face_on", "far_oblique",
+                           "thin_slabs", "gimbal_lock", "angle_wrap", "shared_face", "equal_t",
+                           "log_coordinates", "fixed_overflow"}) {
+    bool found = false;
+    for (const StabilityCase& c : catalogue()) found = found || c.name == name;
+    EXPECT_TRUE(found) << name;
+  }
+}
+
+// A format's failures must be explained: an allowance that the case does not need is kept
+// honest by the reverse check, every allowed format does fail somewhere in the catalogue.
+TEST(StiffCatalogue, EveryAllowanceIsNeeded) {
+  for (const StabilityCase& c : catalogue())
+    for (const NumberFormat& f : stability_formats()) {
+      const StabilityOutcome o = run_stability_case(c, f);
+      if (o.allowed) {
+        EXPECT_FALSE(o.pass) << c.name << " " << o.format << " passes: drop it";
+      }
+    }
+}
+
+NearestHit trace(const Scene& s, const NumberFormat& f, std::size_t ray) {
+  const SinCosRom rom(RomConfig{});
+  return trace_in_datapath(DividerArith(f, DividerConfig{}), s, rom_lookups(s, rom), s.rays[ray]);
+}
+
+TEST(StiffProperties, NoRayPassesBetweenObjectsSharingAFace) {
+  const Scene s = load_scene(source_path("scenes/stiff/shared_face.yaml"));
+  for (const NumberFormat& f : stability_formats())
+    for (std::size_t r = 0; r < s.rays.size(); ++r)
+      EXPECT_TRUE(trace(s, f, r).hit) << f.name() << " ray " << r;
+}
+
+// Rays 2k and 2k + 1 see equivalent poses of the same box from the same relative place.
+void expect_equivalent_pairs(const char* scene_file, std::size_t stride) {
+  const Scene s = load_scene(source_path(scene_file));
+  for (std::size_t r = 0; r + stride < s.rays.size(); r += stride + (stride == 1 ? 1 : 0)) {
+    const NearestHit a = trace(s, NumberFormat::fp64(), r);
+    const NearestHit b = trace(s, NumberFormat::fp64(), r + stride);
+    ASSERT_TRUE(a.hit && b.hit) << r;
+    EXPECT_EQ(a.face, b.face) << r;
+    EXPECT_NEAR(a.t, b.t, 1e-12 * std::fabs(a.t)) << r;
+  }
+}
+
+TEST(StiffProperties, GimbalLockedTriplesGiveTheSameResult) {
+  expect_equivalent_pairs("scenes/stiff/gimbal_lock.yaml", 1);
+}
+
+TEST(StiffProperties, WrappedAnglesGiveTheSameResult) {
+  const Scene s = load_scene(source_path("scenes/stiff/angle_wrap.yaml"));
+  // 0 = 360 = 720 and -180 = 180: the matrices are the same bits, so are the results.
+  const NearestHit a = trace(s, NumberFormat::fp64(), 0), b = trace(s, NumberFormat::fp64(), 1);
+  const NearestHit c = trace(s, NumberFormat::fp64(), 2), d = trace(s, NumberFormat::fp64(), 3);
+  ASSERT_TRUE(a.hit && c.hit);
+  EXPECT_EQ(a.face, b.face);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(c.face, d.face);
+  EXPECT_EQ(c.t, d.t);
+}
+
+TEST(StiffProperties, EqualTGoesToTheLowestIndex) {
+  const Scene s = load_scene(source_path("scenes/stiff/equal_t.yaml"));
+  for (const NumberFormat& f : stability_formats()) {
+    const NearestHit h = trace(s, f, 0);
+    EXPECT_EQ(h.object, 0) << f.name();
+    EXPECT_EQ(h.hits, 3u) << f.name();
+  }
+}
+
+TEST(StiffRejections, ZeroDirectionsNaNAndInfinityAreRejectedAtLoad) {
+  const std::string head = "objects:\n  - {prototype: faces6, position: [0, 0, 5]}\nrays:\n";
+  for (const char* ray : {"  - {origin: [0, 0, 0], direction: [0, 0, 0]}\n",
+                          "  - {origin: [.nan, 0, 0], direction: [0, 0, 1]}\n",
+                          "  - {origin: [0, 0, 0], direction: [0, .inf, 1]}\n",
+                          "  - {origin: [0, 0, -.inf], direction: [0, 0, 1]}\n"}) {
+    SCOPED_TRACE(ray);
+    try {
+      load_scene_text(head + ray, "s.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 4);
+    }
+  }
+}
+
+TEST(StabilityCommand, PrintsTheTableAndPassesOnTheShippedCatalogue) {
+  tb::TempDir tmp;
+  const tb::Outcome o = tb::run_raycross(
+      {"stability", "--catalogue", source_path("scenes/stiff/cases.yaml"), "--out",
+       (tmp / "stability.csv").string()},
+      tmp);
+  EXPECT_EQ(o.status, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("19 cases x 5 formats: 0 unexpected failures"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("thin_slabs            fp32   4     fail (allowed)"), std::string::npos)
+      << o.out;
+  const std::string csv = tb::slurp(tmp / "stability.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 19 * 5);
+}
+
+TEST(StabilityCommand, AnUnexplainedFailureExitsThree) {
+  tb::TempDir tmp;
+  tb::write_file(tmp / "cases.yaml",
+                 "cases:\n  - {name: thin, scene: " + source_path("scenes/stiff/thin_slabs.yaml") +
+                     ", what: thin slabs}\n");
+  // The scene path is absolute; the catalogue resolves it against its own folder otherwise.
+  const tb::Outcome o =
+      tb::run_raycross({"stability", "--catalogue", (tmp / "cases.yaml").string()}, tmp);
+  EXPECT_EQ(o.status, 3) << o.out;
+  EXPECT_NE(o.out.find("FAIL"), std::string::npos);
+}
+
+TEST(StabilityCommand, ABadCatalogueIsAnInputError) {
+  tb::TempDir tmp;
+  tb::write_file(tmp / "cases.yaml",
+                 "cases:\n  - {name: a, scene: missing.yaml, what: x}\n");
+  const tb::Outcome o =
+      tb::run_raycross({"stability", "--catalogue", (tmp / "cases.yaml").string()}, tmp);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("error: "), std::string::npos) << o.err;
+  tb::write_file(tmp / "cases.yaml",
+                 "cases:\n  - {name: a, scene: x.yaml, what: x, may_fail: [fp16]}\n");
+  const tb::Outcome no_reason =
+      tb::run_raycross({"stability", "--catalogue", (tmp / "cases.yaml").string()}, tmp);
+  EXPECT_EQ(no_reason.status, 2);
+  EXPECT_NE(no_reason.err.find("cases.yaml:2"), std::string::npos) << no_reason.err;
+}
+
+}  // namespace
+}  // namespace raycross

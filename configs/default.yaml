@@ -53,6 +53,8 @@ rom:                    # sin/cos for MTR2, shared by all lanes
   latency: 1            # cycles from a read's grant to its data
   ports: 3              # reads granted per cycle, shared by all lanes (an object needs 3);
                         # 0: every lane has a private ROM (no contention)
+  interpolation: nearest  # table: nearest node, or linear between the two nearest (two reads
+                        # per angle, then M1 + A1; errors (2 pi/N)^2/8 against pi/N)
 
 mtr2:
   pipelined: false      # false: one object at a time; true: accepts one object per cycle

@@ -50,7 +50,8 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
 
   if (config.rom.ports > 0 && timing.mtr2_built)
     b.push_back({"ROM ports", "top.rom",
-                 (rays * objects * 3 + static_cast<Cycles>(config.rom.ports) - 1) /
+                 (rays * objects * timing.rom_reads_per_object +
+                  static_cast<Cycles>(config.rom.ports) - 1) /
                      static_cast<Cycles>(config.rom.ports)});
 
   if (config.cross.groups_in_flight > 0) {

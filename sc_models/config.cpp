@@ -182,7 +182,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   }
 
   if (const YAML::Node n =
-          section(r, root, "rom", {"values", "entries", "word_frac_bits", "latency", "ports"})) {
+          section(r, root, "rom", {"values", "entries", "word_frac_bits", "latency", "ports",
+                                   "interpolation"})) {
     if (const YAML::Node v = r.optional(n, "rom", "values"))
       c.rom.values = r.choice(v, "rom.values", {"ideal", "table"}) == "ideal" ? RomValues::ideal
                                                                              : RomValues::table;
@@ -191,6 +192,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     c.rom.latency = read_int(r, n, "rom", "latency", 1, kMaxCycles, c.rom.latency);
     // 0: every lane has a private ROM (no contention), as configs/default.yaml documents.
     c.rom.ports = read_int(r, n, "rom", "ports", 0, kMaxLanes, c.rom.ports);
+    if (const YAML::Node i = r.optional(n, "rom", "interpolation"))
+      c.rom.linear = r.choice(i, "rom.interpolation", {"nearest", "linear"}) == "linear";
   }
 
   c.mtr2 = read_stage(r, root, "mtr2");
@@ -354,7 +357,8 @@ nlohmann::json config_to_json(const Config& c) {
               {"entries", c.rom.entries},
               {"word_frac_bits", c.rom.word_frac_bits},
               {"latency", c.rom.latency},
-              {"ports", c.rom.ports}};
+              {"ports", c.rom.ports},
+              {"interpolation", c.rom.linear ? "linear" : "nearest"}};
   j["mtr2"] = {{"pipelined", c.mtr2.pipelined}};
   j["to"] = {{"pipelined", c.to.pipelined}};
   j["cr"] = {{"timing", cr_timing_name(c.cr.timing)}};

@@ -51,6 +51,7 @@ struct RomConfig {
   int word_frac_bits = 0;  // fractional bits of a table word; 0 keeps full double (table only)
   int latency = 1;         // cycles from a read's grant to its data
   int ports = 3;           // reads granted per cycle, shared by all lanes; 0: private ROMs
+  bool linear = false;     // table only: interpolate between the two nearest nodes
 };
 
 struct StageConfig {

@@ -109,6 +109,7 @@ ElaborationPlan full_architecture(const Config& config) {
   p.lanes = static_cast<std::uint32_t>(config.kpr);
   p.face_slots = static_cast<std::uint32_t>(config.capacity.faces);
   p.rom_entries = static_cast<std::uint64_t>(config.rom.entries);
+  p.rom_interpolation = config.rom.values == RomValues::table && config.rom.linear;
   p.max_objects = config.capacity.objects;
   p.max_groups = group_count(config.capacity.objects, static_cast<std::uint64_t>(config.kpr));
   p.prototypes = static_cast<std::uint64_t>(config.capacity.prototypes);
@@ -137,6 +138,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     p.elided.push_back({"top.rom", "rom+mtr2", why});
     p.elided.push_back({"top.cross.lane_*.mtr2", "rom+mtr2", why});
     p.rom_entries = 0;
+    p.rom_interpolation = false;
 
     if (identity_matrix(*p.constant_matrix) && !any_negative_zero_in_rays(scene) &&
         differences_finite(scene, config.format)) {
@@ -192,6 +194,24 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     p.max_objects = objects;
     p.max_groups = groups;
     p.prototypes = prototypes;
+  }
+
+  // rom.interpolation: with every angle on a node the interpolators return the node's word.
+  if (p.rom && p.rom_interpolation) {
+    const SinCosRom rom(config.rom);
+    bool on_nodes = true;
+    for (const Object& o : scene.objects)
+      for (int a = 0; a < 3 && on_nodes; ++a) {
+        double f = 0.0;
+        rom.lower_node(o.angles_deg[a], f);
+        on_nodes = f == 0.0;
+      }
+    if (on_nodes) {
+      p.rom_interpolation = false;
+      p.elided.push_back({"top.rom.interpolation", "rom.interpolation",
+                          "every angle falls on a table node: one read per angle, no "
+                          "interpolator"});
+    }
   }
 
   // rom.entries: only the table nodes the scene reads.

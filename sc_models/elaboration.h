@@ -16,6 +16,7 @@
 //   faces      face storage and face counters sized to the largest prototype in the scene.
 //   counters   group, object and prototype counters sized to the scene's counts.
 //   rom.entries  a table ROM that keeps only the nodes the scene reads, where that is fewer.
+//   rom.interpolation  every angle falls on a table node: no interpolators (one read per angle).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +46,7 @@ struct ElaborationPlan {
   bool pruned = false;            // false: the full architecture (--no-prune)
   std::uint32_t lanes = 1;        // lanes built
   bool rom = true;                // the sin/cos ROM
+  bool rom_interpolation = false; // its linear interpolators (rom.interpolation: linear)
   bool mtr2 = true;               // per-lane MTR2
   std::optional<RotationMatrix> constant_matrix;  // D when MTR2 is not built
   ToForm to = ToForm::rotate;

@@ -136,7 +136,8 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   const bool has_to = plan.to != ToForm::none;
   const Cycles mtr2_latency = timing.mtr2_latency();
   const std::size_t mtr2_slots =
-      static_cast<std::size_t>(timing.rom_latency + 3 + timing.mtr2_compute()) + 1;
+      static_cast<std::size_t>(timing.rom_latency + timing.rom_reads_per_object +
+                               timing.mtr2_compute()) + 1;
   const std::size_t to_slots = static_cast<std::size_t>(timing.to_latency()) + 1;
   Cycles cr_slots = 1;
   for (const Prototype& p : scene.prototypes) {
@@ -278,7 +279,7 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   }
 
   if (plan.rom) {
-    out.rom.reads = 3 * objects * scene.rays.size();
+    out.rom.reads = timing.rom_reads_per_object * objects * scene.rays.size();
     out.rom.port_cycles_used = out.rom.reads;
   }
   out.lanes.reserve(lanes.size());

@@ -5,7 +5,7 @@ namespace raycross {
 namespace {
 // Worst-case pipeline depth without ROM contention: the ROM's latency plus the arithmetic.
 std::size_t mtr2_slots(const ModelContext& ctx) {
-  return static_cast<std::size_t>(ctx.timing.rom_latency + Rom::kReadsPerObject +
+  return static_cast<std::size_t>(ctx.timing.rom_latency + ctx.timing.rom_reads_per_object +
                                   ctx.timing.mtr2_compute()) + 1;
 }
 }  // namespace
@@ -18,7 +18,7 @@ Mtr2::Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std:
 
 Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   const Cycles now = m_ctx.now();
-  const Cycles data_ready = m_rom.read(m_lane, Rom::kReadsPerObject);
+  const Cycles data_ready = m_rom.read(m_lane, m_ctx.timing.rom_reads_per_object);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
   return {{job, mtr2_matrix(m_ctx.arith, m_rom.lookup(job.object))}, latency,
           m_ctx.config.mtr2.pipelined ? 1 : latency};

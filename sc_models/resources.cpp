@@ -112,6 +112,11 @@ ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan) {
   if (!plan.rom) return r;
   const std::uint64_t copies = config.rom.ports == 0 ? plan.lanes : 1;
   r.rom_bits = copies * plan.rom_entries * 2 * rom_word_bits(config);
+  // Interpolators a + f (b - a) for the sin and cos of the three angles, per copy.
+  if (plan.rom_interpolation) {
+    r.multipliers = copies * 6;
+    r.adders = copies * 6 * 2;
+  }
   return r;
 }
 
@@ -203,7 +208,14 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   faces *= rays;
 
   ActionCounts a;
-  if (plan.rom) a.rom_bits_read = pairs * 3 * 2 * rom_word_bits(config);
+  if (plan.rom) {
+    const std::uint64_t reads = plan.rom_interpolation ? 6 : 3;  // nodes per object
+    a.rom_bits_read = pairs * reads * 2 * rom_word_bits(config);
+    if (plan.rom_interpolation) {
+      a.mul += pairs * 6;
+      a.add += pairs * 12;
+    }
+  }
   if (plan.mtr2) {
     a.mul += pairs * kMtr2Mul;
     a.add += pairs * kMtr2Add;

@@ -2,7 +2,8 @@
 //
 // Timing contract. The ROM grants up to `rom.ports` reads per cycle; a read granted in cycle c
 // delivers its (sin, cos) pair at c + `rom.latency`. One object needs three reads (psi, theta,
-// gamma). Lanes asking in the same cycle contend and are served in lane order (lane 0 first);
+// gamma), six with linear interpolation (two nodes per angle, then M1 + A1 after the data).
+// Lanes asking in the same cycle contend and are served in lane order (lane 0 first);
 // reads that do not fit go to the next cycles with a free port, after those already granted.
 // `rom.ports` = 0 gives every lane a private three-port ROM: no contention.
 // Arbitration runs once per cycle in which someone asks, after every request of that cycle is
@@ -30,8 +31,6 @@ struct RomStats {
 
 class Rom : public sc_core::sc_module, public ResourceReporter {
  public:
-  static constexpr unsigned kReadsPerObject = 3;
-
   Rom(sc_core::sc_module_name name, const ModelContext& ctx);
 
   // Called from a lane's thread: asks for `reads` reads in the current cycle and returns, in

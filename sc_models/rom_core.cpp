@@ -47,7 +47,10 @@ double quantise_word(double value, int frac_bits) {
 
 }  // namespace
 
-SinCosRom::SinCosRom(const RomConfig& config) : m_ideal(config.values == RomValues::ideal) {
+SinCosRom::SinCosRom(const RomConfig& config)
+    : m_ideal(config.values == RomValues::ideal),
+      m_linear(config.values == RomValues::table && config.linear),
+      m_word_frac_bits(config.word_frac_bits) {
   if (m_ideal) return;
   m_table.resize(static_cast<std::size_t>(config.entries));
   for (int i = 0; i < config.entries; ++i) {
@@ -68,9 +71,27 @@ std::uint32_t SinCosRom::index_of(double degrees) const {
   return static_cast<std::uint32_t>(idx);
 }
 
+std::uint32_t SinCosRom::lower_node(double degrees, double& fraction) const {
+  const double n = static_cast<double>(m_table.size());
+  double position = std::fmod(degrees, 360.0) / 360.0 * n;  // (-n, n)
+  if (position < 0) position += n;
+  double node = std::floor(position);
+  fraction = position - node;  // exact: both lie in the same binade range as position
+  if (node >= n) node -= n;
+  return static_cast<std::uint32_t>(node);
+}
+
 SinCos SinCosRom::read(double degrees) const {
   if (m_ideal) return sincos_degrees(degrees);
-  return m_table[index_of(degrees)];
+  if (!m_linear) return m_table[index_of(degrees)];
+  double f = 0.0;
+  const std::uint32_t i0 = lower_node(degrees, f);
+  const SinCos& a = m_table[i0];
+  if (f == 0.0) return a;  // on a node: the word itself
+  const SinCos& b = m_table[(i0 + 1) % m_table.size()];
+  // The interpolator's output is a ROM-format word again.
+  return {quantise_word(a.sin + f * (b.sin - a.sin), m_word_frac_bits),
+          quantise_word(a.cos + f * (b.cos - a.cos), m_word_frac_bits)};
 }
 
 double SinCosRom::step_degrees() const {

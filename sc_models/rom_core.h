@@ -26,6 +26,10 @@ class SinCosRom {
 
   // Table index an angle reads: round(angle / 360 * entries) wrapped into [0, entries).
   std::uint32_t index_of(double degrees) const;
+  // With linear interpolation: the lower node and the fraction of the step beyond it, in
+  // [0, 1); an angle on a node has fraction 0 and reads that node's words unchanged.
+  std::uint32_t lower_node(double degrees, double& fraction) const;
+  bool linear() const { return m_linear; }
   SinCos read(double degrees) const;
 
   bool ideal() const { return m_ideal; }
@@ -35,6 +39,8 @@ class SinCosRom {
 
  private:
   bool m_ideal;
+  bool m_linear = false;
+  int m_word_frac_bits = 0;
   std::vector<SinCos> m_table;
 };
 

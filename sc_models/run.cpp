@@ -146,7 +146,8 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
       {"port_cycles_used", rs.port_cycles_used},
       {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
                                    (static_cast<double>(cycles) *
-                                    (config.rom.ports ? config.rom.ports : 3 * plan.lanes))
+                                    (config.rom.ports ? config.rom.ports
+                                                      : timing.rom_reads_per_object * plan.lanes))
                              : 0.0},
       {"wait_cycles", rs.wait_cycles},
       {"max_wait", rs.max_wait}};

@@ -14,13 +14,23 @@ BlockTiming::BlockTiming(const Config& c)
       rom_ports(static_cast<Cycles>(c.rom.ports)),
       cr_pipelined(c.cr.timing == CrTiming::pipelined),
       kpr(static_cast<std::uint32_t>(c.kpr)),
-      lanes(kpr) {}
+      lanes(kpr),
+      base_rom_latency(rom_latency) {
+  set_interpolation(c.rom.values == RomValues::table && c.rom.linear);
+}
+
+void BlockTiming::set_interpolation(bool built) {
+  // Two nodes per angle, then a + f (b - a): one multiply and one add after the read.
+  rom_reads_per_object = built ? 6 : 3;
+  rom_latency = base_rom_latency + (built ? mul + add : 0);
+}
 
 BlockTiming::BlockTiming(const Config& c, const ElaborationPlan& plan) : BlockTiming(c) {
   lanes = plan.lanes;
   mtr2_built = plan.mtr2;
   to_form = plan.to;
   comparator_merge = plan.comparator_merge;
+  set_interpolation(plan.rom_interpolation);
 }
 
 Cycles BlockTiming::cr_latency(std::uint32_t faces) const {

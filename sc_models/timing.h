@@ -37,19 +37,25 @@ struct BlockTiming {
   Cycles tree_latency() const;
   // ROM read + MTR2 as built, without ROM contention (0 when MTR2 is elided).
   Cycles mtr2_latency() const { return mtr2_built ? rom_latency + mtr2_compute() : 0; }
+  void set_interpolation(bool built);
   // TO as built: the full to(), only the subtraction O - P, or nothing.
   Cycles to_latency() const {
     return to_form == ToForm::rotate ? to() : to_form == ToForm::translate ? add : 0;
   }
 
   Cycles mul, add, div, cmp;
+  // ROM read to data, including the interpolator (M1 + A1) when it is built.
   Cycles rom_latency, rom_ports;
+  unsigned rom_reads_per_object = 3;  // one per angle, two with interpolation
   bool cr_pipelined;
   std::uint32_t kpr;
   std::uint32_t lanes;            // lanes built (kpr, or fewer when pruned)
   bool mtr2_built = true;
   ToForm to_form = ToForm::rotate;
   bool comparator_merge = true;
+
+ private:
+  Cycles base_rom_latency;  // rom.latency alone
 };
 
 // ceil(log2(n)) for n >= 1.

@@ -409,6 +409,7 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
                                              {"by_format", nlohmann::json::object()}}));
   EXPECT_EQ(j.at("rom"), (nlohmann::json{{"values", "table"},
                                          {"entries", 1024},
+                                         {"interpolation", "nearest"},
                                          {"word_frac_bits", 16},
                                          {"latency", 2},
                                          {"ports", 4}}));

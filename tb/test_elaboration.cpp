@@ -155,6 +155,20 @@ TEST(ElaborationRules, ATableRomKeepsOnlyTheNodesTheSceneReads) {
   EXPECT_FALSE(has_rule(plan_of(c, distinct_poses(3)), "rom.entries"));
 }
 
+TEST(ElaborationRules, AnglesOnTableNodesNeedNoInterpolator) {
+  Config c = pruned(tb::timing_config());
+  c.rom.values = RomValues::table;
+  c.rom.entries = 360;
+  c.rom.linear = true;
+  const ElaborationPlan on_nodes = plan_of(c, distinct_poses(3));  // whole degrees
+  EXPECT_FALSE(on_nodes.rom_interpolation);
+  EXPECT_TRUE(has_rule(on_nodes, "rom.interpolation"));
+  Scene between = distinct_poses(3);
+  between.objects[1].angles_deg.y = 3.5;
+  EXPECT_TRUE(plan_of(c, between).rom_interpolation);
+  EXPECT_FALSE(has_rule(plan_of(c, between), "rom.interpolation"));
+}
+
 TEST(ElaborationRules, WithoutPruningEverythingIsBuilt) {
   Config c = tb::timing_config();
   c.prune = false;
@@ -293,6 +307,24 @@ TEST(ElaborationCycles, FewerLanesChangeCyclesOnlyThroughTheTreeDepth) {
   const Cycles built = fast_cycles(pruned(c), s);
   // ceil(log2 64) + 1 merge = 7 levels against ceil(log2 5) = 3.
   EXPECT_EQ(full - built, 4 * static_cast<Cycles>(c.latency.cmp));
+}
+
+// Without interpolators the ROM answers after its own latency: kpr = 1 and a sequential CR
+// leave only the first object's fill on the critical path, so the run is M1 + A1 shorter.
+TEST(ElaborationCycles, NoInterpolatorShortensTheRomRead) {
+  Config c = tb::timing_config();
+  c.kpr = 1;
+  c.rom.values = RomValues::table;
+  c.rom.entries = 360;
+  c.rom.linear = true;
+  const Scene s = distinct_poses(4);
+  SideBySide run(c, s);
+  EXPECT_FALSE(run.built.context().plan.rom_interpolation);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+  EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
+            static_cast<Cycles>(c.latency.mul + c.latency.add));
+  EXPECT_EQ(run.built.rom->stats.reads, 3u * 4u);
+  EXPECT_EQ(run.full.rom->stats.reads, 6u * 4u);
 }
 
 TEST(ElaborationCycles, SizingRulesChangeNoCycle) {

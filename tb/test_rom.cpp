@@ -183,5 +183,67 @@ TEST(RomModule, PrivateRomsNeverContend) {
   EXPECT_EQ(rom.stats.reads, 6u);
 }
 
+// Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (NUMERICS.md, R1),
+// node words unchanged on nodes, and the word format applied to the interpolated value.
+TEST(RomTable, LinearInterpolationSquaresTheStepError) {
+  for (int entries : {256, 1024, 4096}) {
+    RomConfig nearest_cfg;
+    nearest_cfg.values = RomValues::table;
+    nearest_cfg.entries = entries;
+    RomConfig linear_cfg = nearest_cfg;
+    linear_cfg.linear = true;
+    const SinCosRom nearest(nearest_cfg), linear(linear_cfg);
+    const double step = 2.0 * M_PI / entries;
+    double worst_nearest = 0.0, worst_linear = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      const double deg = -720.0 + 1440.0 * k / 20000.0 + 0.0123;
+      const SinCos exact = sincos_degrees(deg);
+      worst_nearest = std::max(worst_nearest, std::fabs(nearest.read(deg).sin - exact.sin));
+      worst_linear = std::max(worst_linear, std::fabs(linear.read(deg).sin - exact.sin));
+    }
+    EXPECT_LE(worst_nearest, step / 2 * 1.0001) << entries;
+    EXPECT_GT(worst_nearest, step / 2 * 0.9) << entries;
+    EXPECT_LE(worst_linear, step * step / 8 * 1.0001) << entries;
+    EXPECT_GT(worst_linear, step * step / 8 * 0.9) << entries;
+  }
+}
+
+TEST(RomTable, LinearInterpolationOnANodeReadsTheNode) {
+  RomConfig c;
+  c.values = RomValues::table;
+  c.entries = 360;
+  c.word_frac_bits = 12;
+  c.linear = true;
+  const SinCosRom rom(c);
+  RomConfig n = c;
+  n.linear = false;
+  const SinCosRom nearest(n);
+  for (double deg : {0.0, 1.0, 37.0, 359.0, -90.0, 720.0}) {
+    double f = 1.0;
+    rom.lower_node(deg, f);
+    EXPECT_EQ(f, 0.0) << deg;
+    EXPECT_EQ(rom.read(deg).sin, nearest.read(deg).sin) << deg;
+    EXPECT_EQ(rom.read(deg).cos, nearest.read(deg).cos) << deg;
+  }
+  // Half-way between nodes 10 and 11: the mean, rounded to a 12-bit word.
+  const double mid = rom.read(10.5).sin;
+  EXPECT_EQ(mid * 4096.0, std::round(mid * 4096.0));
+  EXPECT_NEAR(mid, 0.5 * (nearest.read(10).sin + nearest.read(11).sin), 0.5 / 4096 + 1e-15);
+  // The wrap from the last node to node 0.
+  EXPECT_NEAR(rom.read(359.5).cos, 0.5 * (nearest.read(359).cos + 1.0), 0.5 / 4096 + 1e-15);
+}
+
+TEST(RomTiming, InterpolationReadsTwoNodesAndAddsAMultiplyAndAnAdd) {
+  Config c = tb::timing_config();
+  c.rom.values = RomValues::table;
+  c.rom.linear = true;
+  const BlockTiming t(c);
+  EXPECT_EQ(t.rom_reads_per_object, 6u);
+  EXPECT_EQ(t.rom_latency, static_cast<Cycles>(c.rom.latency + c.latency.mul + c.latency.add));
+  c.rom.linear = false;
+  EXPECT_EQ(BlockTiming(c).rom_reads_per_object, 3u);
+  EXPECT_EQ(BlockTiming(c).rom_latency, static_cast<Cycles>(c.rom.latency));
+}
+
 }  // namespace
 }  // namespace raycross

@@ -16,7 +16,8 @@ sim:
 arith:                  # the datapath's number format, rounded after every operation
   format: fp64          # fp64, fp32, fp16, bf16 (IEEE, round to nearest even, the format's
                         # range and subnormals) or fixed (two's complement, sc_fix)
-  int_bits: 20          # fixed: integer bits including the sign (int_bits + frac_bits <= 53)
+  int_bits: 20          # fixed: integer bits including the sign (int_bits + frac_bits <= 53);
+                        # auto: as many as the scene's values need (docs/elaboration.md)
   frac_bits: 24         # fixed: fractional bits
   rounding: nearest_even  # fixed: nearest_even, nearest, truncate (towards -inf), truncate_zero
   overflow: saturate    # fixed: saturate or wrap

@@ -116,8 +116,14 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
       c.arith_format = r.choice(f, "arith.format", {"fp64", "fp32", "fp16", "bf16", "fixed"});
     c.format = parse_number_format(c.arith_format);
     NumberFormat& fmt = c.format;
-    fmt.int_bits = read_int(r, n, "arith", "int_bits", 1, 52, fmt.int_bits);
     fmt.frac_bits = read_int(r, n, "arith", "frac_bits", 0, 52, fmt.frac_bits);
+    const YAML::Node ib = r.optional(n, "arith", "int_bits");
+    if (ib && ib.IsScalar() && ib.Scalar() == "auto") {
+      c.int_bits_auto = true;
+      fmt.int_bits = std::max(1, 53 - fmt.frac_bits);
+    } else if (ib) {
+      fmt.int_bits = static_cast<int>(r.integer(ib, "arith.int_bits", 1, 52));
+    }
     if (const YAML::Node m = r.optional(n, "arith", "rounding"))
       fmt.rounding = parse_fixed_rounding(
           r.choice(m, "arith.rounding", {"nearest_even", "nearest", "truncate", "truncate_zero"}));
@@ -329,7 +335,7 @@ nlohmann::json config_to_json(const Config& c) {
                          : c.sim_engine == SimEngine::fast  ? "fast"
                                                             : "auto"}};
   j["arith"] = {{"format", c.arith_format},
-                {"int_bits", c.format.int_bits},
+                {"int_bits", c.int_bits_auto ? nlohmann::json("auto") : nlohmann::json(c.format.int_bits)},
                 {"frac_bits", c.format.frac_bits},
                 {"rounding", to_string(c.format.rounding)},
                 {"overflow", to_string(c.format.overflow)}};

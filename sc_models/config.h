@@ -119,6 +119,9 @@ struct Config {
   SimEngine sim_engine = SimEngine::automatic;
   std::string arith_format = "fp64";  // the format's kind: fp64, fp32, fp16, bf16, fixed
   NumberFormat format;                // the datapath format (number_format.h)
+  // fixed: arith.int_bits is `auto`: the full architecture has the widest word (53 bits) and
+  // elaboration derives the integer bits from the scene's value range (elaboration.h).
+  bool int_bits_auto = false;
   DividerConfig divider;              // the divider model of CR (divider_core.h)
   ErrorConfig error;
   LatencyConfig latency;

@@ -79,6 +79,47 @@ std::uint64_t rom_nodes_read(const Config& config, const Scene& scene) {
   return static_cast<std::uint64_t>(std::count(read.begin(), read.end(), true));
 }
 
+// The datapath with every result's magnitude recorded: the kernels are templates over the
+// arithmetic, so these members are the ones they call.
+class RangeArith : public DividerArith {
+ public:
+  using DividerArith::DividerArith;
+  double in(double x) const { return seen(DividerArith::in(x)); }
+  double add(double a, double b) const { return seen(DividerArith::add(a, b)); }
+  double sub(double a, double b) const { return seen(DividerArith::sub(a, b)); }
+  double mul(double a, double b) const { return seen(DividerArith::mul(a, b)); }
+  double div(double a, double b) const { return seen(DividerArith::div(a, b)); }
+  double neg(double a) const { return seen(DividerArith::neg(a)); }
+  double largest() const { return m_largest; }
+
+ private:
+  double seen(double v) const {
+    m_largest = std::max(m_largest, std::fabs(v));
+    return v;
+  }
+  mutable double m_largest = 0.0;
+};
+
+// Integer bits (with the sign) that hold every value the scene's rays produce at the widest
+// word: nothing saturates or wraps there, so nothing does with these bits either, and the
+// rounding (which depends on frac_bits only) is the same: identical results.
+int integer_bits_needed(const Config& config, const Scene& scene,
+                        const std::vector<PoseSinCos>& lookups) {
+  const RangeArith a(config.format, config.divider);
+  for (const Ray& ray : scene.rays)
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+      object_result(a, scene, lookups[i], i, ray);
+  for (const PoseSinCos& l : lookups)
+    for (double v : {l.psi.sin, l.psi.cos, l.theta.sin, l.theta.cos, l.gamma.sin, l.gamma.cos})
+      a.in(v);
+  const double step = std::ldexp(1.0, -config.format.frac_bits);
+  int bits = 1;  // the sign
+  while (bits < config.format.int_bits && std::ldexp(1.0, bits - 1) - step < a.largest()) ++bits;
+  // Newton-Raphson holds the constant 2 (x (2 - m x)).
+  if (config.divider.kind == DividerKind::newton_raphson) bits = std::max(bits, 3);
+  return bits;
+}
+
 std::string count(std::uint64_t n, const char* what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
 }
@@ -110,6 +151,7 @@ ElaborationPlan full_architecture(const Config& config) {
   p.face_slots = static_cast<std::uint32_t>(config.capacity.faces);
   p.rom_entries = static_cast<std::uint64_t>(config.rom.entries);
   p.rom_interpolation = config.rom.values == RomValues::table && config.rom.linear;
+  p.int_bits = config.format.int_bits;
   p.max_objects = config.capacity.objects;
   p.max_groups = group_count(config.capacity.objects, static_cast<std::uint64_t>(config.kpr));
   p.prototypes = static_cast<std::uint64_t>(config.capacity.prototypes);
@@ -211,6 +253,17 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
       p.elided.push_back({"top.rom.interpolation", "rom.interpolation",
                           "every angle falls on a table node: one read per angle, no "
                           "interpolator"});
+    }
+  }
+
+  // arith.int_bits: the range every intermediate value of this scene takes.
+  if (config.int_bits_auto && config.format.kind == FormatKind::fixed) {
+    const int needed = integer_bits_needed(config, scene, lookups);
+    if (needed < p.int_bits) {
+      p.elided.push_back({"top.datapath.int_bits", "arith.int_bits",
+                          "every value of this scene fits " + std::to_string(needed) +
+                              " integer bits (of " + std::to_string(p.int_bits) + ")"});
+      p.int_bits = needed;
     }
   }
 

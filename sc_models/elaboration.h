@@ -17,6 +17,8 @@
 //   counters   group, object and prototype counters sized to the scene's counts.
 //   rom.entries  a table ROM that keeps only the nodes the scene reads, where that is fewer.
 //   rom.interpolation  every angle falls on a table node: no interpolators (one read per angle).
+//   arith.int_bits  fixed point with `int_bits: auto`: the integer bits every value of this
+//              scene needs (found by running the scene at the widest word), not 53 - frac_bits.
 #pragma once
 
 #include <cstdint>
@@ -57,6 +59,7 @@ struct ElaborationPlan {
   std::uint64_t max_objects = 0;      // object index range
   std::uint64_t max_groups = 0;       // group counter range
   std::uint64_t prototypes = 0;       // prototype index range
+  int int_bits = 0;                   // fixed point: the word's integer bits as built
   std::vector<Elision> elided;
 };
 

@@ -20,17 +20,23 @@ struct ModelContext {
   ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
       : config(c),
         scene(s),
-        arith(datapath(c)),
         lookups(rom_lookups(s, rom)),
         plan(plan_elaboration(c, s, lookups)),
-        timing(c, plan),
+        arith(datapath(built(config, plan))),
+        timing(config, plan),
         period(clock) {}
 
-  const Config& config;
+  // The configuration as built: the user's, with the datapath word the plan chose.
+  static const Config& built(Config& c, const ElaborationPlan& p) {
+    c.format.int_bits = p.int_bits;
+    return c;
+  }
+
+  Config config;
   const Scene& scene;
-  DividerArith arith;               // the datapath: number format and divider
   std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
   ElaborationPlan plan;
+  DividerArith arith;               // the datapath: number format and divider
   BlockTiming timing;
   sc_core::sc_time period;
   Tracer* tracer = nullptr;

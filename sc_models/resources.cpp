@@ -289,22 +289,25 @@ double energy_pj(const Config& config, const ActionCounts& a) {
 
 json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene) {
   const ElaborationPlan full = full_architecture(config);
-  const ResourceCount built_r = architecture_resources(config, plan);
+  Config built = config;  // the word the plan chose (fixed point with int_bits: auto)
+  built.format.int_bits = plan.int_bits;
+  const ResourceCount built_r = architecture_resources(built, plan);
   const ResourceCount full_r = architecture_resources(config, full);
   const double rays = scene.rays.empty() ? 1.0 : static_cast<double>(scene.rays.size());
-  const auto side = [&](const ElaborationPlan& p, const ResourceCount& r) {
+  const auto side = [&](const Config& c, const ElaborationPlan& p, const ResourceCount& r) {
     json j = r.to_json();
     j["lanes"] = p.lanes;
-    j["area_um2"] = area_um2(config, r);
-    const ActionCounts a = run_actions(config, p, scene);
+    j["word_bits"] = word_bits(c);
+    j["area_um2"] = area_um2(c, r);
+    const ActionCounts a = run_actions(c, p, scene);
     j["actions"] = a.to_json();
-    const double e = energy_pj(config, a);
+    const double e = energy_pj(c, a);
     j["energy_pj"] = e;
     j["energy_per_ray_pj"] = e / rays;
     return j;
   };
-  return {{"format", config.arith_format}, {"built", side(plan, built_r)},
-          {"full", side(full, full_r)}};
+  return {{"format", config.arith_format}, {"built", side(built, plan, built_r)},
+          {"full", side(config, full, full_r)}};
 }
 
 }  // namespace raycross

@@ -382,7 +382,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
                                o.config_path, o.scene_path);
     stats["reference_seconds"] = reference_seconds;
     const auto error_start = std::chrono::steady_clock::now();
-    stats["error"] = error_report(config, scene, ctx.lookups, measured.outcomes.results);
+    stats["error"] = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);
     stats["error_seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - error_start).count();
     stats["scene_load_seconds"] = load_seconds;

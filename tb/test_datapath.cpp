@@ -129,6 +129,15 @@ TEST(DatapathLoad, TheActiveFormatsLatencyRowApplies) {
       "arith: {format: fixed, int_bits: 12, frac_bits: 20, rounding: truncate, overflow: wrap}\n",
       "c.yaml");
   EXPECT_EQ(fixed.format, NumberFormat::fixed(12, 20, FixedRounding::truncate, FixedOverflow::wrap));
+  // int_bits: auto: the widest word, narrowed by elaboration; it prints and reloads as auto.
+  const Config autob =
+      load_config_text("arith: {format: fixed, int_bits: auto, frac_bits: 20}\n", "c.yaml");
+  EXPECT_TRUE(autob.int_bits_auto);
+  EXPECT_EQ(autob.format.int_bits, 33);
+  json j = config_to_json(autob);
+  EXPECT_EQ(j["arith"]["int_bits"], "auto");
+  j.erase("file");
+  EXPECT_EQ(config_to_json(load_config_text(j.dump(), "c.yaml")), config_to_json(autob));
 }
 
 bool same_bits(const NearestHit& a, const NearestHit& b) {

@@ -169,6 +169,39 @@ TEST(ElaborationRules, AnglesOnTableNodesNeedNoInterpolator) {
   EXPECT_FALSE(has_rule(plan_of(c, between), "rom.interpolation"));
 }
 
+TEST(ElaborationRules, AutoIntegerBitsFollowTheScenesValueRange) {
+  Config c = pruned(tb::timing_config());
+  c.rom.ports = 0;
+  c.arith_format = "fixed";
+  c.format = NumberFormat::fixed(33, 20);  // the widest word for 20 fractional bits
+  c.int_bits_auto = true;
+  const Scene near = distinct_poses(3);    // coordinates up to 30: a few integer bits
+  const ElaborationPlan p = plan_of(c, near);
+  EXPECT_TRUE(has_rule(p, "arith.int_bits"));
+  EXPECT_LT(p.int_bits, 12);
+  EXPECT_GE(p.int_bits, 6);  // |values| of 30 and more need 6 bits with the sign
+  // The same results as the widest word, bit for bit.
+  Config full = c;
+  full.prune = false;
+  const SinCosRom rom(c.rom);
+  const ModelContext pc(c, near, rom, tb::period()), fc(full, near, rom, tb::period());
+  EXPECT_EQ(pc.config.format.int_bits, p.int_bits);
+  EXPECT_EQ(fc.config.format.int_bits, 33);
+  const Measurements a = run_fast_engine(pc), b = run_fast_engine(fc);
+  for (std::size_t r = 0; r < near.rays.size(); ++r)
+    EXPECT_TRUE(std::memcmp(&a.outcomes.results[r].t, &b.outcomes.results[r].t, sizeof(double)) == 0 &&
+                a.outcomes.results[r].face == b.outcomes.results[r].face);
+  EXPECT_LT(architecture_resources(pc.config, pc.plan).register_bits,
+            architecture_resources(fc.config, fc.plan).register_bits);
+  // An explicit width, or a floating format, is kept.
+  c.int_bits_auto = false;
+  EXPECT_FALSE(has_rule(plan_of(c, near), "arith.int_bits"));
+  c.int_bits_auto = true;
+  c.format = NumberFormat::fp32();
+  c.arith_format = "fp32";
+  EXPECT_FALSE(has_rule(plan_of(c, near), "arith.int_bits"));
+}
+
 TEST(ElaborationRules, WithoutPruningEverythingIsBuilt) {
   Config c = tb::timing_config();
   c.prune = false;

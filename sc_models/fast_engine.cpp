@@ -117,7 +117,19 @@ struct LaneState {
 
 }  // namespace
 
+namespace {
+template <class A>
+Measurements run_in(const ModelContext& ctx, const A& arith);
+}  // namespace
+
 Measurements run_fast_engine(const ModelContext& ctx) {
+  return with_datapath(ctx.arith, [&](const auto& a) { return run_in(ctx, a); });
+}
+
+namespace {
+
+template <class A>
+Measurements run_in(const ModelContext& ctx, const A& arith) {
   const Config& c = ctx.config;
   const BlockTiming& timing = ctx.timing;
   const Scene& scene = ctx.scene;
@@ -239,7 +251,7 @@ Measurements run_fast_engine(const ModelContext& ctx) {
         lane.result.read(taken);
         ++out.comparator.items;
         const CrResult result =
-            object_result(ctx.arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
+            object_result(arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
         if (tree) {
           cmp_time = taken;
           offer(group_best, static_cast<std::int64_t>(object), result);
@@ -293,4 +305,5 @@ Measurements run_fast_engine(const ModelContext& ctx) {
   return out;
 }
 
+}  // namespace
 }  // namespace raycross

@@ -34,16 +34,14 @@ ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>
     : m_scene(scene), m_lookups(lookups), m_arith(arith) {}
 
 NearestHit ReferenceModel::trace(const Ray& ray) const {
-  NearestHit best;
-  for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
-    const Object& obj = m_scene.objects[i];
-    // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.
-    const RotationMatrix d = mtr2_matrix(m_arith, m_lookups[i]);
-    const LocalRay local = to_transform(m_arith, d, ray.origin, ray.direction, obj.position);
-    offer(best, static_cast<std::int64_t>(i),
-          cr_test(m_arith, m_scene.prototypes[obj.prototype], local));
-  }
-  return best;
+  return with_datapath(m_arith, [&](const auto& a) {
+    NearestHit best;
+    for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
+      // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.
+      offer(best, static_cast<std::int64_t>(i), object_result(a, m_scene, m_lookups[i], i, ray));
+    }
+    return best;
+  });
 }
 
 std::vector<NearestHit> ReferenceModel::trace_all() const {

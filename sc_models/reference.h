@@ -23,6 +23,14 @@ inline DividerArith datapath(const Config& config) {
   return DividerArith(config.format, config.divider);
 }
 
+// Calls f with the datapath as its arithmetic type: fp64 with the exact divider is plain
+// double (Fp64Arith, no per-operation format test), anything else the DividerArith itself.
+template <class F>
+auto with_datapath(const DividerArith& a, F&& f) {
+  if (a.identity() && a.divider().kind == DividerKind::exact) return f(Fp64Arith{});
+  return f(a);
+}
+
 // Result of one object for one ray, through MTR2, TO and CR in the datapath `a`.
 template <class A>
 CrResult object_result(const A& a, const Scene& scene, const PoseSinCos& pose, std::size_t object,

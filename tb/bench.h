@@ -2,6 +2,7 @@
 // for any transaction type (random gaps and back-pressure from a fixed seed), and time helpers.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <random>
@@ -49,6 +50,23 @@ inline Prototype padded_box(std::size_t faces) {
 }
 
 // `count` unit cubes along +z at z = 10, 20, ..., and one ray from the origin along +z.
+// A random convex polyhedron: the box with its corners cut by random planes (convex by
+// construction; the kernels need no closed loop, only planes).
+inline Prototype random_polyhedron(std::mt19937_64& rng) {
+  Prototype p = box_prototype("cut", 1, 1.5, 0.75);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 6; ++k) {
+    glm::dvec3 n{g(rng), g(rng), g(rng)};
+    n /= std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    Face f;
+    f.normal = n;
+    f.p0 = n * 1.1;
+    f.d = plane_offset(f.normal, f.p0);
+    p.faces.push_back(f);
+  }
+  return p;
+}
+
 inline Scene cube_row_scene(std::size_t count, std::size_t faces = 6, std::size_t rays = 1) {
   Scene s;
   s.file = "bench";

@@ -140,20 +140,6 @@ TEST(Divider, ProductDifferenceSignIsExact) {
   EXPECT_TRUE(fraction_greater(1.0, 3.0, 0x1.5555555555555p-2, 1.0));  // 1/3 > fl(1/3)
 }
 
-Prototype random_polyhedron(std::mt19937_64& rng) {
-  Prototype p = tb::box_prototype("cut", 1, 1.5, 0.75);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (int k = 0; k < 6; ++k) {
-    glm::dvec3 n{g(rng), g(rng), g(rng)};
-    n /= std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-    Face f;
-    f.normal = n;
-    f.p0 = n * 1.1;
-    f.d = plane_offset(f.normal, f.p0);
-    p.faces.push_back(f);
-  }
-  return p;
-}
 
 void expect_same(const CrResult& a, const CrResult& b) {
   ASSERT_EQ(a.cross, b.cross);
@@ -168,7 +154,7 @@ TEST(CrossMultiply, SameAsCrTestInFp64OnRandomRays) {
   std::uniform_real_distribution<double> pos(-6.0, 6.0), jitter(-1.5, 1.5);
   int hits = 0, inside = 0;
   for (int i = 0; i < 20000; ++i) {
-    const Prototype proto = random_polyhedron(rng);
+    const Prototype proto = tb::random_polyhedron(rng);
     const glm::dvec3 o{pos(rng), pos(rng), pos(rng)};
     const glm::dvec3 v = glm::dvec3{jitter(rng), jitter(rng), jitter(rng)} - o * 0.3;
     const LocalRay ray{o, v};

@@ -380,22 +380,6 @@ void expect_same_bits(const glm::dvec3& a, const glm::dvec3& b) {
   ASSERT_EQ(bits(a.z), bits(b.z));
 }
 
-// A random convex polyhedron: the box with its corners cut by random planes (convex by
-// construction; the kernel needs no closed loop, only planes).
-Prototype random_polyhedron(std::mt19937_64& rng) {
-  Prototype p = tb::box_prototype("cut", 1, 1.5, 0.75);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (int k = 0; k < 6; ++k) {
-    glm::dvec3 n{g(rng), g(rng), g(rng)};
-    n /= std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-    Face f;
-    f.normal = n;
-    f.p0 = n * 1.1;
-    f.d = plane_offset(f.normal, f.p0);
-    p.faces.push_back(f);
-  }
-  return p;
-}
 
 TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
   std::mt19937_64 rng(2024);
@@ -422,7 +406,7 @@ TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
     expect_same_bits(l.direction, lw.direction);
     expect_same_bits(l_rt.origin, lw.origin);
     expect_same_bits(l_rt.direction, lw.direction);
-    const Prototype proto = random_polyhedron(rng);
+    const Prototype proto = tb::random_polyhedron(rng);
     const CrResult cw = plain::cr_test(proto, lw);
     for (const CrResult& c : {cr_test(proto, l), cr_test(runtime_fp64, proto, l_rt),
                               cr_test(Arith(NumberFormat::fp64()), proto, lw)}) {

@@ -42,6 +42,8 @@ divider:                # the divider of t = -dev/div (docs/numerics.md)
   iterations: 2         # newton_raphson: refinement steps
   quotient_bits: 24     # digit_recurrence: quotient bits (truncated)
   bits_per_cycle: 1     # digit_recurrence: radix-2 stages per cycle
+  cross_multiply: false # true: CR compares candidates by cross-multiplication (M1 instead of
+                        # the divider per face) and divides once per object for t0
 
 error:                  # stats.json `error`: the model against an exact rational reference
   rays: 256             # rays compared, evenly spaced over the scene's; 0: no report

@@ -164,7 +164,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   }
 
   if (const YAML::Node n = section(r, root, "divider", {"kind", "seed_bits", "iterations",
-                                                         "quotient_bits", "bits_per_cycle"})) {
+                                                         "quotient_bits", "bits_per_cycle",
+                                                         "cross_multiply"})) {
     DividerConfig& d = c.divider;
     if (const YAML::Node k = r.optional(n, "divider", "kind"))
       d.kind = parse_divider_kind(
@@ -173,6 +174,7 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     d.iterations = read_int(r, n, "divider", "iterations", 0, 8, d.iterations);
     d.quotient_bits = read_int(r, n, "divider", "quotient_bits", 1, 53, d.quotient_bits);
     d.bits_per_cycle = read_int(r, n, "divider", "bits_per_cycle", 1, 53, d.bits_per_cycle);
+    d.cross_multiply = read_bool(r, n, "divider", "cross_multiply", d.cross_multiply);
   }
 
   if (c.format.kind == FormatKind::fixed && c.divider.kind == DividerKind::newton_raphson &&
@@ -357,7 +359,8 @@ nlohmann::json config_to_json(const Config& c) {
                   {"seed_bits", c.divider.seed_bits},
                   {"iterations", c.divider.iterations},
                   {"quotient_bits", c.divider.quotient_bits},
-                  {"bits_per_cycle", c.divider.bits_per_cycle}};
+                  {"bits_per_cycle", c.divider.bits_per_cycle},
+                  {"cross_multiply", c.divider.cross_multiply}};
   j["error"] = {{"rays", c.error.rays}, {"max_pairs", c.error.max_pairs}};
   j["rom"] = {{"values", rom_values_name(c.rom.values)},
               {"entries", c.rom.entries},

@@ -14,6 +14,9 @@ struct DividerConfig {
   int iterations = 2;      // newton_raphson: refinement steps (0..8)
   int quotient_bits = 24;  // digit_recurrence: quotient bits produced (1..53)
   int bits_per_cycle = 1;  // digit_recurrence: radix-2 stages evaluated per cycle (>= 1)
+  // CR compares entry and exit candidates by cross-multiplication and divides once per object
+  // (cr_test_cross_multiply) instead of dividing at every face.
+  bool cross_multiply = false;
 };
 
 // Throws std::invalid_argument for parameters out of the ranges above.

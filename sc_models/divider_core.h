@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "cr_core.h"
 #include "divider_config.h"
@@ -123,6 +124,16 @@ inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const
     r.inside = true;
   }
   return r;
+}
+
+// CR as the datapath asks: with divider.cross_multiply the division-free variant, otherwise
+// the per-face division of cr_test.
+template <class A>
+inline CrResult cr_in_datapath(const A& a, const Prototype& proto, const LocalRay& ray) {
+  if constexpr (std::is_base_of_v<DividerArith, A>) {
+    if (a.divider().cross_multiply) return cr_test_cross_multiply(a, proto, ray);
+  }
+  return cr_test(a, proto, ray);
 }
 
 }  // namespace raycross

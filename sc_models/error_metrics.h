@@ -33,6 +33,7 @@
 
 #include "comparator_core.h"
 #include "cr_core.h"
+#include "divider_core.h"
 #include "exact_reference.h"
 #include "mtr2_core.h"
 #include "number_format.h"
@@ -55,7 +56,7 @@ NearestHit trace_in_datapath(const A& a, const Scene& scene, const std::vector<P
     const Object& obj = scene.objects[i];
     const RotationMatrix d = mtr2_matrix(a, sincos[i]);
     const LocalRay local = to_transform(a, d, ray.origin, ray.direction, obj.position);
-    offer(best, static_cast<std::int64_t>(i), cr_test(a, scene.prototypes[obj.prototype], local));
+    offer(best, static_cast<std::int64_t>(i), cr_in_datapath(a, scene.prototypes[obj.prototype], local));
   }
   return best;
 }

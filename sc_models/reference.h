@@ -27,7 +27,8 @@ inline DividerArith datapath(const Config& config) {
 // double (Fp64Arith, no per-operation format test), anything else the DividerArith itself.
 template <class F>
 auto with_datapath(const DividerArith& a, F&& f) {
-  if (a.identity() && a.divider().kind == DividerKind::exact) return f(Fp64Arith{});
+  if (a.identity() && a.divider().kind == DividerKind::exact && !a.divider().cross_multiply)
+    return f(Fp64Arith{});
   return f(a);
 }
 
@@ -38,7 +39,7 @@ CrResult object_result(const A& a, const Scene& scene, const PoseSinCos& pose, s
   const Object& obj = scene.objects[object];
   const RotationMatrix d = mtr2_matrix(a, pose);
   const LocalRay local = to_transform(a, d, ray.origin, ray.direction, obj.position);
-  return cr_test(a, scene.prototypes[obj.prototype], local);
+  return cr_in_datapath(a, scene.prototypes[obj.prototype], local);
 }
 CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
                        const Ray& ray);

@@ -97,6 +97,7 @@ constexpr std::uint64_t kTranslateAdd = 3;               // O - P
 constexpr std::uint64_t kCrFaceMul = 9, kCrFaceAdd = 7;  // 3 P0BL, dev = dev0 + d
 constexpr std::uint64_t kCrFaceDiv = 1, kCrFaceCmp = 2;  // t = -dev/div; div's sign, t vs bound
 constexpr std::uint64_t kCrDecideCmp = 2;                // t_in < t_out, t_in >= 0
+constexpr std::uint64_t kCrossMultiplyMul = 2;           // n1 d2 and n2 d1
 
 }  // namespace
 
@@ -148,6 +149,9 @@ ResourceCount to_resources(const Config& config, ToForm form) {
 ResourceCount cr_resources(const Config& config, const ElaborationPlan& plan) {
   const std::uint64_t w = word_bits(config);
   ResourceCount r = ops(kCrFaceMul, kCrFaceAdd, kCrFaceDiv, kCrFaceCmp + kCrDecideCmp);
+  // Cross-multiplication: two (double-width) products per comparison; the divider stays, for
+  // the one t0 per object.
+  if (config.divider.cross_multiply) r.multipliers += kCrossMultiplyMul;
   r.face_memory_bits = static_cast<std::uint64_t>(plan.face_slots) * 4 * w;  // normal + d
   r.register_bits = 2 * w + 2ull * index_bits(plan.face_slots);  // t_in, t_out, gin, face counter
   return r;
@@ -228,7 +232,12 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   }
   a.mul += faces * kCrFaceMul;
   a.add += faces * kCrFaceAdd;
-  a.div += faces * kCrFaceDiv;
+  if (config.divider.cross_multiply) {
+    a.mul += (faces + pairs) * kCrossMultiplyMul;  // every face's compare and the decision
+    a.div += pairs;                                // t0 once per object
+  } else {
+    a.div += faces * kCrFaceDiv;
+  }
   a.cmp += faces * kCrFaceCmp + pairs * kCrDecideCmp;
   if (config.cross.comparator == ComparatorKind::tree) {
     const std::uint64_t kpr = static_cast<std::uint64_t>(config.kpr);

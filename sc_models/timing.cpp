@@ -13,6 +13,7 @@ BlockTiming::BlockTiming(const Config& c)
       rom_latency(static_cast<Cycles>(c.rom.latency)),
       rom_ports(static_cast<Cycles>(c.rom.ports)),
       cr_pipelined(c.cr.timing == CrTiming::pipelined),
+      cross_multiply(c.divider.cross_multiply),
       kpr(static_cast<std::uint32_t>(c.kpr)),
       lanes(kpr),
       base_rom_latency(rom_latency) {

@@ -26,9 +26,12 @@ struct BlockTiming {
   Cycles to() const { return add + p0bl(); }
   // One CR face: dev0, d and div as three parallel P0BL, dev = dev0 + d, the divider, then
   // the t_in / t_out compare.
-  Cycles cr_face() const { return p0bl() + add + div + cmp; }
-  // CR's final decision (t_in < t_out and t_in >= 0, two compares in parallel).
-  Cycles cr_decide() const { return cmp; }
+  // With cross-multiplication the divider leaves the loop: two parallel products, then the
+  // compare.
+  Cycles cr_face() const { return p0bl() + add + (cross_multiply ? mul : div) + cmp; }
+  // CR's final decision (t_in < t_out and t_in >= 0, two compares in parallel); with
+  // cross-multiplication its products first and the one division of t0 after.
+  Cycles cr_decide() const { return cross_multiply ? mul + cmp + div : cmp; }
   // Cycles from an object entering CR to its result leaving.
   Cycles cr_latency(std::uint32_t faces) const;
   // Cycles between two objects entering CR.
@@ -48,6 +51,7 @@ struct BlockTiming {
   Cycles rom_latency, rom_ports;
   unsigned rom_reads_per_object = 3;  // one per angle, two with interpolation
   bool cr_pipelined;
+  bool cross_multiply = false;  // divider.cross_multiply
   std::uint32_t kpr;
   std::uint32_t lanes;            // lanes built (kpr, or fewer when pruned)
   bool mtr2_built = true;

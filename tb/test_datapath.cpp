@@ -114,6 +114,37 @@ TEST(DatapathTiming, LatenciesFollowTheFormatAndTheDivider) {
   EXPECT_EQ(BlockTiming(c).div, 6u + 1u);  // ceil(11 / 2) + 1
 }
 
+// Cross-multiplication takes the divider out of the face loop: M1 per face instead of DIV, and
+// M1 + CMP + DIV once for the decision and t0.
+TEST(DatapathTiming, CrossMultiplicationDividesOncePerObject) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.divider.cross_multiply = true;
+  const BlockTiming t(c);
+  EXPECT_EQ(t.cr_face(), t.p0bl() + t.add + t.mul + t.cmp);
+  EXPECT_EQ(t.cr_decide(), t.mul + t.cmp + t.div);
+  const Scene s = tb::cube_row_scene(5);
+  const SinCosRom rom(c.rom);
+  const ModelContext ctx(c, s, rom, tb::period());
+  const Cycles lane_fill = t.rom_latency + t.mtr2_compute() + t.to();
+  EXPECT_EQ(run_fast_engine(ctx).outcomes.last_cycle,
+            static_cast<Cycles>(c.cross.d1_latency) + lane_fill + 5 * t.cr_latency(6) + t.cmp);
+  EXPECT_EQ(t.cr_latency(6), 6 * t.cr_face() + t.cr_decide());
+}
+
+TEST(DatapathResults, CrossMultiplicationAgreesWithTheExactReference) {
+  tb::TempDir tmp;
+  const json s = run_stats({"--set", "divider.cross_multiply=true"}, "scenes/mixed50.yaml", tmp);
+  EXPECT_EQ(s["scoreboard"]["mismatches"], 0);
+  const json& e = s["error"]["total"];
+  EXPECT_EQ(e["hit_disagree"]["count"], 0);
+  EXPECT_EQ(e["object_disagree"]["count"], 0);
+  EXPECT_EQ(e["face_disagree"]["count"], 0);
+  EXPECT_LT(e["t_rel_max"].get<double>(), 1e-12);
+  EXPECT_EQ(s["resources"]["built"]["actions"]["div"],
+            s["rays"].get<std::uint64_t>() * s["objects"].get<std::uint64_t>());
+}
+
 TEST(DatapathLoad, TheActiveFormatsLatencyRowApplies) {
   const Config c = load_config_text(
       "arith: {format: bf16}\nlatency: {mul: 3, div: 12, by_format: {bf16: {mul: 1, div: 4}}}\n",

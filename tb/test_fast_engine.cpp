@@ -30,6 +30,7 @@ Config random_config(std::mt19937& rng) {
   c.cross.groups_in_flight = pick(0, 3);
   c.cross.d1_latency = pick(0, 5);
   c.prune = pick(0, 1) == 1;  // both the full and the scene-driven architecture
+  c.divider.cross_multiply = pick(0, 3) == 0;
   return c;
 }
 

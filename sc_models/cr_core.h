@@ -31,6 +31,16 @@ inline double face_offset(const A& a, const Face& face, const glm::dvec3& n) {
   return a.neg(p0bl(a, n, in3(a, face.p0)));
 }
 
+// dev = n . o + d and div = n . v of one face, in the datapath (shared by the CR variants).
+struct FacePlane {
+  double dev, div;
+};
+template <class A>
+inline FacePlane face_plane(const A& a, const Face& face, const LocalRay& ray) {
+  const glm::dvec3 n = in3(a, face.normal);
+  return {a.add(p0bl(a, n, ray.origin), face_offset(a, face, n)), p0bl(a, n, ray.direction)};
+}
+
 // The interval state after the faces and the decision of SPEC §1 on it (shared by the CR
 // variants so that they decide alike).
 inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
@@ -56,10 +66,7 @@ inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray)
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const Face& face = proto.faces[static_cast<std::size_t>(f)];
-    const glm::dvec3 n = in3(a, face.normal);
-    const double dev = a.add(p0bl(a, n, ray.origin), face_offset(a, face, n));
-    const double div = p0bl(a, n, ray.direction);
+    const auto [dev, div] = face_plane(a, proto.faces[static_cast<std::size_t>(f)], ray);
     // A reduced format can overflow into inf - inf: NaN anywhere is a miss, never a hit.
     if (std::isnan(dev) || std::isnan(div)) {
       missed = true;

@@ -86,10 +86,7 @@ inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const Face& face = proto.faces[static_cast<std::size_t>(f)];
-    const glm::dvec3 n = in3(a, face.normal);
-    const double dev = a.add(p0bl(a, n, ray.origin), face_offset(a, face, n));
-    const double div = p0bl(a, n, ray.direction);
+    const auto [dev, div] = face_plane(a, proto.faces[static_cast<std::size_t>(f)], ray);
     if (std::isnan(dev) || std::isnan(div) || (std::isinf(dev) && std::isinf(div))) {
       missed = true;  // NaN, or the inf / inf that cr_test's division would turn into NaN
     } else if (div == 0.0) {

@@ -55,18 +55,21 @@ bool any_negative_zero_in_rays(const Scene& scene) {
   return false;
 }
 
-std::uint32_t largest_prototype(const Scene& scene) {
+// Which prototypes the scene's objects use (one pass over the objects).
+std::vector<bool> prototypes_used(const Scene& scene) {
   std::vector<bool> used(scene.prototypes.size(), false);
   for (const Object& o : scene.objects) used[o.prototype] = true;
+  return used;
+}
+
+std::uint32_t largest_prototype(const Scene& scene, const std::vector<bool>& used) {
   std::uint32_t faces = 0;
   for (std::size_t p = 0; p < scene.prototypes.size(); ++p)
     if (used[p]) faces = std::max(faces, static_cast<std::uint32_t>(scene.prototypes[p].faces.size()));
   return faces;
 }
 
-std::uint64_t used_prototypes(const Scene& scene) {
-  std::vector<bool> used(scene.prototypes.size(), false);
-  for (const Object& o : scene.objects) used[o.prototype] = true;
+std::uint64_t used_prototypes(const std::vector<bool>& used) {
   return static_cast<std::uint64_t>(std::count(used.begin(), used.end(), true));
 }
 
@@ -220,14 +223,15 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   }
 
   // faces, counters: sized to the scene.
-  const std::uint32_t faces = largest_prototype(scene);
+  const std::vector<bool> used = prototypes_used(scene);
+  const std::uint32_t faces = largest_prototype(scene, used);
   if (faces < p.face_slots) {
     p.elided.push_back({"top.cross.lane_*.cr.faces", "faces",
                         "face storage and counters for " + count(faces, "face") + " (the largest "
                         "prototype used), not capacity.faces = " + std::to_string(p.face_slots)});
     p.face_slots = faces;
   }
-  const std::uint64_t prototypes = used_prototypes(scene);
+  const std::uint64_t prototypes = used_prototypes(used);
   if (objects < p.max_objects || groups < p.max_groups || prototypes < p.prototypes) {
     p.elided.push_back({"top.cross.counters", "counters",
                         "object, group and prototype counters sized to " +

@@ -21,6 +21,13 @@ arith:                  # the datapath's number format, rounded after every oper
   frac_bits: 24         # fixed: fractional bits
   rounding: nearest_even  # fixed: nearest_even, nearest, truncate (towards -inf), truncate_zero
   overflow: saturate    # fixed: saturate or wrap
+  stages:               # a stage's own format: any of the keys above, the rest are arith's
+                        # (e.g. --set arith.stages.plane.format=fp16); a value entering a
+                        # stage is rounded into its format (docs/numerics.md)
+    matrix: {}          # MTR2: D from the ROM's words
+    transform: {}       # TO: D (O - P) and D V
+    plane: {}           # CR: dev = n.o + d and div = n.v per face
+    divider: {}         # CR: t = -dev/div and its compares, and the comparator's
 
 latency:                # unit latencies the block latencies are built from (see docs/timing.md)
   mul: 3                # M1, one multiplier

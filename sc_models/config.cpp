@@ -88,6 +88,97 @@ void read_cost_table(const YamlReader& r, const YAML::Node& n, CostConfig& cost)
     cost.memory_bit = read_cost(r, b, "cost.memory_bit", cost.memory_bit);
 }
 
+// A number format at `path` (arith, or one of arith.stages): the keys it lists replace those of
+// `inherited`.
+FormatChoice read_format(const YamlReader& r, const YAML::Node& n, const std::string& path,
+                         FormatChoice inherited) {
+  FormatChoice c = inherited;
+  NumberFormat& fmt = c.format;
+  if (const YAML::Node f = r.optional(n, path, "format")) {
+    const NumberFormat kind = parse_number_format(
+        r.choice(f, YamlReader::child(path, "format"), {"fp64", "fp32", "fp16", "bf16", "fixed"}));
+    fmt.kind = kind.kind;
+  }
+  fmt.frac_bits = read_int(r, n, path, "frac_bits", 0, 52, fmt.frac_bits);
+  const YAML::Node ib = r.optional(n, path, "int_bits");
+  if (ib && ib.IsScalar() && ib.Scalar() == "auto") {
+    c.int_bits_auto = true;
+  } else if (ib) {
+    c.int_bits_auto = false;
+    fmt.int_bits = static_cast<int>(r.integer(ib, YamlReader::child(path, "int_bits"), 1, 52));
+  }
+  // auto: the widest word for these fractional bits, narrowed by elaboration.
+  if (c.int_bits_auto) fmt.int_bits = std::max(1, 53 - fmt.frac_bits);
+  if (const YAML::Node m = r.optional(n, path, "rounding"))
+    fmt.rounding = parse_fixed_rounding(r.choice(m, YamlReader::child(path, "rounding"),
+                                                 {"nearest_even", "nearest", "truncate",
+                                                  "truncate_zero"}));
+  if (const YAML::Node m = r.optional(n, path, "overflow"))
+    fmt.overflow = parse_fixed_overflow(
+        r.choice(m, YamlReader::child(path, "overflow"), {"saturate", "wrap"}));
+  if (fmt.int_bits + fmt.frac_bits > 53)
+    r.fail(n, path, path + ": int_bits + frac_bits must be at most 53 (a word is held in a double)");
+  return c;
+}
+
+}  // namespace
+
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::matrix: return "matrix";
+    case Stage::transform: return "transform";
+    case Stage::plane: return "plane";
+    case Stage::divider: return "divider";
+  }
+  return "divider";
+}
+
+namespace {
+
+// Unit latencies `u` with the by_format row of `kind` applied.
+UnitLatencies with_row(const LatencyConfig& l, const UnitLatencies& u, FormatKind kind) {
+  UnitLatencies out = u;
+  for (const LatencyConfig::FormatRow& f : l.by_format) {
+    if (f.format != to_string(kind)) continue;
+    if (f.mul) out.mul = f.mul;
+    if (f.add) out.add = f.add;
+    if (f.div) out.div = f.div;
+    if (f.cmp) out.cmp = f.cmp;
+  }
+  return out;
+}
+UnitLatencies with_row(const LatencyConfig& l, FormatKind kind) { return with_row(l, l.base, kind); }
+
+}  // namespace
+
+bool Config::uniform_format() const {
+  for (const FormatChoice& s : stages)
+    if (s.format != arith.format || s.int_bits_auto != arith.int_bits_auto) return false;
+  return true;
+}
+
+std::string Config::format_name() const {
+  if (uniform_format()) return arith.format.name();
+  std::string out;
+  for (Stage s : kStages)
+    out += (out.empty() ? "" : ",") + std::string(stage_name(s)) + "=" + format(s).name();
+  return out;
+}
+
+void Config::set_format(const NumberFormat& f, bool int_bits_auto) {
+  arith = {f, int_bits_auto};
+  for (FormatChoice& s : stages) s = arith;
+}
+
+UnitLatencies Config::units(Stage s) const {
+  // A stage in arith's format has latency.* as set (a test or a sweep may change them after
+  // loading); another format the written values with its own row.
+  if (format(s).kind == arith.format.kind) return latency;
+  return with_row(latency, format(s).kind);
+}
+
+namespace {
+
 Config validate(const YamlReader& r, const YAML::Node& root, const std::string& file) {
   Config c;
   c.file = file;
@@ -110,27 +201,22 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     }
   }
 
-  if (const YAML::Node n = section(r, root, "arith",
-                                   {"format", "int_bits", "frac_bits", "rounding", "overflow"})) {
-    if (const YAML::Node f = r.optional(n, "arith", "format"))
-      c.arith_format = r.choice(f, "arith.format", {"fp64", "fp32", "fp16", "bf16", "fixed"});
-    c.format = parse_number_format(c.arith_format);
-    NumberFormat& fmt = c.format;
-    fmt.frac_bits = read_int(r, n, "arith", "frac_bits", 0, 52, fmt.frac_bits);
-    const YAML::Node ib = r.optional(n, "arith", "int_bits");
-    if (ib && ib.IsScalar() && ib.Scalar() == "auto") {
-      c.int_bits_auto = true;
-      fmt.int_bits = std::max(1, 53 - fmt.frac_bits);
-    } else if (ib) {
-      fmt.int_bits = static_cast<int>(r.integer(ib, "arith.int_bits", 1, 52));
+  if (const YAML::Node n = section(r, root, "arith", {"format", "int_bits", "frac_bits",
+                                                     "rounding", "overflow", "stages"})) {
+    c.arith = read_format(r, n, "arith", c.arith);
+    c.stages = {c.arith, c.arith, c.arith, c.arith};
+    if (const YAML::Node st = r.optional(n, "arith", "stages")) {
+      r.require_map(st, "arith.stages", {"matrix", "transform", "plane", "divider"});
+      for (Stage s : kStages) {
+        const std::string path = std::string("arith.stages.") + stage_name(s);
+        if (const YAML::Node one = r.optional(st, "arith.stages", stage_name(s))) {
+          r.require_map(one, path, {"format", "int_bits", "frac_bits", "rounding", "overflow"});
+          c.stages[index(s)] = read_format(r, one, path, c.arith);
+        }
+      }
     }
-    if (const YAML::Node m = r.optional(n, "arith", "rounding"))
-      fmt.rounding = parse_fixed_rounding(
-          r.choice(m, "arith.rounding", {"nearest_even", "nearest", "truncate", "truncate_zero"}));
-    if (const YAML::Node m = r.optional(n, "arith", "overflow"))
-      fmt.overflow = parse_fixed_overflow(r.choice(m, "arith.overflow", {"saturate", "wrap"}));
-    if (fmt.int_bits + fmt.frac_bits > 53)
-      r.fail(n, "arith", "arith: int_bits + frac_bits must be at most 53 (a word is held in a double)");
+  } else {
+    c.stages = {c.arith, c.arith, c.arith, c.arith};
   }
 
   const char* const kUnits[] = {"mul", "add", "div", "cmp"};
@@ -154,14 +240,9 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
       }
     }
   }
-  // The active format's row.
-  for (const LatencyConfig::FormatRow& f : c.latency.by_format) {
-    if (f.format != c.arith_format) continue;
-    if (f.mul) c.latency.mul = f.mul;
-    if (f.add) c.latency.add = f.add;
-    if (f.div) c.latency.div = f.div;
-    if (f.cmp) c.latency.cmp = f.cmp;
-  }
+  // arith.format's row.
+  c.latency.base = c.latency;
+  static_cast<UnitLatencies&>(c.latency) = with_row(c.latency, c.arith.format.kind);
 
   if (const YAML::Node n = section(r, root, "divider", {"kind", "seed_bits", "iterations",
                                                          "quotient_bits", "bits_per_cycle",
@@ -177,10 +258,11 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     d.cross_multiply = read_bool(r, n, "divider", "cross_multiply", d.cross_multiply);
   }
 
-  if (c.format.kind == FormatKind::fixed && c.divider.kind == DividerKind::newton_raphson &&
-      c.format.int_bits < 3)
+  if (c.format(Stage::divider).kind == FormatKind::fixed &&
+      c.divider.kind == DividerKind::newton_raphson && c.format(Stage::divider).int_bits < 3)
     r.fail(root["divider"], "divider.kind",
-           "divider.kind newton_raphson in fixed point needs arith.int_bits >= 3 (it holds 2)");
+           "divider.kind newton_raphson in fixed point needs the divider stage's int_bits >= 3 "
+           "(it holds 2)");
 
   if (const YAML::Node n = section(r, root, "error", {"rays", "max_pairs"})) {
     c.error.rays = read_int(r, n, "error", "rays", 0, 1 << 30, c.error.rays);
@@ -328,6 +410,16 @@ Config load_config_text(const std::string& yaml_text, const std::string& file,
   return validate(reader, root, file);
 }
 
+namespace {
+nlohmann::json format_json(const FormatChoice& f) {
+  return {{"format", to_string(f.format.kind)},
+          {"int_bits", f.int_bits_auto ? nlohmann::json("auto") : nlohmann::json(f.format.int_bits)},
+          {"frac_bits", f.format.frac_bits},
+          {"rounding", to_string(f.format.rounding)},
+          {"overflow", to_string(f.format.overflow)}};
+}
+}  // namespace
+
 nlohmann::json config_to_json(const Config& c) {
   nlohmann::json j;
   j["file"] = c.file;
@@ -336,11 +428,10 @@ nlohmann::json config_to_json(const Config& c) {
   j["sim"] = {{"engine", c.sim_engine == SimEngine::threads ? "threads"
                          : c.sim_engine == SimEngine::fast  ? "fast"
                                                             : "auto"}};
-  j["arith"] = {{"format", c.arith_format},
-                {"int_bits", c.int_bits_auto ? nlohmann::json("auto") : nlohmann::json(c.format.int_bits)},
-                {"frac_bits", c.format.frac_bits},
-                {"rounding", to_string(c.format.rounding)},
-                {"overflow", to_string(c.format.overflow)}};
+  j["arith"] = format_json(c.arith);
+  nlohmann::json stages = nlohmann::json::object();
+  for (Stage s : kStages) stages[stage_name(s)] = format_json(c.stages[index(s)]);
+  j["arith"]["stages"] = stages;
   nlohmann::json by_format = nlohmann::json::object();
   for (const LatencyConfig::FormatRow& f : c.latency.by_format) {
     nlohmann::json row = nlohmann::json::object();
@@ -350,10 +441,10 @@ nlohmann::json config_to_json(const Config& c) {
     if (f.cmp) row["cmp"] = f.cmp;
     by_format[f.format] = row;
   }
-  j["latency"] = {{"mul", c.latency.mul},
-                  {"add", c.latency.add},
-                  {"div", c.latency.div},
-                  {"cmp", c.latency.cmp},
+  j["latency"] = {{"mul", c.latency.base.mul},
+                  {"add", c.latency.base.add},
+                  {"div", c.latency.base.div},
+                  {"cmp", c.latency.base.cmp},
                   {"by_format", by_format}};
   j["divider"] = {{"kind", to_string(c.divider.kind)},
                   {"seed_bits", c.divider.seed_bits},

@@ -4,6 +4,8 @@
 // applied before validation. Every key and its meaning is documented in configs/default.yaml.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,13 +32,31 @@ struct UnitLatencies {
   int cmp = 1;  // one comparator
 };
 
+// The datapath stages that can each have their own number format (arith.stages): MTR2's
+// matrix, TO's transform, CR's plane test (dev and div) and CR's divider (t = -dev/div, the t
+// comparisons of CR and the comparator). A value entering a stage is rounded into its format.
+enum class Stage { matrix, transform, plane, divider };
+constexpr int kStageCount = 4;
+constexpr Stage kStages[kStageCount] = {Stage::matrix, Stage::transform, Stage::plane,
+                                        Stage::divider};
+const char* stage_name(Stage s);  // "matrix", "transform", "plane", "divider"
+inline std::size_t index(Stage s) { return static_cast<std::size_t>(s); }
+
+// The inherited fields are the unit latencies of arith.format (its by_format row applied).
 struct LatencyConfig : UnitLatencies {
-  // Per datapath format: the row of the active arith.format replaces the values it lists.
+  // Per datapath format: a stage in that format uses the values the row lists.
   struct FormatRow {
     std::string format;
     int mul = 0, add = 0, div = 0, cmp = 0;  // 0: not listed
   };
   std::vector<FormatRow> by_format;
+  UnitLatencies base;  // latency.mul/add/div/cmp as written, before any row
+};
+
+// One stage's format as configured: int_bits `auto` lets elaboration size the fixed word.
+struct FormatChoice {
+  NumberFormat format;
+  bool int_bits_auto = false;
 };
 
 // The error report against the exact reference (error_metrics.h) on a sample of the rays.
@@ -117,11 +137,11 @@ struct Config {
   int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
   double clock_period_ns = 1.0; // only scales the VCD time axis
   SimEngine sim_engine = SimEngine::automatic;
-  std::string arith_format = "fp64";  // the format's kind: fp64, fp32, fp16, bf16, fixed
-  NumberFormat format;                // the datapath format (number_format.h)
-  // fixed: arith.int_bits is `auto`: the full architecture has the widest word (53 bits) and
-  // elaboration derives the integer bits from the scene's value range (elaboration.h).
-  bool int_bits_auto = false;
+  // arith.*: every stage's format unless arith.stages gives it its own. fixed with int_bits
+  // `auto`: the full architecture has the widest word (53 bits) and elaboration derives the
+  // integer bits from the scene's value range (elaboration.h).
+  FormatChoice arith;
+  std::array<FormatChoice, kStageCount> stages;  // resolved: arith's or the stage's own
   DividerConfig divider;              // the divider model of CR (divider_core.h)
   ErrorConfig error;
   LatencyConfig latency;
@@ -135,6 +155,16 @@ struct Config {
   bool prune = true;            // build only what the scene uses (elaboration.h)
   CapacityConfig capacity;
   CostConfig cost = cost_defaults();
+
+  const NumberFormat& format(Stage s) const { return stages[index(s)].format; }
+  bool uniform_format() const;  // every stage in arith's format
+  // The format's name when uniform ("fp32"); "matrix=fp32,transform=fp32,plane=fp16,
+  // divider=fp32" otherwise.
+  std::string format_name() const;
+  // Sets arith's format and every stage's to it.
+  void set_format(const NumberFormat& f, bool int_bits_auto = false);
+  // The unit latencies a stage's format has: latency.* with the row of that format.
+  UnitLatencies units(Stage s) const;
 };
 
 // Config overrides are `--set key=value` (key_override.h).

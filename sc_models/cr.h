@@ -41,7 +41,7 @@ class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
   static LocalRay local(const LocalRayJob& l, const ModelContext&) { return l.ray; }
   static LocalRay local(const ObjectJob& j, const ModelContext& ctx) {
     const Ray& ray = ctx.scene.rays[j.ray];
-    return {in3(ctx.arith, ray.origin), in3(ctx.arith, ray.direction)};
+    return {ray.origin, ray.direction};  // CR rounds it into its format
   }
 
   typename Base::Timed process(const In& input) override {
@@ -49,7 +49,7 @@ class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
     const ObjectJob& j = job(input);
     const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];
     const auto faces = static_cast<std::uint32_t>(proto.faces.size());
-    return {{j, cr_in_datapath(ctx.arith, proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
+    return {{j, cr_in_datapath(ctx.arith.plane, ctx.arith.divider, proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
             ctx.timing.cr_interval(faces)};
   }
 };

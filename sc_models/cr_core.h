@@ -58,23 +58,30 @@ inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
   return r;
 }
 
-template <class A>
-inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray) {
+// dev and div in the plane stage `p`, t = -dev/div in the divider stage `q` (datapath.h): the
+// local ray enters p's format and dev, div enter q's. Every decision after the plane sums is on
+// q's values, as the divider and its compare unit see them.
+template <class P, class Q>
+inline CrResult cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
+  const LocalRay r{in3(p, ray.origin), in3(p, ray.direction)};
   double t_in = -std::numeric_limits<double>::infinity();
   double t_out = std::numeric_limits<double>::infinity();
   int gin = -1;
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const auto [dev, div] = face_plane(a, proto.faces[static_cast<std::size_t>(f)], ray);
+    const auto [plane_dev, plane_div] = face_plane(p, proto.faces[static_cast<std::size_t>(f)], r);
     // A reduced format can overflow into inf - inf: NaN anywhere is a miss, never a hit.
-    if (std::isnan(dev) || std::isnan(div)) {
+    if (std::isnan(plane_dev) || std::isnan(plane_div)) {
       missed = true;
-    } else if (div == 0.0) {
+      continue;
+    }
+    const double dev = q.in(plane_dev), div = q.in(plane_div);
+    if (div == 0.0) {
       // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
       if (dev > 0.0) missed = true;
     } else {
-      const double t = a.div(a.neg(dev), div);
+      const double t = q.div(q.neg(dev), div);
       if (std::isnan(t)) {
         missed = true;
       } else if (div < 0.0) {
@@ -89,7 +96,11 @@ inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray)
   }
   return cr_decide(missed, t_in, t_out, gin);
 }
-
+// One format for both.
+template <class A>
+inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray) {
+  return cr_test(a, a, proto, ray);
+}
 inline CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
   return cr_test(Fp64Arith{}, proto, ray);
 }

@@ -24,7 +24,6 @@
 #include <cstdint>
 #include <limits>
 #include <string>
-#include <type_traits>
 
 #include "cr_core.h"
 #include "divider_config.h"
@@ -78,21 +77,28 @@ bool fraction_greater(double n1, double d1, double n2, double d2);
 // this variant hits when t_in < t_out exactly), and a tiny negative t_in rounding to -0
 // (cr_test hits at t = 0, this variant calls the origin inside). In a reduced format a quotient
 // that overflows or underflows also merges values; the cross-multiplication never does.
-template <class A>
-inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const LocalRay& ray) {
+template <class P, class Q>
+inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& proto,
+                                       const LocalRay& ray) {
+  const LocalRay r{in3(p, ray.origin), in3(p, ray.direction)};
   bool has_in = false, has_out = false;
   double n_in = 0, d_in = 0, n_out = 0, d_out = 0;  // t_in = n_in / d_in, t_out = n_out / d_out
   int gin = -1;
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const auto [dev, div] = face_plane(a, proto.faces[static_cast<std::size_t>(f)], ray);
-    if (std::isnan(dev) || std::isnan(div) || (std::isinf(dev) && std::isinf(div))) {
-      missed = true;  // NaN, or the inf / inf that cr_test's division would turn into NaN
+    const auto [plane_dev, plane_div] = face_plane(p, proto.faces[static_cast<std::size_t>(f)], r);
+    if (std::isnan(plane_dev) || std::isnan(plane_div)) {
+      missed = true;
+      continue;
+    }
+    const double dev = q.in(plane_dev), div = q.in(plane_div);
+    if (std::isinf(dev) && std::isinf(div)) {
+      missed = true;  // the inf / inf that cr_test's division would turn into NaN
     } else if (div == 0.0) {
       if (dev > 0.0) missed = true;
     } else {
-      const double num = a.neg(dev);
+      const double num = q.neg(dev);
       if (div < 0.0) {
         if (!has_in || fraction_greater(num, div, n_in, d_in)) {
           has_in = true;
@@ -111,26 +117,21 @@ inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const
   // No entering face: t_in = -inf; no exiting face: t_out = +inf.
   const bool interval = !has_in || !has_out || fraction_greater(n_out, d_out, n_in, d_in);
   if (!interval) return {};
-  CrResult r;
+  CrResult res;
   // d_in < 0, so t_in >= 0 exactly when -dev <= 0 (and t_out > 0 when -dev > 0 for d_out > 0).
   if (has_in && n_in <= 0.0) {
-    r.cross = true;
-    r.gin = gin;
-    r.t0 = a.div(n_in, d_in);
+    res.cross = true;
+    res.gin = gin;
+    res.t0 = q.div(n_in, d_in);
   } else if (!has_out || n_out > 0.0) {
-    r.inside = true;
+    res.inside = true;
   }
-  return r;
+  return res;
 }
-
-// CR as the datapath asks: with divider.cross_multiply the division-free variant, otherwise
-// the per-face division of cr_test.
+// One format for both.
 template <class A>
-inline CrResult cr_in_datapath(const A& a, const Prototype& proto, const LocalRay& ray) {
-  if constexpr (std::is_base_of_v<DividerArith, A>) {
-    if (a.divider().cross_multiply) return cr_test_cross_multiply(a, proto, ray);
-  }
-  return cr_test(a, proto, ray);
+inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const LocalRay& ray) {
+  return cr_test_cross_multiply(a, a, proto, ray);
 }
 
 }  // namespace raycross

@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "comparator_core.h"
+#include "datapath.h"
 #include "reference.h"
 #include "input_error.h"
 #include "rom_core.h"
@@ -46,6 +47,17 @@ bool differences_finite(const Scene& scene, const NumberFormat& format) {
   for (const Object& o : scene.objects)
     for (int c = 0; c < 3; ++c) position = std::max(position, std::fabs(o.position[c]));
   return origin + position < max_finite(format) / 2;
+}
+
+// Rounding a ray component into TO's format and then into CR's gives what rounding it into CR's
+// directly does: removing TO keeps the bits.
+bool ray_rounding_unchanged(const Scene& scene, const NumberFormat& to, const NumberFormat& cr) {
+  if (to == cr || to.kind == FormatKind::fp64) return true;
+  for (const Ray& ray : scene.rays)
+    for (int c = 0; c < 3; ++c)
+      for (double x : {ray.origin[c], ray.direction[c]})
+        if (!same_bits(round_to(cr, round_to(to, x)), round_to(cr, x))) return false;
+  return true;
 }
 
 bool any_negative_zero_in_rays(const Scene& scene) {
@@ -103,24 +115,34 @@ class RangeArith : public DividerArith {
   mutable double m_largest = 0.0;
 };
 
-// Integer bits (with the sign) that hold every value the scene's rays produce at the widest
-// word: nothing saturates or wraps there, so nothing does with these bits either, and the
-// rounding (which depends on frac_bits only) is the same: identical results.
-int integer_bits_needed(const Config& config, const Scene& scene,
-                        const std::vector<PoseSinCos>& lookups) {
-  const RangeArith a(config.format, config.divider);
+// Per stage, the integer bits (with the sign) that hold every value the scene's rays produce
+// there at the widest word: nothing saturates or wraps, so nothing does with these bits either,
+// and the rounding (which depends on frac_bits only) is the same: identical results.
+std::array<int, kStageCount> integer_bits_needed(const Config& config, const Scene& scene,
+                                                 const std::vector<PoseSinCos>& lookups) {
+  const auto stage = [&](Stage s) { return RangeArith(config.format(s), config.divider); };
+  const Stages<RangeArith> a{stage(Stage::matrix), stage(Stage::transform), stage(Stage::plane),
+                             stage(Stage::divider)};
   for (const Ray& ray : scene.rays)
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
       object_result(a, scene, lookups[i], i, ray);
   for (const PoseSinCos& l : lookups)
     for (double v : {l.psi.sin, l.psi.cos, l.theta.sin, l.theta.cos, l.gamma.sin, l.gamma.cos})
-      a.in(v);
-  const double step = std::ldexp(1.0, -config.format.frac_bits);
-  int bits = 1;  // the sign
-  while (bits < config.format.int_bits && std::ldexp(1.0, bits - 1) - step < a.largest()) ++bits;
-  // Newton-Raphson holds the constant 2 (x (2 - m x)).
-  if (config.divider.kind == DividerKind::newton_raphson) bits = std::max(bits, 3);
-  return bits;
+      a.matrix.in(v);
+  std::array<int, kStageCount> out{};
+  for (Stage s : kStages) {
+    const RangeArith& r = s == Stage::matrix ? a.matrix : s == Stage::transform ? a.transform
+                          : s == Stage::plane ? a.plane : a.divider;
+    const NumberFormat& f = config.format(s);
+    const double step = std::ldexp(1.0, -f.frac_bits);
+    int bits = 1;  // the sign
+    while (bits < f.int_bits && std::ldexp(1.0, bits - 1) - step < r.largest()) ++bits;
+    // Newton-Raphson holds the constant 2 (x (2 - m x)).
+    if (s == Stage::divider && config.divider.kind == DividerKind::newton_raphson)
+      bits = std::max(bits, 3);
+    out[index(s)] = bits;
+  }
+  return out;
 }
 
 std::string count(std::uint64_t n, const char* what) {
@@ -154,7 +176,7 @@ ElaborationPlan full_architecture(const Config& config) {
   p.face_slots = static_cast<std::uint32_t>(config.capacity.faces);
   p.rom_entries = static_cast<std::uint64_t>(config.rom.entries);
   p.rom_interpolation = config.rom.values == RomValues::table && config.rom.linear;
-  p.int_bits = config.format.int_bits;
+  for (Stage s : kStages) p.int_bits[index(s)] = config.format(s).int_bits;
   p.max_objects = config.capacity.objects;
   p.max_groups = group_count(config.capacity.objects, static_cast<std::uint64_t>(config.kpr));
   p.prototypes = static_cast<std::uint64_t>(config.capacity.prototypes);
@@ -177,7 +199,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   if (constant_pose) {
     p.rom = false;
     p.mtr2 = false;
-    p.constant_matrix = mtr2_matrix(datapath(config), lookups.front());
+    p.constant_matrix = mtr2_matrix(datapath(config).matrix, lookups.front());
     const std::string why = "every object reads the same sin/cos (one pose for the whole scene): "
                             "D is a constant register";
     p.elided.push_back({"top.rom", "rom+mtr2", why});
@@ -185,12 +207,14 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     p.rom_entries = 0;
     p.rom_interpolation = false;
 
-    if (identity_matrix(*p.constant_matrix) && !any_negative_zero_in_rays(scene) &&
-        differences_finite(scene, config.format)) {
+    const NumberFormat& to_format = config.format(Stage::transform);
+    const Datapath arith = datapath(config);
+    if (identity_matrix(matrix_in(arith.transform, *p.constant_matrix)) &&
+        !any_negative_zero_in_rays(scene) && differences_finite(scene, to_format)) {
       const bool at_origin = std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
         return o.position.x == 0.0 && o.position.y == 0.0 && o.position.z == 0.0;
       });
-      if (at_origin) {
+      if (at_origin && ray_rounding_unchanged(scene, to_format, config.format(Stage::plane))) {
         p.to = ToForm::none;
         p.elided.push_back({"top.cross.lane_*.to", "to",
                             "identity poses (D = I, every position 0): the ray is already in "
@@ -260,14 +284,29 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     }
   }
 
-  // arith.int_bits: the range every intermediate value of this scene takes.
-  if (config.int_bits_auto && config.format.kind == FormatKind::fixed) {
-    const int needed = integer_bits_needed(config, scene, lookups);
-    if (needed < p.int_bits) {
-      p.elided.push_back({"top.datapath.int_bits", "arith.int_bits",
-                          "every value of this scene fits " + std::to_string(needed) +
-                              " integer bits (of " + std::to_string(p.int_bits) + ")"});
-      p.int_bits = needed;
+  // arith.int_bits: the range every intermediate value of this scene takes, per stage.
+  const auto sized = [&](Stage s) {
+    return config.stages[index(s)].int_bits_auto && config.format(s).kind == FormatKind::fixed;
+  };
+  if (std::any_of(kStages, kStages + kStageCount, sized)) {
+    std::array<int, kStageCount> needed = integer_bits_needed(config, scene, lookups);
+    // One format throughout is one word: the widest stage's.
+    const bool uniform = config.uniform_format();
+    if (uniform) needed.fill(*std::max_element(needed.begin(), needed.end()));
+    for (Stage s : kStages) {
+      const std::size_t i = index(s);
+      if (!sized(s) || needed[i] >= p.int_bits[i]) continue;
+      const std::string fits = " fits " + std::to_string(needed[i]) + " integer bits (of " +
+                               std::to_string(p.int_bits[i]) + ")";
+      if (uniform && s == Stage::matrix)
+        p.elided.push_back({"top.datapath.int_bits", "arith.int_bits",
+                            "every value of this scene" + fits});
+      else if (!uniform)
+        p.elided.push_back({std::string("top.datapath.") + stage_name(s) + ".int_bits",
+                            "arith.int_bits",
+                            std::string("every value of this scene in the ") + stage_name(s) +
+                                " stage" + fits});
+      p.int_bits[i] = needed[i];
     }
   }
 

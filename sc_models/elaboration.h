@@ -17,10 +17,14 @@
 //   counters   group, object and prototype counters sized to the scene's counts.
 //   rom.entries  a table ROM that keeps only the nodes the scene reads, where that is fewer.
 //   rom.interpolation  every angle falls on a table node: no interpolators (one read per angle).
-//   arith.int_bits  fixed point with `int_bits: auto`: the integer bits every value of this
-//              scene needs (found by running the scene at the widest word), not 53 - frac_bits.
+//   arith.int_bits  fixed point with `int_bits: auto`: per stage, the integer bits every value
+//              of this scene takes there (found by running the scene at the widest word), not
+//              53 - frac_bits.
+// The TO rules also need TO's format to hold D = I exactly, and `to` needs a ray component
+// rounded into TO's format and then CR's to round as it does into CR's directly.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -59,7 +63,8 @@ struct ElaborationPlan {
   std::uint64_t max_objects = 0;      // object index range
   std::uint64_t max_groups = 0;       // group counter range
   std::uint64_t prototypes = 0;       // prototype index range
-  int int_bits = 0;                   // fixed point: the word's integer bits as built
+  // Per stage (config.h Stage), fixed point: the word's integer bits as built.
+  std::array<int, kStageCount> int_bits{};
   std::vector<Elision> elided;
 };
 

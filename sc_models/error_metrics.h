@@ -32,12 +32,9 @@
 #include <nlohmann/json.hpp>
 
 #include "comparator_core.h"
-#include "cr_core.h"
-#include "divider_core.h"
+#include "datapath.h"
 #include "exact_reference.h"
-#include "mtr2_core.h"
 #include "number_format.h"
-#include "to_core.h"
 
 namespace raycross {
 
@@ -45,19 +42,15 @@ namespace raycross {
 // Clopper-Pearson); 1 when trials is 0.
 double upper_bound_95(std::uint64_t failures, std::uint64_t trials);
 
-// One ray through MTR2, TO, CR and the comparator in the datapath `a` (Arith, DividerArith or
-// Fp64Arith), with the given per-object ROM words: the per-ray result ErrorMetrics::add takes.
-// In fp64 it equals ReferenceModel::trace bit for bit.
-template <class A>
-NearestHit trace_in_datapath(const A& a, const Scene& scene, const std::vector<PoseSinCos>& sincos,
+// One ray through MTR2, TO, CR and the comparator in the stages `s` (Datapath or
+// Stages<Fp64Arith>), with the given per-object ROM words: the per-ray result ErrorMetrics::add
+// takes. In fp64 it equals ReferenceModel::trace bit for bit.
+template <class S>
+NearestHit trace_in_datapath(const S& s, const Scene& scene, const std::vector<PoseSinCos>& sincos,
                              const Ray& ray) {
   NearestHit best;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const Object& obj = scene.objects[i];
-    const RotationMatrix d = mtr2_matrix(a, sincos[i]);
-    const LocalRay local = to_transform(a, d, ray.origin, ray.direction, obj.position);
-    offer(best, static_cast<std::int64_t>(i), cr_in_datapath(a, scene.prototypes[obj.prototype], local));
-  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    offer(best, static_cast<std::int64_t>(i), object_result(s, scene, sincos[i], i, ray));
   return best;
 }
 

@@ -26,9 +26,9 @@ struct ModelContext {
         timing(config, plan),
         period(clock) {}
 
-  // The configuration as built: the user's, with the datapath word the plan chose.
+  // The configuration as built: the user's, with the fixed-point words the plan chose.
   static const Config& built(Config& c, const ElaborationPlan& p) {
-    c.format.int_bits = p.int_bits;
+    for (Stage s : kStages) c.stages[index(s)].format.int_bits = p.int_bits[index(s)];
     return c;
   }
 
@@ -36,7 +36,7 @@ struct ModelContext {
   const Scene& scene;
   std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
   ElaborationPlan plan;
-  DividerArith arith;               // the datapath: number format and divider
+  Datapath arith;                   // the datapath: its stages' formats and the divider
   BlockTiming timing;
   sc_core::sc_time period;
   Tracer* tracer = nullptr;

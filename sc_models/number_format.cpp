@@ -80,9 +80,31 @@ double fixed_non_finite(const NumberFormat& f, double x) {
   return x > 0 ? fixed_max(f) : -std::ldexp(1.0, f.int_bits - 1);
 }
 
+double fixed_min(const NumberFormat& f) { return -std::ldexp(1.0, f.int_bits - 1); }
+
+// x is a word of the format: a multiple of 2^-frac_bits within its range.
+bool is_fixed_word(const NumberFormat& f, double x) {
+  if (!(x >= fixed_min(f) && x <= fixed_max(f))) return false;
+  const double scaled = std::ldexp(x, f.frac_bits);
+  return scaled == std::trunc(scaled);
+}
+
 double round_fixed(const NumberFormat& f, double x) {
   if (!std::isfinite(x)) return fixed_non_finite(f, x);
+  // A word already (a value crossing between stages of one format): sc_fix would return it.
+  // (A word has no -0.)
+  if (is_fixed_word(f, x)) return x == 0.0 ? 0.0 : x;
   return to_fixed(f, sc_dt::sc_fxval(x));
+}
+
+// a + b or a - b of two words is exact in double (both are multiples of 2^-frac_bits below
+// 2^52 in magnitude); within the range it is the word itself, and sc_fix is only needed to
+// overflow it.
+bool fixed_exact_sum(const NumberFormat& f, double a, double b, double s, double& out) {
+  if (!is_fixed_word(f, a) || !is_fixed_word(f, b) || !(s >= fixed_min(f) && s <= fixed_max(f)))
+    return false;
+  out = s == 0.0 ? 0.0 : s;  // a word has no -0
+  return true;
 }
 
 // The word as an integer count of 2^-frac_bits, when x is one (|word| < 2^53).
@@ -170,6 +192,17 @@ void validate(const NumberFormat& f) {
   if (f.frac_bits < 0) throw std::invalid_argument("fixed format: frac_bits must not be negative");
   if (f.int_bits + f.frac_bits > 53)
     throw std::invalid_argument("fixed format: int_bits + frac_bits must be at most 53");
+}
+
+const char* to_string(FormatKind k) {
+  switch (k) {
+    case FormatKind::fp64: return "fp64";
+    case FormatKind::fp32: return "fp32";
+    case FormatKind::fp16: return "fp16";
+    case FormatKind::bf16: return "bf16";
+    case FormatKind::fixed: return "fixed";
+  }
+  return "fixed";
 }
 
 NumberFormat parse_number_format(const std::string& name) {
@@ -270,12 +303,16 @@ Arith::Arith(const NumberFormat& format)
 double Arith::add_slow(double a, double b) const {
   if (m_format.is_float()) return round_to(m_format, a + b);
   if (!std::isfinite(a) || !std::isfinite(b)) return round_fixed(m_format, a + b);
+  double s = 0.0;
+  if (fixed_exact_sum(m_format, a, b, a + b, s)) return s;
   return to_fixed(m_format, sc_dt::sc_fxval(a) + sc_dt::sc_fxval(b));
 }
 
 double Arith::sub_slow(double a, double b) const {
   if (m_format.is_float()) return round_to(m_format, a - b);
   if (!std::isfinite(a) || !std::isfinite(b)) return round_fixed(m_format, a - b);
+  double s = 0.0;
+  if (fixed_exact_sum(m_format, a, b, a - b, s)) return s;
   return to_fixed(m_format, sc_dt::sc_fxval(a) - sc_dt::sc_fxval(b));
 }
 

@@ -79,6 +79,8 @@ NumberFormat parse_number_format(const std::string& name);
 // "nearest_even", "nearest", "truncate", "truncate_zero" / "saturate", "wrap".
 FixedRounding parse_fixed_rounding(const std::string& name);
 FixedOverflow parse_fixed_overflow(const std::string& name);
+// "fp64", "fp32", "fp16", "bf16" or "fixed": the kind alone, as arith.format spells it.
+const char* to_string(FormatKind k);
 const char* to_string(FixedRounding r);
 const char* to_string(FixedOverflow o);
 

@@ -17,24 +17,24 @@ std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
 
 CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
                        const Ray& ray) {
-  return object_result(Fp64Arith{}, scene, pose, object, ray);
+  return object_result(Stages<Fp64Arith>{}, scene, pose, object, ray);
 }
 
 ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom)
     : m_scene(scene),
       m_own_lookups(rom_lookups(scene, rom)),
       m_lookups(m_own_lookups),
-      m_arith(NumberFormat::fp64(), DividerConfig{}) {}
+      m_datapath(uniform_datapath(NumberFormat::fp64())) {}
 
 ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups)
-    : m_scene(scene), m_lookups(lookups), m_arith(NumberFormat::fp64(), DividerConfig{}) {}
+    : m_scene(scene), m_lookups(lookups), m_datapath(uniform_datapath(NumberFormat::fp64())) {}
 
 ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
-                               const DividerArith& arith)
-    : m_scene(scene), m_lookups(lookups), m_arith(arith) {}
+                               const Datapath& datapath)
+    : m_scene(scene), m_lookups(lookups), m_datapath(datapath) {}
 
 NearestHit ReferenceModel::trace(const Ray& ray) const {
-  return with_datapath(m_arith, [&](const auto& a) {
+  return with_datapath(m_datapath, [&](const auto& a) {
     NearestHit best;
     for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
       // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.

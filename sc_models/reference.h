@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "comparator_core.h"
-#include "divider_core.h"
+#include "datapath.h"
 #include "rom_core.h"
 #include "scene.h"
 
@@ -17,30 +17,7 @@ namespace raycross {
 // ROM, looked up once per object rather than once per ray and object.
 std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom);
 
-// The configured datapath: its number format with its divider (fp64 and the exact divider:
-// plain double arithmetic).
-inline DividerArith datapath(const Config& config) {
-  return DividerArith(config.format, config.divider);
-}
-
-// Calls f with the datapath as its arithmetic type: fp64 with the exact divider is plain
-// double (Fp64Arith, no per-operation format test), anything else the DividerArith itself.
-template <class F>
-auto with_datapath(const DividerArith& a, F&& f) {
-  if (a.identity() && a.divider().kind == DividerKind::exact && !a.divider().cross_multiply)
-    return f(Fp64Arith{});
-  return f(a);
-}
-
-// Result of one object for one ray, through MTR2, TO and CR in the datapath `a`.
-template <class A>
-CrResult object_result(const A& a, const Scene& scene, const PoseSinCos& pose, std::size_t object,
-                       const Ray& ray) {
-  const Object& obj = scene.objects[object];
-  const RotationMatrix d = mtr2_matrix(a, pose);
-  const LocalRay local = to_transform(a, d, ray.origin, ray.direction, obj.position);
-  return cr_in_datapath(a, scene.prototypes[obj.prototype], local);
-}
+// Result of one object for one ray in the fp64 datapath.
 CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
                        const Ray& ray);
 
@@ -51,7 +28,7 @@ class ReferenceModel {
   ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups);
   // In a configured datapath (the golden model of a reduced-precision run).
   ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
-                 const DividerArith& arith);
+                 const Datapath& datapath);
   NearestHit trace(const Ray& ray) const;
   std::vector<NearestHit> trace_all() const;
 
@@ -59,7 +36,7 @@ class ReferenceModel {
   const Scene& m_scene;
   std::vector<PoseSinCos> m_own_lookups;  // empty when shared
   const std::vector<PoseSinCos>& m_lookups;
-  DividerArith m_arith;
+  Datapath m_datapath;
 };
 
 }  // namespace raycross

@@ -1,5 +1,6 @@
 #include "resources.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "comparator_core.h"
@@ -8,11 +9,41 @@ namespace raycross {
 
 using nlohmann::json;
 
+OperatorCount& OperatorCount::operator+=(const OperatorCount& o) {
+  mul += o.mul;
+  add += o.add;
+  div += o.div;
+  cmp += o.cmp;
+  return *this;
+}
+
+bool OperatorCount::operator==(const OperatorCount& o) const {
+  return mul == o.mul && add == o.add && div == o.div && cmp == o.cmp;
+}
+
+OperatorCount OperatorCount::times(std::uint64_t n) const {
+  return {mul * n, add * n, div * n, cmp * n};
+}
+
+json OperatorCount::to_json() const {
+  return {{"mul", mul}, {"add", add}, {"div", div}, {"cmp", cmp}};
+}
+
+namespace {
+OperatorCount sum(const StageOperators& ops) {
+  OperatorCount t;
+  for (const OperatorCount& o : ops) t += o;
+  return t;
+}
+json by_stage(const StageOperators& ops) {
+  json j = json::object();
+  for (Stage s : kStages) j[stage_name(s)] = ops[index(s)].to_json();
+  return j;
+}
+}  // namespace
+
 ResourceCount& ResourceCount::operator+=(const ResourceCount& o) {
-  multipliers += o.multipliers;
-  adders += o.adders;
-  dividers += o.dividers;
-  comparators += o.comparators;
+  for (std::size_t i = 0; i < operators.size(); ++i) operators[i] += o.operators[i];
   rom_bits += o.rom_bits;
   face_memory_bits += o.face_memory_bits;
   fifo_bits += o.fifo_bits;
@@ -21,18 +52,14 @@ ResourceCount& ResourceCount::operator+=(const ResourceCount& o) {
 }
 
 bool ResourceCount::operator==(const ResourceCount& o) const {
-  return multipliers == o.multipliers && adders == o.adders && dividers == o.dividers &&
-         comparators == o.comparators && rom_bits == o.rom_bits &&
+  return operators == o.operators && rom_bits == o.rom_bits &&
          face_memory_bits == o.face_memory_bits && fifo_bits == o.fifo_bits &&
          register_bits == o.register_bits;
 }
 
 ResourceCount ResourceCount::times(std::uint64_t n) const {
   ResourceCount r;
-  r.multipliers = multipliers * n;
-  r.adders = adders * n;
-  r.dividers = dividers * n;
-  r.comparators = comparators * n;
+  for (std::size_t i = 0; i < operators.size(); ++i) r.operators[i] = operators[i].times(n);
   r.rom_bits = rom_bits * n;
   r.face_memory_bits = face_memory_bits * n;
   r.fifo_bits = fifo_bits * n;
@@ -40,26 +67,42 @@ ResourceCount ResourceCount::times(std::uint64_t n) const {
   return r;
 }
 
+OperatorCount ResourceCount::total() const { return sum(operators); }
+
 json ResourceCount::to_json() const {
-  return {{"multipliers", multipliers},         {"adders", adders},
-          {"dividers", dividers},               {"comparators", comparators},
-          {"rom_bits", rom_bits},               {"face_memory_bits", face_memory_bits},
-          {"fifo_bits", fifo_bits},             {"register_bits", register_bits}};
+  const OperatorCount t = total();
+  return {{"multipliers", t.mul},
+          {"adders", t.add},
+          {"dividers", t.div},
+          {"comparators", t.cmp},
+          {"by_stage", by_stage(operators)},
+          {"rom_bits", rom_bits},
+          {"face_memory_bits", face_memory_bits},
+          {"fifo_bits", fifo_bits},
+          {"register_bits", register_bits}};
 }
 
+OperatorCount ActionCounts::total() const { return sum(operations); }
+
 json ActionCounts::to_json() const {
-  return {{"mul", mul}, {"add", add}, {"div", div}, {"cmp", cmp},
+  const OperatorCount t = total();
+  return {{"mul", t.mul}, {"add", t.add}, {"div", t.div}, {"cmp", t.cmp},
+          {"by_stage", by_stage(operations)},
           {"rom_bits_read", rom_bits_read}, {"fifo_bits_moved", fifo_bits_moved}};
 }
 
-unsigned word_bits(const Config& config) {
-  if (config.arith_format == "fp64") return 64;
-  if (config.arith_format == "fp32") return 32;
-  if (config.arith_format == "fp16" || config.arith_format == "bf16") return 16;
-  if (config.arith_format == "fixed")
-    return static_cast<unsigned>(config.format.int_bits + config.format.frac_bits);
-  throw std::logic_error("word_bits: unknown format " + config.arith_format);
+unsigned word_bits(const NumberFormat& f) {
+  switch (f.kind) {
+    case FormatKind::fp64: return 64;
+    case FormatKind::fp32: return 32;
+    case FormatKind::fp16:
+    case FormatKind::bf16: return 16;
+    case FormatKind::fixed: return static_cast<unsigned>(f.int_bits + f.frac_bits);
+  }
+  return 64;
 }
+
+unsigned word_bits(const Config& config, Stage stage) { return word_bits(config.format(stage)); }
 
 unsigned index_bits(std::uint64_t n) {
   unsigned bits = 1;
@@ -81,14 +124,8 @@ unsigned prototype_bits(const ElaborationPlan& plan) {
   return plan.prototypes <= 1 ? 0 : index_bits(plan.prototypes);
 }
 
-ResourceCount ops(std::uint64_t mul, std::uint64_t add, std::uint64_t div, std::uint64_t cmp) {
-  ResourceCount r;
-  r.multipliers = mul;
-  r.adders = add;
-  r.dividers = div;
-  r.comparators = cmp;
-  return r;
-}
+OperatorCount& at(ResourceCount& r, Stage s) { return r.operators[index(s)]; }
+OperatorCount& at(ActionCounts& a, Stage s) { return a.operations[index(s)]; }
 
 // Operators of each block (docs/timing.md gives their structure).
 constexpr std::uint64_t kMtr2Mul = 14, kMtr2Add = 4;     // 9 entries from 14 shared products
@@ -102,10 +139,12 @@ constexpr std::uint64_t kCrossMultiplyMul = 2;           // n1 d2 and n2 d1
 }  // namespace
 
 TransactionBits transaction_bits(const Config& config, const ElaborationPlan& plan) {
-  const unsigned w = word_bits(config);
-  // A job names its object (position, angles and prototype are read by index).
+  // A job names its object (position, angles and prototype are read by index). D is in the
+  // matrix stage's words, the local ray in the transform's, t in the divider's.
   const unsigned job = index_bits(plan.max_objects) + prototype_bits(plan);
-  return {job, job + 9 * w, job + 6 * w, job + 2 + index_bits(plan.face_slots) + w};
+  return {job, job + 9 * word_bits(config, Stage::matrix),
+          job + 6 * word_bits(config, Stage::transform),
+          job + 2 + index_bits(plan.face_slots) + word_bits(config, Stage::divider)};
 }
 
 ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan) {
@@ -114,46 +153,47 @@ ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan) {
   const std::uint64_t copies = config.rom.ports == 0 ? plan.lanes : 1;
   r.rom_bits = copies * plan.rom_entries * 2 * rom_word_bits(config);
   // Interpolators a + f (b - a) for the sin and cos of the three angles, per copy.
-  if (plan.rom_interpolation) {
-    r.multipliers = copies * 6;
-    r.adders = copies * 6 * 2;
-  }
+  if (plan.rom_interpolation) at(r, Stage::matrix) = {copies * 6, copies * 6 * 2, 0, 0};
   return r;
 }
 
 ResourceCount mtr2_resources(const Config& config) {
-  ResourceCount r = ops(kMtr2Mul, kMtr2Add, 0, 0);
-  r.register_bits = 9ull * word_bits(config);
+  ResourceCount r;
+  at(r, Stage::matrix) = {kMtr2Mul, kMtr2Add, 0, 0};
+  r.register_bits = 9ull * word_bits(config, Stage::matrix);
   return r;
 }
 
 ResourceCount constant_matrix_resources(const Config& config) {
   ResourceCount r;
-  r.register_bits = 9ull * word_bits(config);
+  r.register_bits = 9ull * word_bits(config, Stage::matrix);
   return r;
 }
 
 ResourceCount to_resources(const Config& config, ToForm form) {
-  const std::uint64_t w = word_bits(config);
+  const std::uint64_t w = word_bits(config, Stage::transform);
   ResourceCount r;
   if (form == ToForm::rotate) {
-    r = ops(kToMul, kToAdd, 0, 0);
+    at(r, Stage::transform) = {kToMul, kToAdd, 0, 0};
     r.register_bits = 6 * w;
   } else if (form == ToForm::translate) {
-    r = ops(0, kTranslateAdd, 0, 0);
+    at(r, Stage::transform) = {0, kTranslateAdd, 0, 0};
     r.register_bits = 3 * w;
   }
   return r;
 }
 
 ResourceCount cr_resources(const Config& config, const ElaborationPlan& plan) {
-  const std::uint64_t w = word_bits(config);
-  ResourceCount r = ops(kCrFaceMul, kCrFaceAdd, kCrFaceDiv, kCrFaceCmp + kCrDecideCmp);
+  ResourceCount r;
+  at(r, Stage::plane) = {kCrFaceMul, kCrFaceAdd, 0, 0};
   // Cross-multiplication: two (double-width) products per comparison; the divider stays, for
   // the one t0 per object.
-  if (config.divider.cross_multiply) r.multipliers += kCrossMultiplyMul;
-  r.face_memory_bits = static_cast<std::uint64_t>(plan.face_slots) * 4 * w;  // normal + d
-  r.register_bits = 2 * w + 2ull * index_bits(plan.face_slots);  // t_in, t_out, gin, face counter
+  at(r, Stage::divider) = {config.divider.cross_multiply ? kCrossMultiplyMul : 0, 0, kCrFaceDiv,
+                           kCrFaceCmp + kCrDecideCmp};
+  const std::uint64_t plane_w = word_bits(config, Stage::plane);
+  const std::uint64_t t_w = word_bits(config, Stage::divider);
+  r.face_memory_bits = static_cast<std::uint64_t>(plan.face_slots) * 4 * plane_w;  // normal + d
+  r.register_bits = 2 * t_w + 2ull * index_bits(plan.face_slots);  // t_in, t_out, gin, face counter
   return r;
 }
 
@@ -174,15 +214,15 @@ ResourceCount distributor_resources(const ElaborationPlan& plan) {
 }
 
 ResourceCount comparator_resources(const Config& config, const ElaborationPlan& plan) {
-  const std::uint64_t w = word_bits(config);
+  const std::uint64_t w = word_bits(config, Stage::divider);
   const std::uint64_t candidate = w + index_bits(plan.max_objects);  // t and object index
   ResourceCount r;
   if (config.cross.comparator == ComparatorKind::tree) {
     const std::uint64_t nodes = plan.lanes - 1;
-    r.comparators = nodes + (plan.comparator_merge ? 1 : 0);
+    at(r, Stage::divider).cmp = nodes + (plan.comparator_merge ? 1 : 0);
     r.register_bits = nodes * candidate + (plan.comparator_merge ? candidate : 0);
   } else {
-    r.comparators = 1;
+    at(r, Stage::divider).cmp = 1;
     r.register_bits = candidate;
   }
   r.register_bits += index_bits(plan.max_objects + 1);  // hit counter
@@ -212,40 +252,44 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   faces *= rays;
 
   ActionCounts a;
+  OperatorCount& matrix = at(a, Stage::matrix);
+  OperatorCount& transform = at(a, Stage::transform);
+  OperatorCount& plane_ops = at(a, Stage::plane);
+  OperatorCount& divider = at(a, Stage::divider);
   if (plan.rom) {
     const std::uint64_t reads = plan.rom_interpolation ? 6 : 3;  // nodes per object
     a.rom_bits_read = pairs * reads * 2 * rom_word_bits(config);
     if (plan.rom_interpolation) {
-      a.mul += pairs * 6;
-      a.add += pairs * 12;
+      matrix.mul += pairs * 6;
+      matrix.add += pairs * 12;
     }
   }
   if (plan.mtr2) {
-    a.mul += pairs * kMtr2Mul;
-    a.add += pairs * kMtr2Add;
+    matrix.mul += pairs * kMtr2Mul;
+    matrix.add += pairs * kMtr2Add;
   }
   if (plan.to == ToForm::rotate) {
-    a.mul += pairs * kToMul;
-    a.add += pairs * kToAdd;
+    transform.mul += pairs * kToMul;
+    transform.add += pairs * kToAdd;
   } else if (plan.to == ToForm::translate) {
-    a.add += pairs * kTranslateAdd;
+    transform.add += pairs * kTranslateAdd;
   }
-  a.mul += faces * kCrFaceMul;
-  a.add += faces * kCrFaceAdd;
+  plane_ops.mul += faces * kCrFaceMul;
+  plane_ops.add += faces * kCrFaceAdd;
   if (config.divider.cross_multiply) {
-    a.mul += (faces + pairs) * kCrossMultiplyMul;  // every face's compare and the decision
-    a.div += pairs;                                // t0 once per object
+    divider.mul += (faces + pairs) * kCrossMultiplyMul;  // every face's compare and the decision
+    divider.div += pairs;                                // t0 once per object
   } else {
-    a.div += faces * kCrFaceDiv;
+    divider.div += faces * kCrFaceDiv;
   }
-  a.cmp += faces * kCrFaceCmp + pairs * kCrDecideCmp;
+  divider.cmp += faces * kCrFaceCmp + pairs * kCrDecideCmp;
   if (config.cross.comparator == ComparatorKind::tree) {
     const std::uint64_t kpr = static_cast<std::uint64_t>(config.kpr);
     const std::uint64_t groups = group_count(objects, kpr);
     // A group of n results takes n - 1 tree compares and one merge.
-    a.cmp += rays * (objects - groups + (plan.comparator_merge ? groups : 0));
+    divider.cmp += rays * (objects - groups + (plan.comparator_merge ? groups : 0));
   } else {
-    a.cmp += pairs;
+    divider.cmp += pairs;
   }
   const TransactionBits t = transaction_bits(config, plan);
   std::uint64_t per_object = t.object_job + t.object_result;
@@ -255,15 +299,14 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   return a;
 }
 
-namespace {
-// The cost row of the datapath format; a fixed-point row is for 32-bit units, scaled to the
-// word (multiplier and divider quadratically, adder and comparator linearly).
-FormatCost format_cost(const Config& config) {
-  const FormatCost* f = config.cost.find(config.arith_format);
-  if (!f) throw std::logic_error("no cost table for format " + config.arith_format);
+FormatCost stage_cost(const Config& config, Stage stage) {
+  const NumberFormat& format = config.format(stage);
+  const char* name = to_string(format.kind);
+  const FormatCost* f = config.cost.find(name);
+  if (!f) throw std::logic_error(std::string("no cost table for format ") + name);
   FormatCost c = *f;
-  if (config.arith_format == "fixed") {
-    const double s = word_bits(config) / 32.0;
+  if (format.kind == FormatKind::fixed) {
+    const double s = word_bits(format) / 32.0;
     for (OperatorCost* o : {&c.mul, &c.div}) {
       o->area_um2 *= s * s;
       o->energy_pj *= s * s;
@@ -273,40 +316,69 @@ FormatCost format_cost(const Config& config) {
       o->energy_pj *= s;
     }
   }
+  if (stage != Stage::divider) return c;
+  const DividerConfig& d = config.divider;
+  if (d.kind == DividerKind::digit_recurrence) {
+    // The exact divider's row is p + 2 radix-2 steps on one stage.
+    const double steps = format.precision() + 2.0;
+    c.div = {c.div.area_um2 * d.bits_per_cycle, c.div.energy_pj * d.quotient_bits / steps};
+  } else if (d.kind == DividerKind::newton_raphson) {
+    const double seed_bits = std::ldexp(1.0, d.seed_bits) * (d.seed_bits + 2);
+    const double it = d.iterations;
+    c.div = {2 * c.mul.area_um2 + c.add.area_um2 + seed_bits * config.cost.memory_bit.area_um2,
+             (2 * it + 1) * c.mul.energy_pj + it * c.add.energy_pj +
+                 (d.seed_bits + 2) * config.cost.memory_bit.energy_pj};
+  }
   return c;
 }
-}  // namespace
 
 double area_um2(const Config& config, const ResourceCount& r) {
-  const FormatCost f = format_cost(config);
   const CostConfig& c = config.cost;
-  return static_cast<double>(r.multipliers) * f.mul.area_um2 +
-         static_cast<double>(r.adders) * f.add.area_um2 +
-         static_cast<double>(r.dividers) * f.div.area_um2 +
-         static_cast<double>(r.comparators) * f.cmp.area_um2 +
-         static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
-         static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
+  double area = static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
+                static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
+  for (Stage s : kStages) {
+    const FormatCost f = stage_cost(config, s);
+    const OperatorCount& o = r.operators[index(s)];
+    area += static_cast<double>(o.mul) * f.mul.area_um2 +
+            static_cast<double>(o.add) * f.add.area_um2 +
+            static_cast<double>(o.div) * f.div.area_um2 +
+            static_cast<double>(o.cmp) * f.cmp.area_um2;
+  }
+  return area;
 }
 
 double energy_pj(const Config& config, const ActionCounts& a) {
-  const FormatCost f = format_cost(config);
   const CostConfig& c = config.cost;
-  return static_cast<double>(a.mul) * f.mul.energy_pj + static_cast<double>(a.add) * f.add.energy_pj +
-         static_cast<double>(a.div) * f.div.energy_pj + static_cast<double>(a.cmp) * f.cmp.energy_pj +
-         static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) * c.memory_bit.energy_pj;
+  double energy = static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) * c.memory_bit.energy_pj;
+  for (Stage s : kStages) {
+    const FormatCost f = stage_cost(config, s);
+    const OperatorCount& o = a.operations[index(s)];
+    energy += static_cast<double>(o.mul) * f.mul.energy_pj +
+              static_cast<double>(o.add) * f.add.energy_pj +
+              static_cast<double>(o.div) * f.div.energy_pj +
+              static_cast<double>(o.cmp) * f.cmp.energy_pj;
+  }
+  return energy;
 }
 
 json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene) {
   const ElaborationPlan full = full_architecture(config);
-  Config built = config;  // the word the plan chose (fixed point with int_bits: auto)
-  built.format.int_bits = plan.int_bits;
+  Config built = config;  // the words the plan chose (fixed point with int_bits: auto)
+  for (Stage st : kStages) built.stages[index(st)].format.int_bits = plan.int_bits[index(st)];
   const ResourceCount built_r = architecture_resources(built, plan);
   const ResourceCount full_r = architecture_resources(config, full);
   const double rays = scene.rays.empty() ? 1.0 : static_cast<double>(scene.rays.size());
   const auto side = [&](const Config& c, const ElaborationPlan& p, const ResourceCount& r) {
     json j = r.to_json();
     j["lanes"] = p.lanes;
-    j["word_bits"] = word_bits(c);
+    json words = json::object();
+    unsigned widest = 0;
+    for (Stage st : kStages) {
+      words[stage_name(st)] = word_bits(c, st);
+      widest = std::max(widest, word_bits(c, st));
+    }
+    j["word_bits"] = widest;
+    j["stage_word_bits"] = words;
     j["area_um2"] = area_um2(c, r);
     const ActionCounts a = run_actions(c, p, scene);
     j["actions"] = a.to_json();
@@ -315,7 +387,9 @@ json resources_json(const Config& config, const ElaborationPlan& plan, const Sce
     j["energy_per_ray_pj"] = e / rays;
     return j;
   };
-  return {{"format", config.arith_format}, {"built", side(built, plan, built_r)},
+  return {{"format", config.uniform_format() ? std::string(to_string(config.arith.format.kind))
+                                              : config.format_name()},
+          {"built", side(built, plan, built_r)},
           {"full", side(config, full, full_r)}};
 }
 

@@ -5,6 +5,7 @@
 // lists what each block holds.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include <nlohmann/json.hpp>
@@ -15,8 +16,21 @@
 
 namespace raycross {
 
+// Operators (instances) or operations of one datapath stage (config.h Stage).
+struct OperatorCount {
+  std::uint64_t mul = 0, add = 0, div = 0, cmp = 0;
+  OperatorCount& operator+=(const OperatorCount& o);
+  bool operator==(const OperatorCount& o) const;
+  OperatorCount times(std::uint64_t n) const;
+  nlohmann::json to_json() const;
+};
+
+// Per stage, in the stage's format (each block's operators belong to one stage; the ROM's
+// interpolators to the matrix stage, CR's compares and the comparator to the divider stage).
+using StageOperators = std::array<OperatorCount, kStageCount>;
+
 struct ResourceCount {
-  std::uint64_t multipliers = 0, adders = 0, dividers = 0, comparators = 0;
+  StageOperators operators{};
   std::uint64_t rom_bits = 0;          // sin/cos tables
   std::uint64_t face_memory_bits = 0;  // face planes stored per lane
   std::uint64_t fifo_bits = 0;         // FIFO slots x transaction width
@@ -25,11 +39,15 @@ struct ResourceCount {
   ResourceCount& operator+=(const ResourceCount& o);
   bool operator==(const ResourceCount& o) const;
   ResourceCount times(std::uint64_t n) const;
+  OperatorCount total() const;  // over the stages
+  // multipliers, adders, dividers, comparators (totals), the memory and register bits and
+  // `by_stage`: each stage's operators.
   nlohmann::json to_json() const;
 };
 
-// Word width of the datapath format in bits.
-unsigned word_bits(const Config& config);
+// Word width of a number format, and of a stage's format, in bits.
+unsigned word_bits(const NumberFormat& format);
+unsigned word_bits(const Config& config, Stage stage);
 // Bits of a counter or index over n values (at least 1).
 unsigned index_bits(std::uint64_t n);
 
@@ -54,14 +72,23 @@ ResourceCount architecture_resources(const Config& config, const ElaborationPlan
 
 // Operations performed by one run of the scene on the plan's architecture.
 struct ActionCounts {
-  std::uint64_t mul = 0, add = 0, div = 0, cmp = 0;
+  StageOperators operations{};
   std::uint64_t rom_bits_read = 0;
   std::uint64_t fifo_bits_moved = 0;  // written and read again
+  OperatorCount total() const;  // over the stages
+  // mul, add, div, cmp (totals), the bits and `by_stage`.
   nlohmann::json to_json() const;
 };
 ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene);
 
-// Area in um^2 and energy in pJ from the config's cost table for its arith.format.
+// One operator of a stage from the cost table row of the stage's format (a fixed-point row is
+// for 32-bit units, scaled to the word). The divider follows divider.kind: the table's divider
+// entry is the exact one (radix 2, p + 2 steps); digit recurrence has bits_per_cycle of its
+// stages and quotient_bits steps; Newton-Raphson is two multipliers, an adder and its seed
+// table, and spends 2 iterations + 1 products, `iterations` additions and one seed read.
+FormatCost stage_cost(const Config& config, Stage stage);
+
+// Area in um^2 and energy in pJ from the config's cost table, each stage at its format's row.
 double area_um2(const Config& config, const ResourceCount& r);
 double energy_pj(const Config& config, const ActionCounts& a);
 

@@ -124,7 +124,14 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["inside"] = inside;
 
   json t;
-  t["p0bl"] = timing.p0bl();
+  t["p0bl"] = BlockTiming::p0bl(timing.plane);
+  json units = json::object();
+  for (Stage st : kStages) {
+    const StageCycles& u = st == Stage::matrix ? timing.matrix : st == Stage::transform ? timing.transform
+                           : st == Stage::plane ? timing.plane : timing.divider;
+    units[stage_name(st)] = {{"mul", u.mul}, {"add", u.add}, {"div", u.div}, {"cmp", u.cmp}};
+  }
+  t["units"] = units;
   t["mtr2_compute"] = timing.mtr2_compute();
   t["to"] = timing.to_latency();
   t["cr_face"] = timing.cr_face();
@@ -233,7 +240,7 @@ json error_report(const Config& config, const Scene& scene, const std::vector<Po
   const std::uint64_t rays = scene.rays.size(), objects = scene.objects.size();
   std::uint64_t sample = std::min<std::uint64_t>(rays, static_cast<std::uint64_t>(config.error.rays));
   if (objects > 0) sample = std::min<std::uint64_t>(sample, config.error.max_pairs / objects);
-  json j = {{"rays_sampled", sample}, {"of_rays", rays}};
+  json j = {{"rays_sampled", sample}, {"of_rays", rays}, {"datapath_format", config.format_name()}};
   if (sample == 0) {
     j["skipped"] = config.error.rays == 0 ? "error.rays is 0"
                                           : "rays x objects exceeds error.max_pairs for one ray";
@@ -241,7 +248,8 @@ json error_report(const Config& config, const Scene& scene, const std::vector<Po
   }
   const ExactReference datapath_exact(scene, lookups);
   const ExactReference total_exact(scene);
-  ErrorMetrics datapath(config.format), total(config.format);
+  // t is held in the divider stage's format: its ulps.
+  ErrorMetrics datapath(config.format(Stage::divider)), total(config.format(Stage::divider));
   for (std::uint64_t i = 0; i < sample; ++i) {
     const std::size_t r = static_cast<std::size_t>(i * rays / sample);
     datapath.add(model[r], datapath_exact.trace(scene.rays[r]));
@@ -284,7 +292,8 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
   const json& er = s["error"];
   if (er.contains("total")) {
     const json& t = er["total"];
-    out << "  error vs exact (" << er["rays_sampled"] << " rays, " << t["format"].get<std::string>()
+    out << "  error vs exact (" << er["rays_sampled"] << " rays, "
+        << er["datapath_format"].get<std::string>()
         << "): hits disagree " << t["hit_disagree"]["count"] << " (95% bound "
         << pct(t["hit_disagree"]["upper95"].get<double>()) << "), objects "
         << t["object_disagree"]["count"] << ", faces " << t["face_disagree"]["count"]

@@ -85,7 +85,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
   const SinCosRom rom(RomConfig{});
   const std::vector<PoseSinCos> sincos = rom_lookups(scene, rom);
   const ExactReference exact(scene);
-  const DividerArith a(format, DividerConfig{});
+  const Datapath a = uniform_datapath(format);
   const double u = unit(format);
 
   StabilityOutcome o;

@@ -4,12 +4,21 @@
 
 namespace raycross {
 
+namespace {
+StageCycles stage_cycles(const Config& c, Stage s) {
+  const UnitLatencies u = c.units(s);
+  const auto cycles = [](int n) { return static_cast<Cycles>(n); };
+  return {cycles(u.mul), cycles(u.add),
+          divider_latency(c.divider, cycles(u.mul), cycles(u.add), cycles(u.div)), cycles(u.cmp)};
+}
+}  // namespace
+
 BlockTiming::BlockTiming(const Config& c)
-    : mul(static_cast<Cycles>(c.latency.mul)),
-      add(static_cast<Cycles>(c.latency.add)),
-      div(divider_latency(c.divider, static_cast<Cycles>(c.latency.mul),
-                          static_cast<Cycles>(c.latency.add), static_cast<Cycles>(c.latency.div))),
-      cmp(static_cast<Cycles>(c.latency.cmp)),
+    : matrix(stage_cycles(c, Stage::matrix)),
+      transform(stage_cycles(c, Stage::transform)),
+      plane(stage_cycles(c, Stage::plane)),
+      divider(stage_cycles(c, Stage::divider)),
+      cmp(divider.cmp),
       rom_latency(static_cast<Cycles>(c.rom.latency)),
       rom_ports(static_cast<Cycles>(c.rom.ports)),
       cr_pipelined(c.cr.timing == CrTiming::pipelined),
@@ -23,7 +32,7 @@ BlockTiming::BlockTiming(const Config& c)
 void BlockTiming::set_interpolation(bool built) {
   // Two nodes per angle, then a + f (b - a): one multiply and one add after the read.
   rom_reads_per_object = built ? 6 : 3;
-  rom_latency = base_rom_latency + (built ? mul + add : 0);
+  rom_latency = base_rom_latency + (built ? matrix.mul + matrix.add : 0);
 }
 
 BlockTiming::BlockTiming(const Config& c, const ElaborationPlan& plan) : BlockTiming(c) {

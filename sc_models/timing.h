@@ -12,6 +12,11 @@ namespace raycross {
 
 using Cycles = std::uint64_t;
 
+// The unit latencies of one stage's format (config.h units()), the divider's from its model.
+struct StageCycles {
+  Cycles mul, add, div, cmp;
+};
+
 struct BlockTiming {
   // The full architecture of the config.
   explicit BlockTiming(const Config& config);
@@ -19,19 +24,23 @@ struct BlockTiming {
   BlockTiming(const Config& config, const ElaborationPlan& plan);
 
   // P0BL: three parallel products, then two additions in sequence.
-  Cycles p0bl() const { return mul + 2 * add; }
+  static Cycles p0bl(const StageCycles& u) { return u.mul + 2 * u.add; }
   // MTR2 after its ROM data: a product of three factors (two multiplier levels), then one add.
-  Cycles mtr2_compute() const { return 2 * mul + add; }
+  Cycles mtr2_compute() const { return 2 * matrix.mul + matrix.add; }
   // TO: O - P (one add level), then D(O - P) and D V as six P0BL in parallel.
-  Cycles to() const { return add + p0bl(); }
-  // One CR face: dev0, d and div as three parallel P0BL, dev = dev0 + d, the divider, then
-  // the t_in / t_out compare.
+  Cycles to() const { return transform.add + p0bl(transform); }
+  // One CR face: dev0, d and div as three parallel P0BL, dev = dev0 + d (plane stage), the
+  // divider, then the t_in / t_out compare (divider stage).
   // With cross-multiplication the divider leaves the loop: two parallel products, then the
   // compare.
-  Cycles cr_face() const { return p0bl() + add + (cross_multiply ? mul : div) + cmp; }
+  Cycles cr_face() const {
+    return p0bl(plane) + plane.add + (cross_multiply ? divider.mul : divider.div) + divider.cmp;
+  }
   // CR's final decision (t_in < t_out and t_in >= 0, two compares in parallel); with
   // cross-multiplication its products first and the one division of t0 after.
-  Cycles cr_decide() const { return cross_multiply ? mul + cmp + div : cmp; }
+  Cycles cr_decide() const {
+    return cross_multiply ? divider.mul + divider.cmp + divider.div : divider.cmp;
+  }
   // Cycles from an object entering CR to its result leaving.
   Cycles cr_latency(std::uint32_t faces) const;
   // Cycles between two objects entering CR.
@@ -43,11 +52,13 @@ struct BlockTiming {
   void set_interpolation(bool built);
   // TO as built: the full to(), only the subtraction O - P, or nothing.
   Cycles to_latency() const {
-    return to_form == ToForm::rotate ? to() : to_form == ToForm::translate ? add : 0;
+    return to_form == ToForm::rotate ? to() : to_form == ToForm::translate ? transform.add : 0;
   }
 
-  Cycles mul, add, div, cmp;
-  // ROM read to data, including the interpolator (M1 + A1) when it is built.
+  // Per stage, in its format; divider.div is the configured divider's latency.
+  StageCycles matrix, transform, plane, divider;
+  Cycles cmp;  // the comparator's compare: t values are in the divider stage's format
+  // ROM read to data, including the interpolator (M1 + A1 of the matrix stage) when built.
   Cycles rom_latency, rom_ports;
   unsigned rom_reads_per_object = 3;  // one per angle, two with interpolation
   bool cr_pipelined;

@@ -1,9 +1,9 @@
 // Kernel of block TO (CC + CCV1): the ray in object coordinates, o = D (O - P) and v = D V.
 // Every dot product is a P0BL: three products, then ((p0 + p1) + p2).
 //
-// Generic over the datapath arithmetic (number_format.h): the scene's O, P and V are rounded
-// into the format on entry, D is MTR2's output (already in the format). The overloads without
-// an arithmetic are the fp64 datapath, bit for bit plain double.
+// Generic over the datapath arithmetic (number_format.h): the scene's O, P and V and MTR2's D are
+// rounded into the format on entry (D is already in it when MTR2 computes in the same format).
+// The overloads without an arithmetic are the fp64 datapath, bit for bit plain double.
 #pragma once
 
 #include <glm/vec3.hpp>
@@ -47,10 +47,17 @@ inline glm::dvec3 ccv1_transform(const A& a, const RotationMatrix& d, const glm:
   return {p0bl(a, d.row[0], v), p0bl(a, d.row[1], v), p0bl(a, d.row[2], v)};
 }
 
+// D as TO holds it: MTR2's words rounded into TO's format.
+template <class A>
+inline RotationMatrix matrix_in(const A& a, const RotationMatrix& d) {
+  return {{in3(a, d.row[0]), in3(a, d.row[1]), in3(a, d.row[2])}};
+}
+
 template <class A>
 inline LocalRay to_transform(const A& a, const RotationMatrix& d, const glm::dvec3& origin,
                              const glm::dvec3& direction, const glm::dvec3& position) {
-  return {cc_transform(a, d, origin, position), ccv1_transform(a, d, direction)};
+  const RotationMatrix held = matrix_in(a, d);
+  return {cc_transform(a, held, origin, position), ccv1_transform(a, held, direction)};
 }
 
 inline glm::dvec3 cc_transform(const RotationMatrix& d, const glm::dvec3& origin,

@@ -94,7 +94,7 @@ TEST(ConfigLoad, EveryFieldIsRead) {
   const Config c = load_config_text(kFullConfig, "c.yaml");
   EXPECT_EQ(c.kpr, 64);
   EXPECT_EQ(c.clock_period_ns, 2.5);
-  EXPECT_EQ(c.arith_format, "fp64");
+  EXPECT_EQ(c.arith.format, NumberFormat::fp64());
   EXPECT_EQ(c.latency.mul, 4);
   EXPECT_EQ(c.latency.add, 2);
   EXPECT_EQ(c.latency.div, 20);
@@ -139,8 +139,8 @@ TEST(ConfigLoad, EveryEnumValueIsAccepted) {
             ComparatorKind::sequential);
   EXPECT_EQ(load_config_text("cross: {comparator: tree}", "c").cross.comparator,
             ComparatorKind::tree);
-  EXPECT_EQ(load_config_text("arith: {format: fp64}", "c").arith_format, "fp64");
-  EXPECT_EQ(load_config_text("arith: {format: \"fp64\"}", "c").arith_format, "fp64");
+  EXPECT_EQ(load_config_text("arith: {format: fp64}", "c").arith.format, NumberFormat::fp64());
+  EXPECT_EQ(load_config_text("arith: {format: \"fp64\"}", "c").arith.format, NumberFormat::fp64());
   EXPECT_TRUE(load_config_text("mtr2: {pipelined: true}", "c").mtr2.pipelined);
   EXPECT_FALSE(load_config_text("mtr2: {pipelined: false}", "c").mtr2.pipelined);
   EXPECT_TRUE(load_config_text("to: {pipelined: True}", "c").to.pipelined);
@@ -229,7 +229,7 @@ TEST(ConfigReject, BadEnumValues) {
   EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 30, frac_bits: 30}\n", 1,
                       "int_bits + frac_bits must be at most 53");
   EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 2}\ndivider: {kind: newton_raphson}\n", 2,
-                      "needs arith.int_bits >= 3");
+                      "needs the divider stage's int_bits >= 3");
   EXPECT_CONFIG_ERROR("latency:\n  by_format:\n    fp8: {mul: 1}\n", 3, "latency.by_format");
 }
 

@@ -84,25 +84,27 @@ TEST(ErrorReport, SamplesWithinThePairBudgetOrSkips) {
 
 // The unit latencies follow the format (latency.by_format) and the divider's from its model:
 // the closed form of kpr = 1 with a sequential CR (docs/timing.md) holds with them.
+// Each stage's units are its format's: M/A of MTR2 the matrix stage's, of TO the transform's,
+// of the face sums the plane's, DIV and the compares the divider's.
 Cycles kpr1_closed_form(const BlockTiming& t, const Config& c, std::uint64_t objects, Cycles faces) {
-  const Cycles face = t.mul + 2 * t.add + t.add + t.div + t.cmp;
-  return static_cast<Cycles>(c.cross.d1_latency) + t.rom_latency + 2 * t.mul + t.add +
-         (t.add + t.mul + 2 * t.add) + objects * (faces * face + t.cmp) + t.cmp;
+  const StageCycles &m = t.matrix, &o = t.transform, &p = t.plane, &q = t.divider;
+  const Cycles face = p.mul + 2 * p.add + p.add + q.div + q.cmp;
+  return static_cast<Cycles>(c.cross.d1_latency) + t.rom_latency + 2 * m.mul + m.add +
+         (o.add + o.mul + 2 * o.add) + objects * (faces * face + q.cmp) + q.cmp;
 }
 
 TEST(DatapathTiming, LatenciesFollowTheFormatAndTheDivider) {
   Config c = tb::timing_config();
   c.rom.ports = 0;
-  c.arith_format = "fp16";
-  c.format = NumberFormat::fp16();
+  c.set_format(NumberFormat::fp16());
   c.latency.by_format.push_back({"fp16", 2, 1, 0, 0});  // as the loader resolves it
   c.latency.mul = 2;
   c.latency.add = 1;
   c.divider.kind = DividerKind::newton_raphson;
   c.divider.iterations = 3;
   const BlockTiming t(c);
-  EXPECT_EQ(t.mul, 2u);
-  EXPECT_EQ(t.div, 1u + 3u * (2 * 2 + 1) + 2u);  // seed, 3 x (2 mul + add), final product
+  EXPECT_EQ(t.plane.mul, 2u);
+  EXPECT_EQ(t.divider.div, 1u + 3u * (2 * 2 + 1) + 2u);  // seed, 3 x (2 mul + add), final product
   const Scene s = tb::cube_row_scene(5);
   const SinCosRom rom(c.rom);
   const ModelContext ctx(c, s, rom, tb::period());
@@ -111,7 +113,7 @@ TEST(DatapathTiming, LatenciesFollowTheFormatAndTheDivider) {
   c.divider.kind = DividerKind::digit_recurrence;
   c.divider.quotient_bits = 11;
   c.divider.bits_per_cycle = 2;
-  EXPECT_EQ(BlockTiming(c).div, 6u + 1u);  // ceil(11 / 2) + 1
+  EXPECT_EQ(BlockTiming(c).divider.div, 6u + 1u);  // ceil(11 / 2) + 1
 }
 
 // Cross-multiplication takes the divider out of the face loop: M1 per face instead of DIV, and
@@ -121,8 +123,8 @@ TEST(DatapathTiming, CrossMultiplicationDividesOncePerObject) {
   c.rom.ports = 0;
   c.divider.cross_multiply = true;
   const BlockTiming t(c);
-  EXPECT_EQ(t.cr_face(), t.p0bl() + t.add + t.mul + t.cmp);
-  EXPECT_EQ(t.cr_decide(), t.mul + t.cmp + t.div);
+  EXPECT_EQ(t.cr_face(), BlockTiming::p0bl(t.plane) + t.plane.add + t.divider.mul + t.cmp);
+  EXPECT_EQ(t.cr_decide(), t.divider.mul + t.cmp + t.divider.div);
   const Scene s = tb::cube_row_scene(5);
   const SinCosRom rom(c.rom);
   const ModelContext ctx(c, s, rom, tb::period());
@@ -149,7 +151,7 @@ TEST(DatapathLoad, TheActiveFormatsLatencyRowApplies) {
   const Config c = load_config_text(
       "arith: {format: bf16}\nlatency: {mul: 3, div: 12, by_format: {bf16: {mul: 1, div: 4}}}\n",
       "c.yaml");
-  EXPECT_EQ(c.format, NumberFormat::bf16());
+  EXPECT_EQ(c.format(Stage::plane), NumberFormat::bf16());
   EXPECT_EQ(c.latency.mul, 1);
   EXPECT_EQ(c.latency.div, 4);
   EXPECT_EQ(c.latency.add, 1);  // not in the row: the base value
@@ -159,12 +161,13 @@ TEST(DatapathLoad, TheActiveFormatsLatencyRowApplies) {
   const Config fixed = load_config_text(
       "arith: {format: fixed, int_bits: 12, frac_bits: 20, rounding: truncate, overflow: wrap}\n",
       "c.yaml");
-  EXPECT_EQ(fixed.format, NumberFormat::fixed(12, 20, FixedRounding::truncate, FixedOverflow::wrap));
+  EXPECT_EQ(fixed.format(Stage::divider), NumberFormat::fixed(12, 20, FixedRounding::truncate, FixedOverflow::wrap));
   // int_bits: auto: the widest word, narrowed by elaboration; it prints and reloads as auto.
   const Config autob =
       load_config_text("arith: {format: fixed, int_bits: auto, frac_bits: 20}\n", "c.yaml");
-  EXPECT_TRUE(autob.int_bits_auto);
-  EXPECT_EQ(autob.format.int_bits, 33);
+  EXPECT_TRUE(autob.arith.int_bits_auto);
+  EXPECT_TRUE(autob.stages[index(Stage::transform)].int_bits_auto);
+  EXPECT_EQ(autob.format(Stage::transform).int_bits, 33);
   json j = config_to_json(autob);
   EXPECT_EQ(j["arith"]["int_bits"], "auto");
   j.erase("file");
@@ -184,8 +187,7 @@ TEST(DatapathElaboration, PrunedResultsEqualTheFullArchitectureInEveryFormat) {
     SCOPED_TRACE(f.name());
     Config c = tb::timing_config();
     c.rom.ports = 0;
-    c.format = f;
-    c.arith_format = f.is_float() ? f.name() : "fixed";
+    c.set_format(f);
     Scene translated = tb::cube_row_scene(6, 6, 5);
     Scene identity = translated;
     for (Object& o : identity.objects) o.position = {0, 0, 0};

@@ -172,21 +172,21 @@ TEST(ElaborationRules, AnglesOnTableNodesNeedNoInterpolator) {
 TEST(ElaborationRules, AutoIntegerBitsFollowTheScenesValueRange) {
   Config c = pruned(tb::timing_config());
   c.rom.ports = 0;
-  c.arith_format = "fixed";
-  c.format = NumberFormat::fixed(33, 20);  // the widest word for 20 fractional bits
-  c.int_bits_auto = true;
+  c.set_format(NumberFormat::fixed(33, 20), true);  // the widest word for 20 fractional bits
   const Scene near = distinct_poses(3);    // coordinates up to 30: a few integer bits
   const ElaborationPlan p = plan_of(c, near);
   EXPECT_TRUE(has_rule(p, "arith.int_bits"));
-  EXPECT_LT(p.int_bits, 12);
-  EXPECT_GE(p.int_bits, 6);  // |values| of 30 and more need 6 bits with the sign
+  // One format throughout: one word for every stage.
+  for (int bits : p.int_bits) EXPECT_EQ(bits, p.int_bits[0]);
+  EXPECT_LT(p.int_bits[0], 12);
+  EXPECT_GE(p.int_bits[0], 6);  // |values| of 30 and more need 6 bits with the sign
   // The same results as the widest word, bit for bit.
   Config full = c;
   full.prune = false;
   const SinCosRom rom(c.rom);
   const ModelContext pc(c, near, rom, tb::period()), fc(full, near, rom, tb::period());
-  EXPECT_EQ(pc.config.format.int_bits, p.int_bits);
-  EXPECT_EQ(fc.config.format.int_bits, 33);
+  EXPECT_EQ(pc.config.format(Stage::plane).int_bits, p.int_bits[0]);
+  EXPECT_EQ(fc.config.format(Stage::plane).int_bits, 33);
   const Measurements a = run_fast_engine(pc), b = run_fast_engine(fc);
   for (std::size_t r = 0; r < near.rays.size(); ++r)
     EXPECT_TRUE(std::memcmp(&a.outcomes.results[r].t, &b.outcomes.results[r].t, sizeof(double)) == 0 &&
@@ -194,11 +194,9 @@ TEST(ElaborationRules, AutoIntegerBitsFollowTheScenesValueRange) {
   EXPECT_LT(architecture_resources(pc.config, pc.plan).register_bits,
             architecture_resources(fc.config, fc.plan).register_bits);
   // An explicit width, or a floating format, is kept.
-  c.int_bits_auto = false;
+  c.set_format(NumberFormat::fixed(33, 20), false);
   EXPECT_FALSE(has_rule(plan_of(c, near), "arith.int_bits"));
-  c.int_bits_auto = true;
-  c.format = NumberFormat::fp32();
-  c.arith_format = "fp32";
+  c.set_format(NumberFormat::fp32(), true);
   EXPECT_FALSE(has_rule(plan_of(c, near), "arith.int_bits"));
 }
 
@@ -287,7 +285,7 @@ TEST(ElaborationCycles, NoMtr2AndTranslationOnlyShortenEveryGroup) {
   EXPECT_EQ(run.built.context().plan.to, ToForm::translate);
   expect_identical_results(run.built.outcomes(), run.full.outcomes());
   const BlockTiming& t = run.full.context().timing;
-  const Cycles saved_per_group = t.rom_latency + t.mtr2_compute() + t.p0bl();
+  const Cycles saved_per_group = t.rom_latency + t.mtr2_compute() + BlockTiming::p0bl(t.transform);
   const Cycles groups = 2 * 3;  // two rays, three groups each
   EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
             groups * saved_per_group);
@@ -304,7 +302,7 @@ TEST(ElaborationCycles, OffTheCriticalPathOnlyTheFillShrinks) {
   expect_identical_results(run.built.outcomes(), run.full.outcomes());
   const BlockTiming& t = run.full.context().timing;
   EXPECT_EQ(run.full.outcomes().last_cycle - run.built.outcomes().last_cycle,
-            t.rom_latency + t.mtr2_compute() + t.p0bl());
+            t.rom_latency + t.mtr2_compute() + BlockTiming::p0bl(t.transform));
 }
 
 TEST(ElaborationCycles, IdentityPosesSkipTheWholeTo) {
@@ -377,7 +375,7 @@ TEST(ElaborationCycles, SizingRulesChangeNoCycle) {
   EXPECT_LT(built.rom_bits, full.rom_bits);
   EXPECT_LT(built.face_memory_bits, full.face_memory_bits);
   EXPECT_LT(built.register_bits, full.register_bits);
-  EXPECT_EQ(built.multipliers, full.multipliers);
+  EXPECT_EQ(built.total().mul, full.total().mul);
 }
 
 // ---- the report against the hierarchy --------------------------------------------------------
@@ -460,9 +458,15 @@ TEST(ElaborationReport, ActionCountsMatchTheBlocksItems) {
   // TO translates (3 adds per object); CR: 7 adds per face; MTR2 is not built.
   EXPECT_EQ(to_items, 14u);
   EXPECT_EQ(cr_items, 14u);
-  EXPECT_EQ(a.add, to_items * 3 + cr_items * 9 * 7);
-  EXPECT_EQ(a.mul, cr_items * 9 * 9);
-  EXPECT_EQ(a.div, cr_items * 9);
+  const OperatorCount& to = a.operations[index(Stage::transform)];
+  const OperatorCount& plane = a.operations[index(Stage::plane)];
+  const OperatorCount& divider = a.operations[index(Stage::divider)];
+  EXPECT_EQ(a.operations[index(Stage::matrix)], OperatorCount{});
+  EXPECT_EQ(to.add, to_items * 3);
+  EXPECT_EQ(plane.add, cr_items * 9 * 7);
+  EXPECT_EQ(plane.mul, cr_items * 9 * 9);
+  EXPECT_EQ(divider.div, cr_items * 9);
+  EXPECT_EQ(a.total().add, to_items * 3 + cr_items * 9 * 7);
   EXPECT_EQ(a.rom_bits_read, 0u);
 }
 

@@ -148,7 +148,9 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
   const std::vector<PoseSinCos> poses = rom_lookups(s, SinCosRom{RomConfig{}});
   const ExactReference exact(s, poses);
   ErrorMetrics fp64(NumberFormat::fp64()), fp16(NumberFormat::fp16()), bf16(NumberFormat::bf16());
-  const Arith a64(NumberFormat::fp64()), a16(NumberFormat::fp16()), ab16(NumberFormat::bf16());
+  const Datapath a64 = uniform_datapath(NumberFormat::fp64()),
+                 a16 = uniform_datapath(NumberFormat::fp16()),
+                 ab16 = uniform_datapath(NumberFormat::bf16());
   for (std::size_t k = 0; k < s.rays.size(); k += 3) {
     const ExactRayResult e = exact.trace(s.rays[k]);
     fp64.add(trace_in_datapath(a64, s, poses, s.rays[k]), e);
@@ -157,7 +159,7 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
   }
   for (std::size_t k = 0; k < s.rays.size(); k += 97) {  // fp64: the reference model
     const NearestHit want = ReferenceModel(s, poses).trace(s.rays[k]);
-    const NearestHit got = trace_in_datapath(Fp64Arith{}, s, poses, s.rays[k]);
+    const NearestHit got = trace_in_datapath(Stages<Fp64Arith>{}, s, poses, s.rays[k]);
     EXPECT_EQ(got.object, want.object);
     EXPECT_EQ(got.face, want.face);
     EXPECT_EQ(got.t, want.t);

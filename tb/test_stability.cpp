@@ -72,7 +72,7 @@ TEST(StiffCatalogue, EveryAllowanceIsNeeded) {
 
 NearestHit trace(const Scene& s, const NumberFormat& f, std::size_t ray) {
   const SinCosRom rom(RomConfig{});
-  return trace_in_datapath(DividerArith(f, DividerConfig{}), s, rom_lookups(s, rom), s.rays[ray]);
+  return trace_in_datapath(uniform_datapath(f), s, rom_lookups(s, rom), s.rays[ray]);
 }
 
 TEST(StiffProperties, NoRayPassesBetweenObjectsSharingAFace) {

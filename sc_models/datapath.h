@@ -1,0 +1,75 @@
+// The configured datapath as its four stages (config.h Stage), each an arithmetic in its own
+// number format: MTR2 computes D in `matrix`, TO the local ray in `transform`, CR dev and div in
+// `plane` and t = -dev/div in `divider`. A value entering a stage is rounded into the stage's
+// format (Arith::in); between stages of one format that is the identity, so a uniform datapath
+// gives the results of one format throughout, bit for bit.
+#pragma once
+
+#include <type_traits>
+
+#include "config.h"
+#include "cr_core.h"
+#include "divider_core.h"
+#include "mtr2_core.h"
+#include "number_format.h"
+#include "to_core.h"
+
+namespace raycross {
+
+template <class A>
+struct Stages {
+  A matrix, transform, plane, divider;
+};
+
+using Datapath = Stages<DividerArith>;
+
+// Every stage in its configured format, with the configured divider.
+inline Datapath datapath(const Config& config) {
+  const auto stage = [&](Stage s) { return DividerArith(config.format(s), config.divider); };
+  return {stage(Stage::matrix), stage(Stage::transform), stage(Stage::plane),
+          stage(Stage::divider)};
+}
+
+// The datapath of one format throughout.
+inline Datapath uniform_datapath(const NumberFormat& format, const DividerConfig& divider = {}) {
+  const DividerArith a(format, divider);
+  return {a, a, a, a};
+}
+
+// Plain double, every call inlined away.
+inline bool plain_double(const Datapath& d) {
+  const DividerConfig& q = d.divider.divider();
+  return d.matrix.identity() && d.transform.identity() && d.plane.identity() &&
+         d.divider.identity() && q.kind == DividerKind::exact && !q.cross_multiply;
+}
+
+// Calls f with the datapath's stages: fp64 throughout with the exact divider as Fp64Arith (no
+// per-operation format test), anything else as the Datapath itself.
+template <class F>
+auto with_datapath(const Datapath& d, F&& f) {
+  if (plain_double(d)) return f(Stages<Fp64Arith>{});
+  return f(d);
+}
+
+// CR as the datapath asks: with divider.cross_multiply the division-free variant, otherwise
+// the per-face division of cr_test; dev and div in `plane`, the quotient in `divider`.
+template <class P, class Q>
+inline CrResult cr_in_datapath(const P& plane, const Q& divider, const Prototype& proto,
+                               const LocalRay& ray) {
+  if constexpr (std::is_base_of_v<DividerArith, Q>) {
+    if (divider.divider().cross_multiply) return cr_test_cross_multiply(plane, divider, proto, ray);
+  }
+  return cr_test(plane, divider, proto, ray);
+}
+
+// The result of one object for one ray, through MTR2, TO and CR in the stages `s`.
+template <class S>
+CrResult object_result(const S& s, const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                       const Ray& ray) {
+  const Object& obj = scene.objects[object];
+  const RotationMatrix d = mtr2_matrix(s.matrix, pose);
+  const LocalRay local = to_transform(s.transform, d, ray.origin, ray.direction, obj.position);
+  return cr_in_datapath(s.plane, s.divider, scene.prototypes[obj.prototype], local);
+}
+
+}  // namespace raycross

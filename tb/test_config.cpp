@@ -455,6 +455,95 @@ TEST(ConfigJson, RoundTripsThroughTheLoader) {
   }
 }
 
+// ---- per-stage formats (arith.stages) -----------------------------------------------------------
+
+TEST(ConfigStages, EachStageInheritsArithKeyByKey) {
+  const Config c = load_config_text(
+      "arith:\n"
+      "  format: fixed\n"
+      "  int_bits: 12\n"
+      "  frac_bits: 20\n"
+      "  stages:\n"
+      "    plane: {format: fp16}\n"
+      "    divider: {frac_bits: 16, overflow: wrap}\n",
+      "c.yaml");
+  EXPECT_EQ(c.format(Stage::matrix), NumberFormat::fixed(12, 20));
+  EXPECT_EQ(c.format(Stage::transform), NumberFormat::fixed(12, 20));
+  EXPECT_EQ(c.format(Stage::plane), NumberFormat::fp16());
+  EXPECT_EQ(c.format(Stage::divider),
+            NumberFormat::fixed(12, 16, FixedRounding::nearest_even, FixedOverflow::wrap));
+  EXPECT_FALSE(c.uniform_format());
+  EXPECT_EQ(c.format_name(),
+            "matrix=fixed(12.20,nearest_even,saturate),transform=fixed(12.20,nearest_even,saturate),"
+            "plane=fp16,divider=fixed(12.16,nearest_even,wrap)");
+  // Without stages, or with stages that repeat arith, one format throughout.
+  EXPECT_TRUE(load_config_text("arith: {format: fp32}\n", "c").uniform_format());
+  const Config same =
+      load_config_text("arith: {format: fp32, stages: {plane: {format: fp32}}}\n", "c");
+  EXPECT_TRUE(same.uniform_format());
+  EXPECT_EQ(same.format_name(), "fp32");
+  // int_bits: auto is inherited, and sized from the stage's own fractional bits.
+  const Config a = load_config_text(
+      "arith: {format: fixed, int_bits: auto, frac_bits: 20, stages: {divider: {frac_bits: 10}}}\n",
+      "c");
+  EXPECT_TRUE(a.stages[index(Stage::divider)].int_bits_auto);
+  EXPECT_EQ(a.format(Stage::divider).int_bits, 43);
+  EXPECT_EQ(a.format(Stage::matrix).int_bits, 33);
+}
+
+TEST(ConfigStages, SetOverridesReachOneStage) {
+  const Config c = load_config_text("arith: {format: fp64}\n", "c.yaml",
+                                    sets({"arith.stages.divider.format=fp32",
+                                          "arith.format=bf16"}));
+  EXPECT_EQ(c.format(Stage::matrix), NumberFormat::bf16());
+  EXPECT_EQ(c.format(Stage::divider), NumberFormat::fp32());
+}
+
+TEST(ConfigStages, RejectedWithTheirLine) {
+  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    cr: {format: fp16}\n", 3, "arith.stages");
+  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: {format: fp8}\n", 3,
+                      "arith.stages.plane.format must be one of");
+  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: {width: 3}\n", 3, "width");
+  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: fp16\n", 3, "arith.stages.plane");
+  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    divider: {format: fixed, int_bits: 40, frac_bits: 20}\n",
+                      3, "int_bits + frac_bits must be at most 53");
+  EXPECT_CONFIG_ERROR(
+      "arith: {stages: {divider: {format: fixed, int_bits: 2}}}\ndivider: {kind: newton_raphson}\n",
+      2, "needs the divider stage's int_bits >= 3");
+  // The same word in another stage is fine.
+  EXPECT_NO_THROW(load_config_text(
+      "arith: {stages: {plane: {format: fixed, int_bits: 2}}}\ndivider: {kind: newton_raphson}\n",
+      "c"));
+}
+
+TEST(ConfigStages, UnitLatenciesFollowEachStagesFormat) {
+  const Config c = load_config_text(
+      "arith: {format: fp32, stages: {plane: {format: fp16}, divider: {format: fp64}}}\n"
+      "latency: {mul: 5, add: 2, div: 20, cmp: 1,\n"
+      "          by_format: {fp32: {mul: 2, div: 8}, fp16: {mul: 1, add: 1}}}\n",
+      "c.yaml");
+  const UnitLatencies m = c.units(Stage::matrix), p = c.units(Stage::plane),
+                      q = c.units(Stage::divider);
+  EXPECT_EQ(m.mul, 2);  // fp32's row
+  EXPECT_EQ(m.div, 8);
+  EXPECT_EQ(m.add, 2);  // not in the row: latency.add
+  EXPECT_EQ(p.mul, 1);
+  EXPECT_EQ(p.add, 1);
+  EXPECT_EQ(p.div, 20);
+  EXPECT_EQ(q.mul, 5);  // fp64 has no row: the values as written
+  EXPECT_EQ(q.div, 20);
+  // The JSON form keeps the written values and reloads to the same stages.
+  nlohmann::json j = config_to_json(c);
+  EXPECT_EQ(j["latency"]["mul"], 5);
+  EXPECT_EQ(j["arith"]["stages"]["plane"]["format"], "fp16");
+  j.erase("file");
+  const Config back = load_config_text(j.dump(), "c.yaml");
+  for (Stage s : kStages) {
+    EXPECT_EQ(back.format(s), c.format(s)) << stage_name(s);
+    EXPECT_EQ(back.units(s).mul, c.units(s).mul) << stage_name(s);
+  }
+}
+
 // ---- shipped configurations ------------------------------------------------------------------
 
 TEST(ShippedConfigs, LoadAndListEveryKey) {

@@ -116,6 +116,42 @@ TEST(DatapathTiming, LatenciesFollowTheFormatAndTheDivider) {
   EXPECT_EQ(BlockTiming(c).divider.div, 6u + 1u);  // ceil(11 / 2) + 1
 }
 
+// Each stage takes its own format's unit latencies: four formats with four distinct rows give
+// the closed form with each block's units, in the fast engine and in the SystemC model alike.
+TEST(DatapathTiming, EachStageTakesItsFormatsLatencies) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.latency.by_format = {{"bf16", 1, 1, 4, 1}, {"fp32", 2, 1, 8, 1}, {"fp16", 4, 3, 5, 1},
+                         {"fp64", 3, 2, 11, 2}};
+  c.stages[index(Stage::matrix)].format = NumberFormat::bf16();
+  c.stages[index(Stage::transform)].format = NumberFormat::fp32();
+  c.stages[index(Stage::plane)].format = NumberFormat::fp16();
+  c.stages[index(Stage::divider)].format = NumberFormat::fp64();
+  c.arith.format = NumberFormat::fp64();
+  c.latency.mul = 3;  // arith's format, as the loader leaves them: the fp64 row
+  c.latency.add = 2;
+  c.latency.div = 11;
+  c.latency.cmp = 2;
+  const BlockTiming t(c);
+  EXPECT_EQ(t.matrix.mul, 1u);
+  EXPECT_EQ(t.transform.mul, 2u);
+  EXPECT_EQ(t.plane.mul, 4u);
+  EXPECT_EQ(t.plane.add, 3u);
+  EXPECT_EQ(t.divider.div, 11u);
+  EXPECT_EQ(t.cmp, 2u);
+  EXPECT_EQ(t.mtr2_compute(), 2u * 1 + 1);
+  EXPECT_EQ(t.to(), 1u + (2 + 2 * 1));
+  EXPECT_EQ(t.cr_face(), (4u + 2 * 3) + 3 + 11 + 2);
+  const Scene s = tb::cube_row_scene(5);
+  const SinCosRom rom(c.rom);
+  const ModelContext ctx(c, s, rom, tb::period());
+  EXPECT_EQ(run_fast_engine(ctx).outcomes.last_cycle, kpr1_closed_form(t, c, 5, 6));
+  Top top("top", c, s);
+  top.simulate();
+  EXPECT_EQ(top.outcomes().last_cycle, kpr1_closed_form(t, c, 5, 6));
+  EXPECT_EQ(top.outcomes().resolved, 1u);
+}
+
 // Cross-multiplication takes the divider out of the face loop: M1 per face instead of DIV, and
 // M1 + CMP + DIV once for the decision and t0.
 TEST(DatapathTiming, CrossMultiplicationDividesOncePerObject) {

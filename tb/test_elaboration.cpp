@@ -472,6 +472,97 @@ TEST(ElaborationReport, ActionCountsMatchTheBlocksItems) {
 
 // ---- the command line --------------------------------------------------------------------------
 
+// ---- per-stage formats -------------------------------------------------------------------------
+
+// TO removed hands CR the ray as it is: that keeps the bits only when rounding into TO's format
+// first changes nothing CR's own rounding would not.
+Config fp16_to_fp32_cr() {
+  Config c = pruned(tb::timing_config());
+  c.stages[index(Stage::transform)].format = NumberFormat::fp16();
+  c.stages[index(Stage::plane)].format = NumberFormat::fp32();
+  return c;
+}
+
+Scene fp16_exact_rays() {
+  Scene s = identity_scene(3);  // directions +z
+  for (Ray& r : s.rays) r.origin = {0.5, 0.25, -20.0};  // fp16 values
+  return s;
+}
+
+Scene fp16_inexact_rays() {
+  Scene s = fp16_exact_rays();
+  s.rays[0].origin.z = -20.1;  // fp16 and fp32 round -20.1 differently: t differs
+  return s;
+}
+
+TEST(ElaborationStages, ToIsRemovedOnlyWhereItsRoundingChangesNothing) {
+  const Config c = fp16_to_fp32_cr();
+  EXPECT_EQ(plan_of(c, fp16_exact_rays()).to, ToForm::none);
+  const ElaborationPlan kept = plan_of(c, fp16_inexact_rays());
+  EXPECT_EQ(kept.to, ToForm::translate);
+  EXPECT_FALSE(has_rule(kept, "to"));
+  EXPECT_TRUE(has_rule(kept, "to.rotate"));
+}
+
+// Either way the pruned architecture computes what the full one does (one simulation per
+// process, so one test each).
+TEST(ElaborationStages, WithoutToTheResultsKeepTheirBits) {
+  SideBySide run(fp16_to_fp32_cr(), fp16_exact_rays());
+  EXPECT_EQ(run.built.context().plan.to, ToForm::none);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+}
+
+TEST(ElaborationStages, TranslatingTheInexactRaysKeepsTheirBits) {
+  SideBySide run(fp16_to_fp32_cr(), fp16_inexact_rays());
+  EXPECT_EQ(run.built.context().plan.to, ToForm::translate);
+  expect_identical_results(run.built.outcomes(), run.full.outcomes());
+}
+
+// A TO word that cannot hold 1 (fixed point with one integer bit) cannot pass D = I through.
+TEST(ElaborationStages, TranslationOnlyNeedsTosFormatToHoldTheIdentity) {
+  Config c = pruned(tb::timing_config());
+  Scene s = identity_scene(2);
+  s.objects[1].position = {0, 0, 0.5};
+  EXPECT_EQ(plan_of(c, s).to, ToForm::translate);
+  c.stages[index(Stage::transform)].format = NumberFormat::fixed(1, 20);
+  EXPECT_EQ(plan_of(c, s).to, ToForm::rotate);
+}
+
+// int_bits: auto sizes each fixed stage by the values it holds: D and the ROM words lie in
+// [-1, 1] (two integer bits), the plane sums and t reach the scene's coordinates.
+TEST(ElaborationStages, AutoIntegerBitsPerStage) {
+  Config c = pruned(tb::timing_config());
+  c.rom.ports = 0;
+  c.set_format(NumberFormat::fixed(33, 20), true);
+  c.stages[index(Stage::divider)].format = NumberFormat::fixed(37, 16);  // another word: mixed
+  const Scene near = distinct_poses(3);
+  const ElaborationPlan p = plan_of(c, near);
+  EXPECT_LE(p.int_bits[index(Stage::matrix)], 2);
+  EXPECT_GE(p.int_bits[index(Stage::plane)], 6);  // |values| of 30 and more
+  EXPECT_LT(p.int_bits[index(Stage::plane)], 33);
+  EXPECT_LT(p.int_bits[index(Stage::divider)], 37);
+  int stage_rules = 0;
+  for (const Elision& e : p.elided)
+    if (e.rule == "arith.int_bits") {
+      ++stage_rules;
+      EXPECT_NE(e.block.find("top.datapath."), std::string::npos);
+      EXPECT_NE(e.block, "top.datapath.int_bits");  // named per stage
+    }
+  EXPECT_EQ(stage_rules, 4);
+  // Bit for bit the widest words' results.
+  Config full = c;
+  full.prune = false;
+  const SinCosRom rom(c.rom);
+  const ModelContext pc(c, near, rom, tb::period()), fc(full, near, rom, tb::period());
+  for (Stage st : kStages)
+    EXPECT_EQ(pc.config.format(st).int_bits, p.int_bits[index(st)]) << stage_name(st);
+  const Measurements a = run_fast_engine(pc), b = run_fast_engine(fc);
+  for (std::size_t r = 0; r < near.rays.size(); ++r)
+    EXPECT_TRUE(same_bits(a.outcomes.results[r], b.outcomes.results[r])) << "ray " << r;
+  EXPECT_LT(architecture_resources(pc.config, pc.plan).register_bits,
+            architecture_resources(fc.config, fc.plan).register_bits);
+}
+
 TEST(ElaborationCli, NoPruneGivesTheSameResultsAndReportsBothArchitectures) {
   tb::TempDir tmp;
   for (const char* scene : {"scenes/mixed50.yaml", "scenes/checks/axis_cube.yaml"}) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -40,7 +41,7 @@ std::vector<StabilityCase> load_stability_catalogue(const std::string& path) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string at = YamlReader::element("cases", i);
     const YAML::Node n = list[i];
-    r.require_map(n, at, {"name", "scene", "what", "may_fail", "why"});
+    r.require_map(n, at, {"name", "scene", "what", "may_fail", "why", "rom"});
     StabilityCase c;
     c.name = r.string(r.required(n, at, "name"), YamlReader::child(at, "name"));
     c.scene_file =
@@ -53,6 +54,22 @@ std::vector<StabilityCase> load_stability_catalogue(const std::string& path) {
                                       {"fp32", "fp16", "bf16", "fixed"}));
       const YAML::Node why = r.required(n, at, "why");  // an allowance needs its reason
       c.why = r.string(why, YamlReader::child(at, "why"));
+    }
+    if (const YAML::Node rom = r.optional(n, at, "rom")) {
+      const std::string where = YamlReader::child(at, "rom");
+      r.require_map(rom, where, {"entries", "word_frac_bits", "interpolation"});
+      RomConfig t;
+      t.values = RomValues::table;
+      t.ports = 0;
+      if (const YAML::Node e = r.optional(rom, where, "entries"))
+        t.entries = static_cast<int>(r.integer(e, YamlReader::child(where, "entries"), 4, 1048576));
+      if (const YAML::Node w = r.optional(rom, where, "word_frac_bits"))
+        t.word_frac_bits =
+            static_cast<int>(r.integer(w, YamlReader::child(where, "word_frac_bits"), 0, 52));
+      if (const YAML::Node i = r.optional(rom, where, "interpolation"))
+        t.linear = r.choice(i, YamlReader::child(where, "interpolation"), {"nearest", "linear"}) ==
+                   "linear";
+      c.rom = t;
     }
     for (const StabilityCase& other : cases)
       if (other.name == c.name) r.fail(n, at, "case '" + c.name + "' is listed twice");
@@ -81,10 +98,12 @@ std::string describe(std::size_t ray, const NearestHit& got, const ExactRayResul
 
 StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& format) {
   const Scene scene = load_scene(c.scene_file);
-  // Exact sin/cos for the datapath too: the cases test the arithmetic, not a ROM.
-  const SinCosRom rom(RomConfig{});
+  // Exact sin/cos unless the case names a ROM: the cases test the arithmetic, so with a ROM the
+  // reference takes the ROM's values as exact.
+  const SinCosRom rom(c.rom ? *c.rom : RomConfig{});
   const std::vector<PoseSinCos> sincos = rom_lookups(scene, rom);
-  const ExactReference exact(scene);
+  const std::unique_ptr<ExactReference> exact =
+      c.rom ? std::make_unique<ExactReference>(scene, sincos) : std::make_unique<ExactReference>(scene);
   const Datapath a = uniform_datapath(format);
   const double u = unit(format);
 
@@ -94,7 +113,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
   o.rays = scene.rays.size();
   for (std::size_t r = 0; r < scene.rays.size(); ++r) {
     const NearestHit got = trace_in_datapath(a, scene, sincos, scene.rays[r]);
-    const ExactRayResult want = exact.trace(scene.rays[r]);
+    const ExactRayResult want = exact->trace(scene.rays[r]);
     std::string failure;
     if (got.hit != want.hit) {
       failure = describe(r, got, want, got.hit ? "false hit" : "false miss");

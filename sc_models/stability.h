@@ -7,14 +7,18 @@
 // on the entry face (unless the exact entry faces tie), gives a finite t, and its t is within
 // the bound |t - t_exact| <= 64 u (|t_exact| + 1), u = 2^-p the format's unit roundoff (for
 // fixed point, 2^-frac_bits): a few dozen roundings, the count on the way to t. A case passes
-// when every ray does. Each case lists the formats that may fail it and why (the error bound
+// when every ray does. A case may name a table ROM (`rom`): the datapath then reads its sin/cos
+// there (interpolated ones give non-orthogonal matrices) and the reference is exact on those
+// values, so the case measures the arithmetic on that D. Each case lists the formats that may fail it and why (the error bound
 // that does not hold there); a failure in any other format is unexpected.
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "config.h"
 #include "number_format.h"
 
 namespace raycross {
@@ -22,6 +26,9 @@ namespace raycross {
 struct StabilityCase {
   std::string name;
   std::string scene_file;                 // resolved path
+  // A table ROM for the datapath's sin/cos, and the exact reference on its values; none:
+  // exact sin/cos for both.
+  std::optional<RomConfig> rom;
   std::string what;                       // one line: what the case exercises
   std::vector<std::string> may_fail;      // format names allowed to fail
   std::string why;                        // why those formats may fail

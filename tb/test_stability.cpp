@@ -7,6 +7,7 @@
 
 #include "cli_util.h"
 #include "error_metrics.h"
+#include "exact_reference.h"
 #include "input_error.h"
 #include "reference.h"
 #include "scene.h"
@@ -43,15 +44,15 @@ std::string case_name(const ::testing::TestParamInfo<std::size_t>& info) {
   return catalogue().at(info.param).name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, StiffCase, ::testing::Range<std::size_t>(0, 19), case_name);
+INSTANTIATE_TEST_SUITE_P(Catalogue, StiffCase, ::testing::Range<std::size_t>(0, 20), case_name);
 
 TEST(StiffCatalogue, CoversTheListedCases) {
-  ASSERT_EQ(catalogue().size(), 19u);
+  ASSERT_EQ(catalogue().size(), 20u);
   for (const char* name : {"axis_div0", "in_face_plane", "along_edge", "through_vertex",
                            "grazing_edge", "origin_on_face", "origin_inside", "behind",
                            "negative_zero", "nearly_parallel", "far_face_on", "far_oblique",
                            "thin_slabs", "gimbal_lock", "angle_wrap", "shared_face", "equal_t",
-                           "log_coordinates", "fixed_overflow"}) {
+                           "log_coordinates", "fixed_overflow", "interpolated_rom"}) {
     bool found = false;
     for (const StabilityCase& c : catalogue()) found = found || c.name == name;
     EXPECT_TRUE(found) << name;
@@ -110,6 +111,40 @@ TEST(StiffProperties, WrappedAnglesGiveTheSameResult) {
   EXPECT_EQ(c.t, d.t);
 }
 
+// The interpolated ROM's case does what it is for: its matrices are measurably not rotations,
+// the datapath matches the exact reference on those matrices (the catalogue test), and against
+// exact sin/cos the same fp64 datapath is off by the ROM's pose error, far beyond rounding.
+TEST(StiffProperties, AnInterpolatedRomGivesNonOrthogonalMatrices) {
+  const StabilityCase* rom_case = nullptr;
+  for (const StabilityCase& c : catalogue())
+    if (c.name == "interpolated_rom") rom_case = &c;
+  ASSERT_NE(rom_case, nullptr);
+  ASSERT_TRUE(rom_case->rom.has_value());
+  EXPECT_TRUE(rom_case->rom->linear);
+  const Scene s = load_scene(rom_case->scene_file);
+  const SinCosRom rom(*rom_case->rom);
+  const std::vector<PoseSinCos> poses = rom_lookups(s, rom);
+  double worst = 0.0;
+  for (const PoseSinCos& p : poses) {
+    const RotationMatrix d = mtr2_matrix(p);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        worst = std::max(worst, std::fabs(glm::dot(d.row[i], d.row[j]) - (i == j ? 1.0 : 0.0)));
+  }
+  // Linear interpolation's chord error over a 5.625-degree step: (2 pi / 64)^2 / 8 = 1.2e-3.
+  EXPECT_GT(worst, 1e-4);
+  EXPECT_LT(worst, 1e-2);
+  const ExactReference exact_sincos(s);
+  ErrorMetrics total(NumberFormat::fp64());
+  for (const Ray& ray : s.rays)
+    total.add(trace_in_datapath(Stages<Fp64Arith>{}, s, poses, ray), exact_sincos.trace(ray));
+  ASSERT_GT(total.t_compared(), 5u);
+  EXPECT_GT(total.t_rel_max(), 1e-5);
+  const StabilityOutcome fp64 = run_stability_case(*rom_case, NumberFormat::fp64());
+  EXPECT_TRUE(fp64.pass) << fp64.first_failure;
+  EXPECT_LT(fp64.worst, 0.1);  // against the ROM's own values: a few roundings
+}
+
 TEST(StiffProperties, EqualTGoesToTheLowestIndex) {
   const Scene s = load_scene(source_path("scenes/stiff/equal_t.yaml"));
   for (const NumberFormat& f : stability_formats()) {
@@ -142,11 +177,11 @@ TEST(StabilityCommand, PrintsTheTableAndPassesOnTheShippedCatalogue) {
        (tmp / "stability.csv").string()},
       tmp);
   EXPECT_EQ(o.status, 0) << o.out << o.err;
-  EXPECT_NE(o.out.find("19 cases x 5 formats: 0 unexpected failures"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("20 cases x 5 formats: 0 unexpected failures"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("thin_slabs            fp32   4     fail (allowed)"), std::string::npos)
       << o.out;
   const std::string csv = tb::slurp(tmp / "stability.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 19 * 5);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 5);
 }
 
 TEST(StabilityCommand, AnUnexplainedFailureExitsThree) {

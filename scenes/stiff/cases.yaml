@@ -1,6 +1,8 @@
 # The stiff and extreme cases `raycross stability` runs in every datapath format against the
 # exact reference (sc_models/stability.h). may_fail lists the formats whose error bound does
-# not hold on the case, and why; any other failure is a defect.
+# not hold on the case, and why; any other failure is a defect. A case with `rom` reads its
+# sin/cos from that table ROM (entries, word_frac_bits, interpolation), and its expected
+# results are the exact reference on the ROM's own values; the others use exact sin/cos.
 cases:
   - {name: axis_div0, scene: axis_div0.yaml, what: "axis-aligned rays, div = 0 on four faces"}
   - {name: in_face_plane, scene: in_face_plane.yaml, what: "rays lying in a face plane (div = 0, dev = 0)"}
@@ -21,6 +23,8 @@ cases:
      may_fail: [fp32, fp16, bf16], why: "a slab vanishes once the ulp at its distance exceeds its thickness: fp32 at 1e5 (ulp 0.0078), fp16 and bf16 already at 10"}
   - {name: gimbal_lock, scene: gimbal_lock.yaml, what: "theta = 90: equivalent angle triples"}
   - {name: angle_wrap, scene: angle_wrap.yaml, what: "0, 360, 720, -180, 180 degrees"}
+  - {name: interpolated_rom, scene: interpolated_rom.yaml, rom: {entries: 64, word_frac_bits: 12, interpolation: linear},
+     what: "non-orthogonal D from a 64-entry interpolated ROM: against the exact reference on the ROM's sin/cos"}
   - {name: shared_face, scene: shared_face.yaml, what: "two objects sharing a face: no ray between them",
      may_fail: [fp32, fp16, bf16, fixed], why: "rays 1e-12 from the shared face are below their resolution at |O - P| ~ 1, so either object may win (every ray still hits)"}
   - {name: equal_t, scene: equal_t.yaml, what: "equal t from two objects: the lowest index wins"}

@@ -21,6 +21,21 @@ struct Stages {
   A matrix, transform, plane, divider;
 };
 
+template <class A>
+A& stage_of(Stages<A>& s, Stage stage) {
+  switch (stage) {
+    case Stage::matrix: return s.matrix;
+    case Stage::transform: return s.transform;
+    case Stage::plane: return s.plane;
+    case Stage::divider: break;
+  }
+  return s.divider;
+}
+template <class A>
+const A& stage_of(const Stages<A>& s, Stage stage) {
+  return stage_of(const_cast<Stages<A>&>(s), stage);
+}
+
 using Datapath = Stages<DividerArith>;
 
 // Every stage in its configured format, with the configured divider.

@@ -131,8 +131,7 @@ std::array<int, kStageCount> integer_bits_needed(const Config& config, const Sce
       a.matrix.in(v);
   std::array<int, kStageCount> out{};
   for (Stage s : kStages) {
-    const RangeArith& r = s == Stage::matrix ? a.matrix : s == Stage::transform ? a.transform
-                          : s == Stage::plane ? a.plane : a.divider;
+    const RangeArith& r = stage_of(a, s);
     const NumberFormat& f = config.format(s);
     const double step = std::ldexp(1.0, -f.frac_bits);
     int bits = 1;  // the sign

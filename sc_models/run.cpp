@@ -127,8 +127,7 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   t["p0bl"] = BlockTiming::p0bl(timing.plane);
   json units = json::object();
   for (Stage st : kStages) {
-    const StageCycles& u = st == Stage::matrix ? timing.matrix : st == Stage::transform ? timing.transform
-                           : st == Stage::plane ? timing.plane : timing.divider;
+    const StageCycles& u = timing.units(st);
     units[stage_name(st)] = {{"mul", u.mul}, {"add", u.add}, {"div", u.div}, {"cmp", u.cmp}};
   }
   t["units"] = units;

@@ -57,6 +57,12 @@ struct BlockTiming {
 
   // Per stage, in its format; divider.div is the configured divider's latency.
   StageCycles matrix, transform, plane, divider;
+  const StageCycles& units(Stage s) const {
+    return s == Stage::matrix      ? matrix
+           : s == Stage::transform ? transform
+           : s == Stage::plane     ? plane
+                                   : divider;
+  }
   Cycles cmp;  // the comparator's compare: t values are in the divider stage's format
   // ROM read to data, including the interpolator (M1 + A1 of the matrix stage) when built.
   Cycles rom_latency, rom_ports;

@@ -94,11 +94,7 @@ StageError error_with(const Datapath& d) {
 
 Datapath one_stage(Stage reduced, const NumberFormat& f) {
   Datapath d = uniform_datapath(NumberFormat::fp64());
-  const DividerArith a(f, DividerConfig{});
-  (reduced == Stage::matrix      ? d.matrix
-   : reduced == Stage::transform ? d.transform
-   : reduced == Stage::plane     ? d.plane
-                                 : d.divider) = a;
+  stage_of(d, reduced) = DividerArith(f, DividerConfig{});
   return d;
 }
 

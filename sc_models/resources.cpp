@@ -332,33 +332,30 @@ FormatCost stage_cost(const Config& config, Stage stage) {
   return c;
 }
 
-double area_um2(const Config& config, const ResourceCount& r) {
-  const CostConfig& c = config.cost;
-  double area = static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
-                static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
+namespace {
+// Each stage's operator counts times one field (area or energy) of its format's costs.
+double operator_sum(const Config& config, const StageOperators& ops, double OperatorCost::*field) {
+  double sum = 0.0;
   for (Stage s : kStages) {
     const FormatCost f = stage_cost(config, s);
-    const OperatorCount& o = r.operators[index(s)];
-    area += static_cast<double>(o.mul) * f.mul.area_um2 +
-            static_cast<double>(o.add) * f.add.area_um2 +
-            static_cast<double>(o.div) * f.div.area_um2 +
-            static_cast<double>(o.cmp) * f.cmp.area_um2;
+    const OperatorCount& o = ops[index(s)];
+    sum += static_cast<double>(o.mul) * f.mul.*field + static_cast<double>(o.add) * f.add.*field +
+           static_cast<double>(o.div) * f.div.*field + static_cast<double>(o.cmp) * f.cmp.*field;
   }
-  return area;
+  return sum;
+}
+}  // namespace
+
+double area_um2(const Config& config, const ResourceCount& r) {
+  const CostConfig& c = config.cost;
+  return operator_sum(config, r.operators, &OperatorCost::area_um2) +
+         static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
+         static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
 }
 
 double energy_pj(const Config& config, const ActionCounts& a) {
-  const CostConfig& c = config.cost;
-  double energy = static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) * c.memory_bit.energy_pj;
-  for (Stage s : kStages) {
-    const FormatCost f = stage_cost(config, s);
-    const OperatorCount& o = a.operations[index(s)];
-    energy += static_cast<double>(o.mul) * f.mul.energy_pj +
-              static_cast<double>(o.add) * f.add.energy_pj +
-              static_cast<double>(o.div) * f.div.energy_pj +
-              static_cast<double>(o.cmp) * f.cmp.energy_pj;
-  }
-  return energy;
+  return operator_sum(config, a.operations, &OperatorCost::energy_pj) +
+         static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) * config.cost.memory_bit.energy_pj;
 }
 
 json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene) {

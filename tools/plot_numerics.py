@@ -62,6 +62,11 @@ def scatter(points, x, xlabel, out, front=None):
     for fmt, m in MARKERS.items():
         ax.scatter([], [], marker=m, facecolors="C0", edgecolors="C0", label=fmt)
     ax.scatter([], [], marker="o", facecolors="none", edgecolors="C0", label="table ROM")
+    finish(fig, ax, xlabel, out)
+
+
+def finish(fig, ax, xlabel, out):
+    """Log axes, the t error's label, grid and legend; written to `out`."""
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(xlabel)
@@ -72,17 +77,23 @@ def scatter(points, x, xlabel, out, front=None):
     fig.savefig(out, dpi=120)
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def start(doc, reader):
+    """Parses SWEEP_CSV --out DIR, reads the points with `reader` and returns them with the
+    output directory (created) and their Pareto front in cycles against t error."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("sweep_csv")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    points = read(a.sweep_csv)
+    points = reader(a.sweep_csv)
     if not points:
         sys.exit(f"error: {a.sweep_csv}: no points with an error report")
-    front = pareto(points, "cycles", "t_rel")
+    return points, out, pareto(points, "cycles", "t_rel")
+
+
+def main() -> int:
+    points, out, front = start(__doc__, read)
     scatter(points, "cycles", "cycles per ray", out / "error_vs_cycles.png", front)
     scatter(points, "wall", "simulator wall time per point (s)", out / "error_vs_wall.png")
     on_front = {id(p) for p in front}

@@ -8,7 +8,6 @@ Also prints the points as a markdown table, Pareto points (cycles against error)
 
 usage: tools/plot_stages.py SWEEP_CSV --out DIR
 """
-import argparse
 import csv
 import sys
 from pathlib import Path
@@ -19,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_numerics import FLOOR, pareto  # noqa: E402
+from plot_numerics import FLOOR, finish, start  # noqa: E402
 
 STAGES = ["matrix", "transform", "plane", "divider"]
 COLOURS = {"fp32": "C0", "fp16": "C1", "bf16": "C2", "fp64": "C3", "fixed": "C4"}
@@ -61,27 +60,11 @@ def scatter(points, x, xlabel, out, front=None):
                 label="Pareto front", linewidth=1.2)
     for fmt in sorted({p["base"] for p in points}):
         ax.scatter([], [], color=COLOURS.get(fmt, "C5"), label=f"arith.format {fmt}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("max relative t error (against exact sin/cos)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    finish(fig, ax, xlabel, out)
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sweep_csv")
-    ap.add_argument("--out", required=True)
-    a = ap.parse_args()
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    points = read(a.sweep_csv)
-    if not points:
-        sys.exit(f"error: {a.sweep_csv}: no points with an error report")
-    front = pareto(points, "cycles", "t_rel")
+    points, out, front = start(__doc__, read)
     scatter(points, "cycles", "cycles per ray", out / "stages_error_vs_cycles.png", front)
     scatter(points, "area", "built area (um^2)", out / "stages_error_vs_area.png")
     on_front = {id(p) for p in front}

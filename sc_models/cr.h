@@ -49,7 +49,7 @@ class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
     const ObjectJob& j = job(input);
     const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];
     const auto faces = static_cast<std::uint32_t>(proto.faces.size());
-    return {{j, cr_in_datapath(ctx.arith.plane, ctx.arith.divider, proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
+    return {{j, cr_in_datapath(ctx.datapath.plane, ctx.datapath.divider, proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
             ctx.timing.cr_interval(faces)};
   }
 };

@@ -123,7 +123,7 @@ Measurements run_in(const ModelContext& ctx, const A& arith);
 }  // namespace
 
 Measurements run_fast_engine(const ModelContext& ctx) {
-  return with_datapath(ctx.arith, [&](const auto& a) { return run_in(ctx, a); });
+  return with_datapath(ctx.datapath, [&](const auto& a) { return run_in(ctx, a); });
 }
 
 namespace {

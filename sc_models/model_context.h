@@ -22,7 +22,7 @@ struct ModelContext {
         scene(s),
         lookups(rom_lookups(s, rom)),
         plan(plan_elaboration(c, s, lookups)),
-        arith(datapath(built(config, plan))),
+        datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
         period(clock) {}
 
@@ -36,7 +36,7 @@ struct ModelContext {
   const Scene& scene;
   std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
   ElaborationPlan plan;
-  Datapath arith;                   // the datapath: its stages' formats and the divider
+  Datapath datapath;  // its stages' formats and the divider
   BlockTiming timing;
   sc_core::sc_time period;
   Tracer* tracer = nullptr;

@@ -20,7 +20,7 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   const Cycles now = m_ctx.now();
   const Cycles data_ready = m_rom.read(m_lane, m_ctx.timing.rom_reads_per_object);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
-  return {{job, mtr2_matrix(m_ctx.arith.matrix, m_rom.lookup(job.object))}, latency,
+  return {{job, mtr2_matrix(m_ctx.datapath.matrix, m_rom.lookup(job.object))}, latency,
           m_ctx.config.mtr2.pipelined ? 1 : latency};
 }
 

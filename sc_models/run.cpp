@@ -376,7 +376,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const ModelContext& ctx = fast ? *fast_ctx : top->context();
 
     const auto ref_start = std::chrono::steady_clock::now();
-    const ReferenceModel reference(scene, ctx.lookups, ctx.arith);
+    const ReferenceModel reference(scene, ctx.lookups, ctx.datapath);
     const Scoreboard sb = check(measured.outcomes.results, reference.trace_all());
     const double reference_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - ref_start).count();

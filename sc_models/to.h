@@ -43,7 +43,7 @@ class ToBlock : public LaneStage<In, LocalRayJob>, public ResourceReporter {
     const Object& obj = ctx.scene.objects[j.object];
     const Cycles latency = ctx.timing.to_latency();
     // With D = I (and the plan's conditions) the rotation returns its input bit for bit.
-    const DividerArith& a = ctx.arith.transform;
+    const DividerArith& a = ctx.datapath.transform;
     LocalRay local;
     if (ctx.plan.to == ToForm::translate) {
       const glm::dvec3 o = in3(a, ray.origin), p = in3(a, obj.position);

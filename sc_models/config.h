@@ -119,7 +119,7 @@ struct FormatCost {
 // The per-operator table that turns resource and action counts into area and energy. The
 // defaults (cost_defaults() in config.cpp) are cited in configs/default.yaml.
 struct CostConfig {
-  std::vector<std::pair<std::string, FormatCost>> formats;  // by arith.format name
+  std::vector<std::pair<std::string, FormatCost>> formats;  // by format name (fp64, ..., fixed)
   OperatorCost register_bit;  // one flip-flop; energy per bit written
   OperatorCost memory_bit;    // one SRAM/ROM cell; energy per bit read or written
   const FormatCost* find(const std::string& format) const {

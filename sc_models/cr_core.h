@@ -24,7 +24,7 @@ struct CrResult {
   double t0 = 0.0;      // t_in when crossed
 };
 
-// The plane offset d of a face in the datapath's format, given its normal n in the format.
+// The plane offset d of a face in the plane stage's format, given its normal n in the format.
 template <class A>
 inline double face_offset(const A& a, const Face& face, const glm::dvec3& n) {
   if (a.identity()) return face.d;

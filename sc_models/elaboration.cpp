@@ -38,7 +38,7 @@ bool identity_matrix(const RotationMatrix& d) {
   return true;
 }
 
-// O, P and O - P cannot overflow in the datapath's format for any ray and object (an infinite
+// O, P and O - P cannot overflow in TO's format for any ray and object (an infinite
 // component w would turn w * 0 into NaN in the full TO but not in a translating one).
 bool differences_finite(const Scene& scene, const NumberFormat& format) {
   double origin = 0.0, position = 0.0;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <boost/math/distributions/binomial.hpp>
+#include <glm/geometric.hpp>
 
 namespace raycross {
 
@@ -43,6 +44,37 @@ int ErrorMetrics::bin_of(double margin) {
   for (int b = kMarginBins - 1; b > 0; --b)
     if (margin >= lower_edge(b)) return b;
   return 0;
+}
+
+void add_rotation_sample(RotationMetrics& m, const RotationMatrix& d, const PoseSinCos& rom,
+                         const glm::dvec3& angles_deg) {
+  const SinCos exact[3] = {sincos_degrees(angles_deg.x), sincos_degrees(angles_deg.y),
+                           sincos_degrees(angles_deg.z)};
+  const SinCos words[3] = {rom.psi, rom.theta, rom.gamma};
+  const RotationMatrix truth = mtr2_matrix(PoseSinCos{exact[0], exact[1], exact[2]});
+  for (int a = 0; a < 3; ++a) {
+    m.sincos_error = std::max({m.sincos_error, std::fabs(words[a].sin - exact[a].sin),
+                               std::fabs(words[a].cos - exact[a].cos)});
+    const double diff = std::remainder(std::atan2(words[a].sin, words[a].cos) -
+                                           std::atan2(exact[a].sin, exact[a].cos),
+                                       2.0 * M_PI);
+    m.angle_error_rad = std::max(m.angle_error_rad, std::fabs(diff));
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      m.orthogonality = std::max(
+          m.orthogonality, std::fabs(glm::dot(d.row[r], d.row[c]) - (r == c ? 1.0 : 0.0)));
+      m.matrix_error = std::max(m.matrix_error, std::fabs(d.row[r][c] - truth.row[r][c]));
+    }
+  ++m.objects;
+}
+
+nlohmann::json RotationMetrics::to_json() const {
+  return {{"objects", objects},
+          {"orthogonality_max", orthogonality},
+          {"matrix_error_max", matrix_error},
+          {"sincos_error_max", sincos_error},
+          {"angle_error_max_rad", angle_error_rad}};
 }
 
 ErrorMetrics::ErrorMetrics(const NumberFormat& format)

@@ -3,7 +3,7 @@
 // exact one (exact_reference.h), and its `error` object for stats.json.
 //
 // Fields (to_json() keys):
-// - format: the datapath format the t errors are measured in (ulps of that format).
+// - format: the format t is held in, the divider stage's (t errors in ulps of that format).
 // - rays: rays compared.
 // - hit_disagree, false_hits, false_misses: {count, of, rate, upper95}. A false hit is a ray the
 //   model hits and the exact reference misses; a false miss the reverse; hit_disagree is both.
@@ -26,6 +26,7 @@
 //   last. A datapath with a flip band g* shows flips only in the bins below g*.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,23 @@ NearestHit trace_in_datapath(const S& s, const Scene& scene, const std::vector<P
     offer(best, static_cast<std::int64_t>(i), object_result(s, scene, sincos[i], i, ray));
   return best;
 }
+
+// The rotation stage on its own (NUMERICS.md's "rotation stage" metric), which separates the
+// ROM's error from the rest of the datapath: over up to `max_objects` objects evenly spaced,
+// the matrix D that MTR2 computes in the datapath's matrix stage from the ROM's words against
+// the rotation of the objects' exact angles (sincos_degrees, correct to double).
+struct RotationMetrics {
+  std::uint64_t objects = 0;      // objects measured
+  double orthogonality = 0.0;     // max |D D^T - I| entry: 0 for a rotation
+  double matrix_error = 0.0;      // max |D - D_exact| entry
+  double sincos_error = 0.0;      // max |ROM sin or cos - exact|
+  double angle_error_rad = 0.0;   // max |atan2(ROM sin, ROM cos) - angle|, wrapped to [0, pi]
+  nlohmann::json to_json() const;
+};
+
+template <class A>
+RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene,
+                                 const std::vector<PoseSinCos>& sincos, std::uint64_t max_objects);
 
 class ErrorMetrics {
  public:
@@ -101,5 +119,23 @@ class ErrorMetrics {
   double m_flip_band = 0.0;
   std::vector<std::uint64_t> m_bin_rays, m_bin_flips;
 };
+
+// Per object: the ROM's words against exact sin/cos, and D against the exact rotation.
+void add_rotation_sample(RotationMetrics& m, const RotationMatrix& d, const PoseSinCos& rom,
+                         const glm::dvec3& angles_deg);
+
+template <class A>
+RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene,
+                                 const std::vector<PoseSinCos>& sincos, std::uint64_t max_objects) {
+  RotationMetrics m;
+  const std::uint64_t n = scene.objects.size();
+  const std::uint64_t sample = std::min(n, max_objects);
+  for (std::uint64_t k = 0; k < sample; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k * n / sample);
+    add_rotation_sample(m, mtr2_matrix(matrix_stage, sincos[i]), sincos[i],
+                        scene.objects[i].angles_deg);
+  }
+  return m;
+}
 
 }  // namespace raycross

@@ -240,6 +240,11 @@ json error_report(const Config& config, const Scene& scene, const std::vector<Po
   std::uint64_t sample = std::min<std::uint64_t>(rays, static_cast<std::uint64_t>(config.error.rays));
   if (objects > 0) sample = std::min<std::uint64_t>(sample, config.error.max_pairs / objects);
   json j = {{"rays_sampled", sample}, {"of_rays", rays}, {"datapath_format", config.format_name()}};
+  if (config.error.rays > 0) {
+    // The rotation stage alone, over up to max_pairs objects (no rays needed).
+    const Datapath d = datapath(config);
+    j["rotation"] = rotation_metrics(d.matrix, scene, lookups, config.error.max_pairs).to_json();
+  }
   if (sample == 0) {
     j["skipped"] = config.error.rays == 0 ? "error.rays is 0"
                                           : "rays x objects exceeds error.max_pairs for one ray";

@@ -188,5 +188,50 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
   std::printf("bf16 on mixed50: %s\n", bf16.to_json().dump().c_str());
 }
 
+// The rotation stage alone: a nearest-node table keeps D a rotation (its error is an angle), a
+// linear one keeps the angle and shortens (sin, cos) (D is not orthogonal), and a reduced
+// matrix stage adds its own rounding to both.
+TEST(RotationMetrics, SeparateTheRomFromTheMatrixStage) {
+  const Scene s = load_scene(std::string(RAYCROSS_SOURCE_DIR) + "/scenes/mixed50.yaml");
+  const auto measure = [&](const RomConfig& rc, const NumberFormat& f, std::uint64_t max) {
+    return rotation_metrics(Arith(f), s, rom_lookups(s, SinCosRom(rc)), max);
+  };
+  const RotationMetrics ideal = measure(RomConfig{}, NumberFormat::fp64(), 1000);
+  EXPECT_EQ(ideal.objects, 50u);
+  EXPECT_EQ(ideal.sincos_error, 0.0);
+  EXPECT_EQ(ideal.angle_error_rad, 0.0);
+  EXPECT_EQ(ideal.matrix_error, 0.0);  // the same sin/cos, the same products
+  EXPECT_LT(ideal.orthogonality, 1e-15);
+  EXPECT_EQ(measure(RomConfig{}, NumberFormat::fp64(), 7).objects, 7u);
+
+  RomConfig nearest;
+  nearest.values = RomValues::table;
+  nearest.entries = 1024;
+  nearest.word_frac_bits = 30;
+  const RotationMetrics n = measure(nearest, NumberFormat::fp64(), 1000);
+  const double half_step = M_PI / 1024;
+  EXPECT_GT(n.angle_error_rad, 0.2 * half_step);
+  EXPECT_LE(n.angle_error_rad, half_step + 1e-8);
+  EXPECT_LT(n.orthogonality, 1e-8);  // a rotation, up to the 30-bit words
+  EXPECT_GT(n.matrix_error, 0.2 * half_step);
+
+  RomConfig linear = nearest;
+  linear.entries = 256;
+  linear.linear = true;
+  const RotationMetrics l = measure(linear, NumberFormat::fp64(), 1000);
+  const double chord = std::pow(2 * M_PI / 256, 2) / 8;  // 7.5e-5
+  EXPECT_LE(l.sincos_error, chord + 1e-8);
+  // sin^2 + cos^2 = 1 - 2e with e <= chord between the nodes; D D^T's diagonal is the product of
+  // the three angles' (sin^2 + cos^2): down to 1 - 6 chord.
+  EXPECT_GT(l.orthogonality, 0.2 * chord);
+  EXPECT_LE(l.orthogonality, 6 * chord + 1e-8);
+  EXPECT_LT(l.angle_error_rad, 1e-6);  // the chord's point lies at nearly the right angle
+
+  const RotationMetrics half = measure(RomConfig{}, NumberFormat::fp16(), 1000);
+  EXPECT_GT(half.orthogonality, std::ldexp(1.0, -13));
+  EXPECT_LT(half.orthogonality, std::ldexp(1.0, -7));
+  EXPECT_EQ(half.sincos_error, 0.0);  // the ROM's words are exact; D is rounded after them
+}
+
 }  // namespace
 }  // namespace raycross

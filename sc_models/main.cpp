@@ -84,6 +84,10 @@ int sc_main(int argc, char* argv[]) {
   stability_cmd->add_option("--catalogue", stability.catalogue,
                             "the cases (default: scenes/stiff/cases.yaml)");
   stability_cmd->add_option("--out", stability.out_csv, "also write the table as CSV");
+  stability_cmd->add_option("--config", stability.config,
+                            "also run the cases in this config's datapath (its stages and divider)");
+  stability_cmd->add_option("--set", stability.overrides,
+                            "override a key of --config: key=value (repeatable)");
 
   try {
     app.parse(argc, argv);

@@ -97,6 +97,24 @@ std::string describe(std::size_t ray, const NearestHit& got, const ExactRayResul
 }  // namespace
 
 StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& format) {
+  return run_stability_case(c, StabilityDatapath{uniform_datapath(format),
+                                                 stability_format_name(format), unit(format),
+                                                 stability_format_name(format)});
+}
+
+StabilityDatapath stability_datapath(const Config& config) {
+  StabilityDatapath d{datapath(config), config.format_name(), 0.0, "fp64"};
+  for (Stage s : kStages) {
+    const NumberFormat& f = config.format(s);
+    if (unit(f) > d.unit) {
+      d.unit = unit(f);
+      d.weakest = stability_format_name(f);
+    }
+  }
+  return d;
+}
+
+StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatapath& d) {
   const Scene scene = load_scene(c.scene_file);
   // Exact sin/cos unless the case names a ROM: the cases test the arithmetic, so with a ROM the
   // reference takes the ROM's values as exact.
@@ -104,12 +122,12 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
   const std::vector<PoseSinCos> sincos = rom_lookups(scene, rom);
   const std::unique_ptr<ExactReference> exact =
       c.rom ? std::make_unique<ExactReference>(scene, sincos) : std::make_unique<ExactReference>(scene);
-  const Datapath a = uniform_datapath(format);
-  const double u = unit(format);
+  const Datapath& a = d.datapath;
+  const double u = d.unit;
 
   StabilityOutcome o;
   o.case_name = c.name;
-  o.format = stability_format_name(format);
+  o.format = d.name;
   o.rays = scene.rays.size();
   for (std::size_t r = 0; r < scene.rays.size(); ++r) {
     const NearestHit got = trace_in_datapath(a, scene, sincos, scene.rays[r]);
@@ -136,14 +154,29 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
     }
   }
   o.pass = o.failed_rays == 0;
-  o.allowed = std::find(c.may_fail.begin(), c.may_fail.end(), o.format) != c.may_fail.end();
+  o.allowed = std::find(c.may_fail.begin(), c.may_fail.end(), d.weakest) != c.may_fail.end();
   return o;
 }
 
 int stability_command(const StabilityOptions& options, std::ostream& out, std::ostream& err) {
   std::vector<StabilityCase> cases;
+  std::vector<StabilityDatapath> datapaths;
+  for (const NumberFormat& f : stability_formats())
+    datapaths.push_back({uniform_datapath(f), stability_format_name(f), unit(f),
+                         stability_format_name(f)});
   try {
+    std::vector<ConfigOverride> sets;
+    for (const std::string& text : options.overrides) sets.push_back(parse_override(text));
+    if (options.config.empty() && !sets.empty())
+      throw InputError("--set " + options.overrides.front(), 0, "--set needs --config");
     cases = load_stability_catalogue(options.catalogue);
+    if (!options.config.empty()) {
+      StabilityDatapath configured = stability_datapath(load_config(options.config, sets));
+      out << "config: " << configured.name << " (bound from its " << configured.weakest
+          << " stage)\n";
+      configured.name = "config";
+      datapaths.push_back(std::move(configured));
+    }
   } catch (const InputError& e) {
     err << e.message() << "\n";
     return 2;
@@ -151,17 +184,17 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
   std::ostringstream csv;
   csv << "case,format,rays,failed_rays,result,worst_error_over_bound,allowed\n";
   out << std::left << std::setw(22) << "case" << std::setw(7) << "format" << std::setw(6)
-      << "rays" << std::setw(14) << "result" << "error/bound\n";
+      << "rays" << std::setw(16) << "result" << "error/bound\n";
   int unexpected = 0;
   for (const StabilityCase& c : cases) {
-    for (const NumberFormat& f : stability_formats()) {
-      const StabilityOutcome o = run_stability_case(c, f);
+    for (const StabilityDatapath& d : datapaths) {
+      const StabilityOutcome o = run_stability_case(c, d);
       const char* result = o.pass ? "pass" : o.allowed ? "fail (allowed)" : "FAIL";
       if (!o.pass && !o.allowed) ++unexpected;
       std::ostringstream worst;
       worst << std::setprecision(3) << o.worst;
       out << std::left << std::setw(22) << c.name << std::setw(7) << o.format << std::setw(6)
-          << o.rays << std::setw(14) << result << worst.str() << "\n";
+          << o.rays << std::setw(16) << result << worst.str() << "\n";
       if (!o.pass && !o.allowed) out << "    " << o.first_failure << "\n";
       csv << c.name << "," << o.format << "," << o.rays << "," << o.failed_rays << ","
           << (o.pass ? "pass" : "fail") << "," << worst.str() << "," << (o.allowed ? 1 : 0)
@@ -169,7 +202,8 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
     }
   }
   if (!options.out_csv.empty()) write_atomically(options.out_csv, csv.str());
-  out << cases.size() << " cases x " << stability_formats().size() << " formats: " << unexpected
+  out << cases.size() << " cases x " << stability_formats().size() << " formats"
+      << (options.config.empty() ? "" : " and the config's datapath") << ": " << unexpected
       << " unexpected failures\n";
   return unexpected == 0 ? 0 : 3;
 }

@@ -10,7 +10,8 @@
 // when every ray does. A case may name a table ROM (`rom`): the datapath then reads its sin/cos
 // there (interpolated ones give non-orthogonal matrices) and the reference is exact on those
 // values, so the case measures the arithmetic on that D. Each case lists the formats that may fail it and why (the error bound
-// that does not hold there); a failure in any other format is unexpected.
+// that does not hold there); a failure in any other format is unexpected. `--config` adds the
+// configured datapath (per-stage formats, divider) as one more column.
 #pragma once
 
 #include <iosfwd>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "config.h"
+#include "datapath.h"
 #include "number_format.h"
 
 namespace raycross {
@@ -53,9 +55,23 @@ std::string stability_format_name(const NumberFormat& format);
 
 StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& format);
 
+// A configured datapath (its stages' formats and its divider; its ROM is the case's) as one more
+// column, `config`. Its bound takes u of its least precise stage, and a case allows it to fail
+// where it allows that stage's format.
+struct StabilityDatapath {
+  Datapath datapath;
+  std::string name;      // Config::format_name()
+  double unit;           // u of the least precise stage
+  std::string weakest;   // that stage's format kind, as may_fail names it
+};
+StabilityDatapath stability_datapath(const Config& config);
+StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatapath& datapath);
+
 struct StabilityOptions {
   std::string catalogue;  // scenes/stiff/cases.yaml
   std::string out_csv;    // optional: the table as CSV
+  std::string config;     // optional: also run the cases in this config's datapath
+  std::vector<std::string> overrides;  // --set "key=value", applied to `config`
 };
 
 // Prints the table; exit status 0 when every failure is an allowed one, 3 otherwise, 2 for

@@ -184,6 +184,68 @@ TEST(StabilityCommand, PrintsTheTableAndPassesOnTheShippedCatalogue) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 5);
 }
 
+// A configured datapath as one more column: its bound and its allowances come from its least
+// precise stage, and a configured uniform format gives that format's column exactly.
+TEST(StabilityConfig, TheWeakestStageSetsTheBoundAndTheAllowances) {
+  Config c;
+  c.set_format(NumberFormat::fp32());
+  c.stages[index(Stage::divider)].format = NumberFormat::bf16();
+  c.stages[index(Stage::plane)].format = NumberFormat::fixed(20, 24);
+  const StabilityDatapath d = stability_datapath(c);
+  EXPECT_EQ(d.weakest, "bf16");
+  EXPECT_EQ(d.unit, std::ldexp(1.0, -8));
+  EXPECT_EQ(d.name, c.format_name());
+  c.set_format(NumberFormat::fp64());
+  EXPECT_EQ(stability_datapath(c).weakest, "fp64");
+
+  for (const StabilityCase& k : catalogue()) {
+    SCOPED_TRACE(k.name);
+    Config fp16;
+    fp16.set_format(NumberFormat::fp16());
+    const StabilityOutcome a = run_stability_case(k, stability_datapath(fp16));
+    const StabilityOutcome b = run_stability_case(k, NumberFormat::fp16());
+    EXPECT_EQ(a.pass, b.pass);
+    EXPECT_EQ(a.allowed, b.allowed);
+    EXPECT_EQ(a.failed_rays, b.failed_rays);
+    EXPECT_EQ(a.worst, b.worst);
+    // fp64 throughout passes every case, whatever the divider stage is written as.
+    Config wide;
+    wide.stages[index(Stage::divider)].format = NumberFormat::fp64();
+    EXPECT_TRUE(run_stability_case(k, stability_datapath(wide)).pass);
+  }
+}
+
+TEST(StabilityCommand, RunsTheConfiguredDatapathToo) {
+  tb::TempDir tmp;
+  const tb::Outcome o = tb::run_raycross(
+      {"stability", "--catalogue", source_path("scenes/stiff/cases.yaml"), "--config",
+       source_path("configs/default.yaml"), "--set", "arith.format=fp32", "--set",
+       "arith.stages.divider.format=fp16", "--out", (tmp / "stability.csv").string()},
+      tmp);
+  EXPECT_EQ(o.status, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("config: matrix=fp32,transform=fp32,plane=fp32,divider=fp16 (bound from "
+                       "its fp16 stage)"),
+            std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("20 cases x 5 formats and the config's datapath: 0 unexpected failures"),
+            std::string::npos);
+  EXPECT_NE(o.out.find("thin_slabs            config 4     fail (allowed)"), std::string::npos)
+      << o.out;
+  const std::string csv = tb::slurp(tmp / "stability.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 6);
+  // --set belongs to --config; a bad key is the config's input error.
+  const tb::Outcome lone = tb::run_raycross({"stability", "--set", "arith.format=fp16"}, tmp);
+  EXPECT_EQ(lone.status, 2);
+  EXPECT_NE(lone.err.find("--set needs --config"), std::string::npos) << lone.err;
+  const tb::Outcome bad = tb::run_raycross(
+      {"stability", "--config", source_path("configs/default.yaml"), "--set",
+       "arith.stages.cr.format=fp16"},
+      tmp);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+}
+
 TEST(StabilityCommand, AnUnexplainedFailureExitsThree) {
   tb::TempDir tmp;
   tb::write_file(tmp / "cases.yaml",

@@ -24,13 +24,15 @@ MARKERS = {"fp64": "o", "fp32": "s", "fp16": "^", "bf16": "v", "fixed": "D"}
 FLOOR = 1e-17
 
 
-def read(path):
+def error_rows(path):
+    """The rows of a sweep.csv whose point has an error report."""
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+        return [r for r in csv.DictReader(f) if r.get("t_rel_max")]
+
+
+def read(path):
     out = []
-    for r in rows:
-        if not r.get("t_rel_max"):
-            continue
+    for r in error_rows(path):
         out.append({
             "format": r["arith.format"], "divider": r["divider.kind"], "rom": r["rom.values"],
             "cycles": float(r["cycles_per_ray"]), "wall": float(r["wall_seconds"]),

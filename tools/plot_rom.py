@@ -9,7 +9,6 @@ Also prints the points as a markdown table. The ROM bits are read from each poin
 
 usage: tools/plot_rom.py SWEEP_CSV --out DIR
 """
-import csv
 import json
 import math
 import sys
@@ -21,17 +20,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_numerics import FLOOR, finish, start  # noqa: E402
+from plot_numerics import FLOOR, error_rows, finish, start  # noqa: E402
 
 
 def read(path):
     points_dir = Path(path).parent / "points"
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
     out = []
-    for r in rows:
-        if not r.get("t_rel_max"):
-            continue
+    for r in error_rows(path):
         stats = json.loads((points_dir / r["point"] / "stats.json").read_text())
         out.append({
             "read": r["rom.interpolation"], "word": int(r["rom.word_frac_bits"]),

@@ -8,7 +8,6 @@ Also prints the points as a markdown table, Pareto points (cycles against error)
 
 usage: tools/plot_stages.py SWEEP_CSV --out DIR
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -18,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_numerics import FLOOR, finish, start  # noqa: E402
+from plot_numerics import FLOOR, error_rows, finish, start  # noqa: E402
 
 STAGES = ["matrix", "transform", "plane", "divider"]
 COLOURS = {"fp32": "C0", "fp16": "C1", "bf16": "C2", "fp64": "C3", "fixed": "C4"}
@@ -33,12 +32,8 @@ def label(row):
 
 
 def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
     out = []
-    for r in rows:
-        if not r.get("t_rel_max"):
-            continue
+    for r in error_rows(path):
         out.append({
             "label": label(r), "base": r["arith.format"],
             "cycles": float(r["cycles_per_ray"]),

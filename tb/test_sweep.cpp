@@ -18,7 +18,12 @@
 #include <sstream>
 #include <thread>
 
+#include <yaml-cpp/yaml.h>
+
 #include "cli_util.h"
+#include "config.h"
+#include "input_error.h"
+#include "scene.h"
 
 namespace raycross {
 namespace {
@@ -624,6 +629,77 @@ TEST(Sweep, OnATerminalProgressIsOneRedrawnLine) {
   EXPECT_NE(drawn.find("ETA"), std::string::npos) << drawn;
   EXPECT_EQ(drawn.find("done in"), std::string::npos) << drawn;  // no per-point lines
   EXPECT_EQ(read_csv(tmp / "out/sweep.csv").size(), 4u);
+}
+
+// ---- the shipped sweeps ----------------------------------------------------------------------
+
+// Every point of every shipped sweep loads: its config keys through the config loader, its scene
+// keys through the scene loader (a generated scene's object count capped at 100, which keeps the
+// check fast and changes nothing the loader validates).
+TEST(ShippedSweeps, EveryPointLoads) {
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(source_path("configs/sweeps"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++files;
+    const YAML::Node sweep = YAML::LoadFile(entry.path().string());
+    const fs::path dir = entry.path().parent_path();
+    const std::string config = (dir / sweep["config"].as<std::string>()).string();
+    const std::string scene = (dir / sweep["scene"].as<std::string>()).string();
+    using Settings = std::vector<std::pair<std::string, std::string>>;
+    Settings fixed;
+    for (const char* section : {"set", "scene_set"})
+      if (sweep[section])
+        for (const auto& kv : sweep[section])
+          fixed.emplace_back((std::string(section) == "scene_set" ? "scene." : "") +
+                                 kv.first.as<std::string>(),
+                             kv.second.as<std::string>());
+    std::vector<Settings> points = {{}};
+    if (sweep["grid"])
+      for (const auto& kv : sweep["grid"]) {
+        std::vector<Settings> next;
+        for (const Settings& p : points)
+          for (const auto& v : kv.second) {
+            Settings q = p;
+            q.emplace_back(kv.first.as<std::string>(), v.as<std::string>());
+            next.push_back(q);
+          }
+        points = next;
+      }
+    if (!sweep["grid"]) points.clear();
+    if (sweep["points"])
+      for (const auto& point : sweep["points"]) {
+        Settings p;
+        for (const auto& kv : point) p.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+        points.push_back(p);
+      }
+    ASSERT_FALSE(points.empty());
+    const YAML::Node scene_doc = YAML::LoadFile(scene);
+    const YAML::Node objects = scene_doc["objects"];
+    const bool generated = objects.IsMap() && objects["generate"];
+    for (const Settings& point : points) {
+      std::vector<KeyOverride> config_sets, scene_sets;
+      if (generated) scene_sets.push_back({"objects.generate.count", "100"});
+      Settings all = fixed;
+      all.insert(all.end(), point.begin(), point.end());
+      for (auto [key, value] : all) {
+        if (key.rfind("scene.", 0) == 0) {
+          key = key.substr(6);
+          if (key == "objects.generate.count") value = std::to_string(std::min(std::stoll(value), 100ll));
+          scene_sets.push_back({key, value});
+        } else {
+          config_sets.push_back({key, value});
+        }
+      }
+      try {
+        load_config(config, config_sets);
+        load_scene(scene, scene_sets);
+      } catch (const InputError& e) {
+        ADD_FAILURE() << e.message();
+      }
+    }
+  }
+  EXPECT_GE(files, 6u);
 }
 
 }  // namespace

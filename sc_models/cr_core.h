@@ -41,6 +41,24 @@ inline FacePlane face_plane(const A& a, const Face& face, const LocalRay& ray) {
   return {a.add(p0bl(a, n, ray.origin), face_offset(a, face, n)), p0bl(a, n, ray.direction)};
 }
 
+// The local ray as CR holds it: rounded into the plane stage's format.
+template <class P>
+inline LocalRay ray_in(const P& p, const LocalRay& ray) {
+  return {in3(p, ray.origin), in3(p, ray.direction)};
+}
+
+// dev and div of one face as the divider stage `q` receives them, computed in the plane stage
+// `p`; false when either is NaN (a reduced format overflowing into inf - inf), which makes the
+// object a miss, never a hit. Shared by the CR variants.
+template <class P, class Q>
+inline bool divider_operands(const P& p, const Q& q, const Face& face, const LocalRay& ray,
+                             FacePlane& out) {
+  const FacePlane plane = face_plane(p, face, ray);
+  if (std::isnan(plane.dev) || std::isnan(plane.div)) return false;
+  out = {q.in(plane.dev), q.in(plane.div)};
+  return true;
+}
+
 // The interval state after the faces and the decision of SPEC §1 on it (shared by the CR
 // variants so that they decide alike).
 inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
@@ -63,20 +81,19 @@ inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
 // q's values, as the divider and its compare unit see them.
 template <class P, class Q>
 inline CrResult cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
-  const LocalRay r{in3(p, ray.origin), in3(p, ray.direction)};
+  const LocalRay r = ray_in(p, ray);
   double t_in = -std::numeric_limits<double>::infinity();
   double t_out = std::numeric_limits<double>::infinity();
   int gin = -1;
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const auto [plane_dev, plane_div] = face_plane(p, proto.faces[static_cast<std::size_t>(f)], r);
-    // A reduced format can overflow into inf - inf: NaN anywhere is a miss, never a hit.
-    if (std::isnan(plane_dev) || std::isnan(plane_div)) {
+    FacePlane plane{};
+    if (!divider_operands(p, q, proto.faces[static_cast<std::size_t>(f)], r, plane)) {
       missed = true;
       continue;
     }
-    const double dev = q.in(plane_dev), div = q.in(plane_div);
+    const auto [dev, div] = plane;
     if (div == 0.0) {
       // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
       if (dev > 0.0) missed = true;

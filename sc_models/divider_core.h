@@ -80,19 +80,19 @@ bool fraction_greater(double n1, double d1, double n2, double d2);
 template <class P, class Q>
 inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& proto,
                                        const LocalRay& ray) {
-  const LocalRay r{in3(p, ray.origin), in3(p, ray.direction)};
+  const LocalRay r = ray_in(p, ray);
   bool has_in = false, has_out = false;
   double n_in = 0, d_in = 0, n_out = 0, d_out = 0;  // t_in = n_in / d_in, t_out = n_out / d_out
   int gin = -1;
   bool missed = false;
   const int faces = static_cast<int>(proto.faces.size());
   for (int f = 0; f < faces && !missed; ++f) {
-    const auto [plane_dev, plane_div] = face_plane(p, proto.faces[static_cast<std::size_t>(f)], r);
-    if (std::isnan(plane_dev) || std::isnan(plane_div)) {
+    FacePlane plane{};
+    if (!divider_operands(p, q, proto.faces[static_cast<std::size_t>(f)], r, plane)) {
       missed = true;
       continue;
     }
-    const double dev = q.in(plane_dev), div = q.in(plane_div);
+    const auto [dev, div] = plane;
     if (std::isinf(dev) && std::isinf(div)) {
       missed = true;  // the inf / inf that cr_test's division would turn into NaN
     } else if (div == 0.0) {

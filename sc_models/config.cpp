@@ -265,7 +265,13 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
            "(it holds 2)");
 
   if (const YAML::Node n = section(r, root, "error", {"rays", "max_pairs"})) {
-    c.error.rays = read_int(r, n, "error", "rays", 0, 1 << 30, c.error.rays);
+    const YAML::Node rays = r.optional(n, "error", "rays");
+    if (rays && rays.IsScalar() && rays.Tag() != "!" && rays.Scalar() == "all") {
+      c.error.all_rays = true;
+    } else if (rays) {
+      c.error.all_rays = false;
+      c.error.rays = static_cast<int>(r.integer(rays, "error.rays", 0, 1 << 30));
+    }
     if (const YAML::Node m = r.optional(n, "error", "max_pairs"))
       c.error.max_pairs =
           static_cast<std::uint64_t>(r.integer(m, "error.max_pairs", 1, std::int64_t{1} << 40));
@@ -452,7 +458,8 @@ nlohmann::json config_to_json(const Config& c) {
                   {"quotient_bits", c.divider.quotient_bits},
                   {"bits_per_cycle", c.divider.bits_per_cycle},
                   {"cross_multiply", c.divider.cross_multiply}};
-  j["error"] = {{"rays", c.error.rays}, {"max_pairs", c.error.max_pairs}};
+  j["error"] = {{"rays", c.error.all_rays ? nlohmann::json("all") : nlohmann::json(c.error.rays)},
+                {"max_pairs", c.error.max_pairs}};
   j["rom"] = {{"values", rom_values_name(c.rom.values)},
               {"entries", c.rom.entries},
               {"word_frac_bits", c.rom.word_frac_bits},

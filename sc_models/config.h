@@ -62,6 +62,7 @@ struct FormatChoice {
 // The error report against the exact reference (error_metrics.h) on a sample of the rays.
 struct ErrorConfig {
   int rays = 256;                       // rays compared, evenly spaced over the scene's; 0: off
+  bool all_rays = false;                // `rays: all`: every ray, whatever max_pairs says
   std::uint64_t max_pairs = 20000;      // at most this many ray-object pairs (fewer rays)
 };
 

@@ -19,6 +19,8 @@ struct RunOptions {
   std::vector<std::string> scene_overrides;  // scene "key=value"
   std::string vcd_path;                // --vcd FILE; empty: the config decides
   bool strict = false;                 // a scoreboard mismatch fails the run
+  bool strict_exact = false;           // so does any hit, object or face that differs from the
+                                       // exact reference on the rays the error report compares
   bool no_prune = false;               // build the full architecture (elaboration.prune: false)
 };
 

@@ -1,6 +1,7 @@
 #include "scene.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -33,10 +34,12 @@ using PrototypeIndex = std::unordered_map<std::string, std::uint32_t>;
 
 
 
+// The shortest text that reads back as the same double (0.1, not 0.10000000000000001).
 std::string fmt(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  (void)ec;  // 32 characters hold any double
+  return std::string(buffer, end);
 }
 
 std::string fmt(const glm::dvec3& v) {
@@ -51,6 +54,20 @@ glm::dvec3 unit(const glm::dvec3& v) { return v / std::sqrt(dot3(v, v)); }
 
 Prototype parse_prototype(const YamlReader& r, const std::string& name, const YAML::Node& key,
                           const YAML::Node& body);
+
+std::string range_reason(double value) {
+  return "coordinate " + fmt(value) + " is outside the supported range [-1e9, 1e9] (the range "
+         "where the model's double arithmetic stays exact enough; see docs/format.md)";
+}
+
+// A point or vector of the scene: three finite numbers within kMaxCoordinate.
+glm::dvec3 read_coordinates(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  const glm::dvec3 v = r.vec3(node, path);
+  for (int c = 0; c < 3; ++c)
+    if (!(std::fabs(v[c]) <= kMaxCoordinate))
+      r.fail(node[static_cast<std::size_t>(c)], path, path + ": " + range_reason(v[c]));
+  return v;
+}
 
 // The scene's prototypes by name; a name "facesN" that the scene does not declare is built in
 // (builtin_prototypes.h) on first use.
@@ -125,7 +142,7 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
   const std::string vpath = YamlReader::child(path, "vertices");
   r.require_sequence(vertices, vpath);
   for (std::size_t i = 0; i < vertices.size(); ++i)
-    proto.vertices.push_back(r.vec3(vertices[i], YamlReader::element(vpath, i)));
+    proto.vertices.push_back(read_coordinates(r, vertices[i], YamlReader::element(vpath, i)));
   const int vertex_count = static_cast<int>(proto.vertices.size());
 
   const YAML::Node faces = r.required(body, path, "faces");
@@ -151,7 +168,7 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
       loop.reset(r.required(in.node, face_path, "loop"));
       if (const YAML::Node normal = r.optional(in.node, face_path, "normal")) {
         in.normal_node = normal;
-        in.normal = r.vec3(in.normal_node, YamlReader::child(face_path, "normal"));
+        in.normal = read_coordinates(r, in.normal_node, YamlReader::child(face_path, "normal"));
       }
     } else if (!in.node.IsSequence()) {
       r.fail(in.node, face_path,
@@ -185,6 +202,9 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
     hi = glm::max(hi, v);
   }
   const double size = std::sqrt(dot3(hi - lo, hi - lo));
+  if (!(size >= kMinPrototypeSize))
+    r.fail(vertices, vpath, who + " is " + fmt(size) +
+                                " across, below the supported size of 1e-9 (see docs/format.md)");
   const double tol = kPlaneTolerance * size;
 
   // Per face: Newell normal (geometry checks use it, whatever normal the file gives), plane.
@@ -381,6 +401,10 @@ void load_object_table(const std::string& path, const std::string& text,
         throw InputError(path, line, std::string("column ") + kColumns[c + 1] + ": '" +
                                          std::string(s) + "' is not finite");
     }
+    for (int c = 0; c < 3; ++c)
+      if (!(std::fabs(values[c]) <= kMaxCoordinate))
+        throw InputError(path, line, std::string("column ") + kColumns[c + 1] + ": " +
+                                         range_reason(values[c]));
     object.position = {values[0], values[1], values[2]};
     object.angles_deg = {values[3], values[4], values[5]};
     out.push_back(object);
@@ -400,8 +424,8 @@ double unit_uniform(std::mt19937_64& rng) {
 void read_box(const YamlReader& r, const YAML::Node& node, const std::string& path,
               glm::dvec3& lo, glm::dvec3& hi) {
   r.require_map(node, path, {"min", "max"});
-  lo = r.vec3(r.required(node, path, "min"), YamlReader::child(path, "min"));
-  hi = r.vec3(r.required(node, path, "max"), YamlReader::child(path, "max"));
+  lo = read_coordinates(r, r.required(node, path, "min"), YamlReader::child(path, "min"));
+  hi = read_coordinates(r, r.required(node, path, "max"), YamlReader::child(path, "max"));
   if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
     r.fail(node, path, path + ": min must not exceed max in any coordinate");
 }
@@ -491,7 +515,8 @@ void parse_objects(const YamlReader& r, const YAML::Node& node, PrototypeCatalog
     const std::optional<std::uint32_t> found = catalog.find(name);
     if (!found) r.fail(proto, path, path + ": unknown prototype '" + name + "'");
     object.prototype = *found;
-    object.position = r.vec3(r.required(o, path, "position"), YamlReader::child(path, "position"));
+    object.position =
+        read_coordinates(r, r.required(o, path, "position"), YamlReader::child(path, "position"));
     if (const YAML::Node angles = r.optional(o, path, "angles"))
       object.angles_deg = r.vec3(angles, YamlReader::child(path, "angles"));
     scene.objects.push_back(object);
@@ -506,10 +531,15 @@ void parse_rays(const YamlReader& r, const YAML::Node& node, Scene& scene) {
     const YAML::Node ray_node = node[i];
     r.require_map(ray_node, path, {"origin", "direction"});
     Ray ray;
-    ray.origin = r.vec3(r.required(ray_node, path, "origin"), YamlReader::child(path, "origin"));
+    ray.origin =
+        read_coordinates(r, r.required(ray_node, path, "origin"), YamlReader::child(path, "origin"));
     const YAML::Node dir = r.required(ray_node, path, "direction");
-    ray.direction = r.vec3(dir, YamlReader::child(path, "direction"));
+    ray.direction = read_coordinates(r, dir, YamlReader::child(path, "direction"));
     if (ray.direction == glm::dvec3(0.0)) r.fail(dir, path, path + ".direction is zero");
+    const double length = std::sqrt(dot3(ray.direction, ray.direction));
+    if (!(length >= kMinDirectionLength))
+      r.fail(dir, path, path + ".direction has length " + fmt(length) +
+                            ", below the supported 1e-9 (see docs/format.md)");
     scene.rays.push_back(ray);
   }
 }
@@ -517,11 +547,11 @@ void parse_rays(const YamlReader& r, const YAML::Node& node, Scene& scene) {
 void parse_camera(const YamlReader& r, const YAML::Node& node, Scene& scene) {
   r.require_map(node, "camera", {"eye", "look_at", "up", "fov_deg", "width", "height"});
   Camera cam;
-  cam.eye = r.vec3(r.required(node, "camera", "eye"), "camera.eye");
+  cam.eye = read_coordinates(r, r.required(node, "camera", "eye"), "camera.eye");
   const YAML::Node look = r.required(node, "camera", "look_at");
-  cam.look_at = r.vec3(look, "camera.look_at");
+  cam.look_at = read_coordinates(r, look, "camera.look_at");
   const YAML::Node up = r.required(node, "camera", "up");
-  cam.up = r.vec3(up, "camera.up");
+  cam.up = read_coordinates(r, up, "camera.up");
   const YAML::Node fov = r.required(node, "camera", "fov_deg");
   cam.fov_deg = r.finite_double(fov, "camera.fov_deg");
   if (!(cam.fov_deg > 0.0 && cam.fov_deg < 180.0))

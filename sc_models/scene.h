@@ -61,6 +61,16 @@ struct Scene {
 
 // d = -(n . p0), with the dot product evaluated in the P0BL order ((x + y) + z) that the CR
 // kernel uses, so the reference and the model see the same bits.
+// The range of scene geometry the model supports, in scene units. Within it every product and
+// sum the loader, the datapath and the exact reference form stays far from overflow and
+// underflow in double (a Newell normal of the largest prototype is ~1e18, a volume of the
+// smallest ~1e-27), and an object 1 unit across keeps a resolution of ~1e-7 of its size at the
+// farthest position. The loader refuses values outside it; reduced number formats have narrower
+// ranges of their own, which the error report and the stability catalogue measure.
+constexpr double kMaxCoordinate = 1e9;     // |x|, |y|, |z| of vertices, positions, origins, ...
+constexpr double kMinPrototypeSize = 1e-9; // bounding-box diagonal of a prototype
+constexpr double kMinDirectionLength = 1e-9;
+
 double plane_offset(const glm::dvec3& normal, const glm::dvec3& p0);
 
 // Primary rays of a camera: ray k is pixel (k mod width, k div width), row 0 at the top; each

@@ -1,5 +1,7 @@
 #include "yaml_input.h"
 
+#include <sys/stat.h>
+
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -7,7 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 #include <unordered_set>
+
+#include <yaml-cpp/eventhandler.h>
 
 namespace raycross {
 
@@ -56,11 +61,78 @@ bool names_non_finite(const std::string& text) {
          lower == "infinity";
 }
 
+// A first pass over the parser's events, before any node is built. Aliases are refused: no
+// raycross format needs them, and they are what lets a few hundred bytes expand into billions of
+// nodes or into a cycle. Without them the tree is at most as large as the text, so the work any
+// input can cause is bounded by its size. Explicit tags are refused too: `!!str 4` would
+// otherwise read as the number 4 while "4" is a string. Only one document is read, so a second
+// one would be silently ignored: refused.
+class InputScreen : public YAML::EventHandler {
+ public:
+  explicit InputScreen(const std::string& file) : m_file(file) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++m_documents > 1)
+      throw InputError(m_file, mark.line + 1,
+                       "a second YAML document (after '---' or '...'): one document per file");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw InputError(m_file, mark.line + 1,
+                     "YAML aliases (*name) are not accepted: write the value out in full");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                const std::string&) override {
+    check_tag(mark, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    check_tag(mark, tag);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    check_tag(mark, tag);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void check_tag(const YAML::Mark& mark, const std::string& tag) const {
+    // "?": untagged plain node; "!": quoted scalar (or the non-specific tag, which means the same).
+    if (tag.empty() || tag == "?" || tag == "!") return;
+    const std::string core = "tag:yaml.org,2002:";
+    const std::string written = tag.compare(0, core.size(), core) == 0
+                                    ? "!!" + tag.substr(core.size()) : tag;
+    throw InputError(m_file, mark.line + 1,
+                     "YAML tags (" + written + ") are not accepted: a value's type is its key's");
+  }
+
+  const std::string& m_file;
+  int m_documents = 0;
+};
+
+// Old Mac files end lines with a lone CR, which yaml-cpp does not take as a line break (the
+// whole file would read as one comment or one scalar): each becomes a LF, so lines still count.
+std::string normalise_line_ends(const std::string& text) {
+  if (text.find('\r') == std::string::npos) return text;
+  std::string out = text;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i] == '\r' && (i + 1 == out.size() || out[i + 1] != '\n')) out[i] = '\n';
+  return out;
+}
+
 }  // namespace
 
-YAML::Node yaml_load_text(const std::string& text, const std::string& file) {
+YAML::Node yaml_load_text(const std::string& raw_text, const std::string& file) {
+  const std::string text = normalise_line_ends(raw_text);
   YAML::Node root;
   try {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    InputScreen screen(file);
+    while (parser.HandleNextDocument(screen)) {
+    }
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(file, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax: " + e.msg);
@@ -72,6 +144,14 @@ YAML::Node yaml_load_text(const std::string& text, const std::string& file) {
 }
 
 std::string read_text_file(const std::string& path) {
+  // A folder opens like a file and then fails oddly; a device such as /dev/zero never ends.
+  // Regular files and pipes are read.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0)
+    throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw InputError(path, 0, path + " is a folder, not a file");
+  if (!S_ISREG(info.st_mode) && !S_ISFIFO(info.st_mode))
+    throw InputError(path, 0, path + " is not a regular file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
   // Object tables can be hundreds of megabytes: read a regular file in one call into a buffer

@@ -266,9 +266,13 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
 
   if (const YAML::Node n = section(r, root, "error", {"rays", "max_pairs"})) {
     const YAML::Node rays = r.optional(n, "error", "rays");
-    if (rays && rays.IsScalar() && rays.Tag() != "!" && rays.Scalar() == "all") {
+    if (rays && rays.IsScalar() && rays.Scalar() == "all") {  // a string, as every choice
       c.error.all_rays = true;
     } else if (rays) {
+      std::int64_t count = 0;
+      const std::string& text = rays.IsScalar() ? rays.Scalar() : std::string();
+      if (rays.IsScalar() && !parse_int_text(text.data(), text.data() + text.size(), count))
+        r.fail(rays, "error.rays", "error.rays must be an integer or all, not '" + text + "'");
       c.error.all_rays = false;
       c.error.rays = static_cast<int>(r.integer(rays, "error.rays", 0, 1 << 30));
     }
@@ -379,21 +383,22 @@ CostConfig cost_defaults() {
   // 45 nm, 0.9 V. fp16/fp32 adders and multipliers: M. Horowitz, "Computing's energy problem
   // (and what we can do about it)", ISSCC 2014, pp. 10-14. fp64 scaled from fp32 (multiplier
   // by the significand width squared, (53/24)^2; adder by the width, 2x), bf16 from fp16 (8- vs
-  // 11-bit significand). Divider: radix 2, one quotient bit per cycle: a (p+2)-bit integer
-  // subtractor and three (p+2)-bit registers; energy (p+2) subtractions. Comparator: an integer
-  // subtraction of the word width (Horowitz: 32-bit add 137 um^2, 0.1 pJ). Register bit:
+  // 11-bit significand). Divider: the area of one radix-2 stage, a (p+2)-bit integer subtractor
+  // (resources.h DividerShape sets how many stages and registers a latency needs); energy of a
+  // division, (p+2) subtractions. Comparator: an integer subtraction of the word width
+  // (Horowitz: 32-bit add 137 um^2, 0.1 pJ). Register bit:
   // Nangate 45 nm Open Cell Library DFF_X1 (4.522 um^2). Memory bit: 45 nm 6T SRAM cell
   // (0.346 um^2, Mistry et al., IEDM 2007); energy per bit accessed from Horowitz's 8 KB SRAM,
   // 10 pJ per 64-bit read.
   CostConfig c;
   c.formats = {
-      {"fp64", {{37552, 18.04}, {8368, 1.8}, {981, 9.45}, {274, 0.2}}},
-      {"fp32", {{7700, 3.7}, {4184, 0.9}, {464, 2.11}, {137, 0.1}}},
-      {"fp16", {{1640, 1.1}, {1360, 0.4}, {232, 0.53}, {67, 0.05}}},
-      {"bf16", {{867, 0.58}, {1360, 0.4}, {179, 0.31}, {67, 0.05}}},
-      // Integer units of 32 bits (Horowitz), scaled to the word: multiplier and divider by
-      // (bits/32)^2, adder and comparator by bits/32 (resources.cpp).
-      {"fixed", {{3495, 3.1}, {137, 0.1}, {607, 3.61}, {137, 0.1}}},
+      {"fp64", {{37552, 18.04}, {8368, 1.8}, {235.46875, 9.45}, {274, 0.2}}},
+      {"fp32", {{7700, 3.7}, {4184, 0.9}, {111.3125, 2.11}, {137, 0.1}}},
+      {"fp16", {{1640, 1.1}, {1360, 0.4}, {55.65625, 0.53}, {67, 0.05}}},
+      {"bf16", {{867, 0.58}, {1360, 0.4}, {42.8125, 0.31}, {67, 0.05}}},
+      // Integer units of 32 bits (Horowitz), scaled to the word: multiplier by (bits/32)^2,
+      // adder, comparator and divider stage by bits/32 (resources.cpp).
+      {"fixed", {{3495, 3.1}, {137, 0.1}, {145.5625, 3.61}, {137, 0.1}}},
   };
   c.register_bit = {4.522, 0.0};
   c.memory_bit = {0.346, 10.0 / 64.0};

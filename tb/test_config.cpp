@@ -443,6 +443,22 @@ TEST(ConfigLoad, SimEngine) {
   EXPECT_CONFIG_ERROR("sim:\n  engine: quick\n", 2, "sim.engine");
 }
 
+TEST(ConfigLoad, ErrorRaysAll) {
+  const Config all = load_config_text("error: {rays: all, max_pairs: 10}", "c");
+  EXPECT_TRUE(all.error.all_rays);
+  EXPECT_EQ(config_to_json(all)["error"]["rays"], "all");
+  // The JSON form loads back to the same choice.
+  nlohmann::json body = config_to_json(all);
+  body.erase("file");
+  EXPECT_TRUE(load_config_text(body.dump(), "c").error.all_rays);
+  const Config some = load_config_text("error: {rays: 17}", "c");
+  EXPECT_FALSE(some.error.all_rays);
+  EXPECT_EQ(some.error.rays, 17);
+  EXPECT_CONFIG_ERROR("error:\n  rays: every\n", 2, "an integer or all, not 'every'");
+  EXPECT_CONFIG_ERROR("error:\n  rays: '12'\n", 2, "error.rays");
+  EXPECT_CONFIG_ERROR("error:\n  rays: -1\n", 2, "error.rays");
+}
+
 TEST(ConfigJson, RoundTripsThroughTheLoader) {
   // JSON is YAML: the resolved configuration, without its file name, loads back to itself.
   for (const char* text : {"", kFullConfig}) {

@@ -1,13 +1,15 @@
 # raycross architecture: the default that `raycross run` uses in the README.
 #
-# An ideal datapath (double precision, sin/cos exact to double precision), so results are
-# SPEC §1 to double precision, on the paper's block structure (sequential CR, one object
-# dispatched per cycle, sequential comparator) with groups free to overlap as far as the FIFOs
-# allow. Every key is listed with its meaning; all times are cycles of one clock.
+# An ideal datapath (double precision, sin/cos exact to double precision), so results are the
+# ideal intersections to double precision, on the paper's block structure (sequential CR, one
+# object dispatched per cycle, sequential comparator) with groups free to overlap as far as the
+# FIFOs allow. Every key is listed with its meaning; all times are cycles of one clock.
 # Any key can be overridden on the command line: --set kpr=64, --set cr.timing=pipelined.
 
 kpr: 8                  # parallel lanes (MTR2 + TO + CR each), 1..4096; any count, not only 2^n
-clock_period_ns: 1.0    # length of one cycle; only scales the VCD time axis
+clock_period_ns: 1.0    # length of one cycle: the VCD's time axis, and stats.json's
+                        # time_per_ray_ns, rays_per_second and power_w; no cycle count
+                        # depends on it
 
 sim:
   engine: auto          # threads: a SystemC thread per block; fast: the same model as exact
@@ -53,8 +55,12 @@ divider:                # the divider of t = -dev/div (docs/numerics.md)
                         # the divider per face) and divides once per object for t0
 
 error:                  # stats.json `error`: the model against an exact rational reference
-  rays: 256             # rays compared, evenly spaced over the scene's; 0: no report
-  max_pairs: 20000      # fewer rays when rays x objects would exceed this (none: skipped)
+  rays: 256             # rays compared, evenly spaced over the scene's, when the scene has more
+                        # than max_pairs ray-object pairs; within max_pairs every ray is (a
+                        # sample could only miss flips there); all: every ray, whatever
+                        # max_pairs says; 0: no report
+  max_pairs: 20000      # the pair budget: fewer rays when rays x objects would exceed this
+                        # (none when one ray's objects exceed it: skipped)
 
 rom:                    # sin/cos for MTR2, shared by all lanes
   values: ideal         # ideal: exact to double precision; table: `entries` quantised words
@@ -107,9 +113,24 @@ capacity:               # what the full architecture is sized for (counters, fac
 # fp16 and fp32 adders and multipliers, and memory access energy: M. Horowitz, "Computing's
 # energy problem (and what we can do about it)", ISSCC 2014, pp. 10-14. fp64 scaled from fp32
 # (multiplier by the significand width squared, (53/24)^2; adder by the width, 2x); bf16 from
-# fp16 (8- against 11-bit significand). Divider: radix 2, one quotient bit per cycle, a
-# (p+2)-bit subtractor and three (p+2)-bit registers, energy of p+2 subtractions. Comparator:
-# an integer subtraction of the word width (Horowitz: 32-bit add, 137 um^2, 0.1 pJ).
+# fp16 (8- against 11-bit significand). Comparator: an integer subtraction of the word width
+# (Horowitz: 32-bit add, 137 um^2, 0.1 pJ).
+# Divider (div): area of one radix-2 digit-recurrence stage, a (p+2)-bit subtractor with its
+# quotient-digit select (137 um^2 x (p+2)/32), and energy of one division, p+2 subtractions.
+# How many stages a divider has follows the latency it is given (M. D. Ercegovac, T. Lang,
+# "Division and Square Root: Digit-Recurrence Algorithms and Implementations", Kluwer 1994;
+# S. F. Oberman, M. J. Flynn, "Division algorithms and implementations", IEEE Trans. Computers
+# 46(8), 1997): an iterative divider of latency L retires ceil((p+2)/(L-1)) quotient bits a
+# cycle (the last cycle normalises), so it has that many stages and one register set (partial
+# remainder, divisor, quotient: 3 (p+2) bits); a digit recurrence has bits_per_cycle stages
+# (its quotient register quotient_bits wide).
+# Under cr.timing: pipelined CR starts a division every cycle, so its divider is fully
+# pipelined: all p+2 (or quotient_bits) stages and one register set per cycle of its latency.
+# Newton-Raphson: two multipliers and an adder (2 iterations + 1 and iterations unrolled when
+# pipelined), its seed table in memory bits, register sets of three words.
+# Pipeline registers: a pipelined MTR2, TO or CR holds one stage register set per cycle of its
+# latency (MTR2: D's 9 words; TO: its 6 output words; CR: dev, div and the face index per face
+# cycle outside the divider), costed as register_bit each.
 # register_bit: Nangate 45 nm Open Cell Library DFF_X1. memory_bit: 45 nm 6T SRAM cell
 # (0.346 um^2, Mistry et al., IEDM 2007), 10 pJ per 64-bit read of an 8 KB SRAM (Horowitz).
 cost:
@@ -117,29 +138,30 @@ cost:
     fp64:
       mul: {area_um2: 37552, energy_pj: 18.04}
       add: {area_um2: 8368, energy_pj: 1.8}
-      div: {area_um2: 981, energy_pj: 9.45}
+      div: {area_um2: 235.46875, energy_pj: 9.45}
       cmp: {area_um2: 274, energy_pj: 0.2}
     fp32:
       mul: {area_um2: 7700, energy_pj: 3.7}
       add: {area_um2: 4184, energy_pj: 0.9}
-      div: {area_um2: 464, energy_pj: 2.11}
+      div: {area_um2: 111.3125, energy_pj: 2.11}
       cmp: {area_um2: 137, energy_pj: 0.1}
     fp16:
       mul: {area_um2: 1640, energy_pj: 1.1}
       add: {area_um2: 1360, energy_pj: 0.4}
-      div: {area_um2: 232, energy_pj: 0.53}
+      div: {area_um2: 55.65625, energy_pj: 0.53}
       cmp: {area_um2: 67, energy_pj: 0.05}
     bf16:
       mul: {area_um2: 867, energy_pj: 0.58}
       add: {area_um2: 1360, energy_pj: 0.4}
-      div: {area_um2: 179, energy_pj: 0.31}
+      div: {area_um2: 42.8125, energy_pj: 0.31}
       cmp: {area_um2: 67, energy_pj: 0.05}
-    fixed:              # 32-bit integer units, scaled to int_bits + frac_bits: multiplier and
-                        # divider by (bits/32)^2, adder and comparator by bits/32
+    fixed:              # 32-bit integer units, scaled to int_bits + frac_bits: multiplier by
+                        # (bits/32)^2, adder, comparator and divider stage by bits/32 (a
+                        # division's energy by (bits/32)^2)
       mul: {area_um2: 3495, energy_pj: 3.1}
       add: {area_um2: 137, energy_pj: 0.1}
-      div: {area_um2: 607, energy_pj: 3.61}
+      div: {area_um2: 145.5625, energy_pj: 3.61}
       cmp: {area_um2: 137, energy_pj: 0.1}
-  register_bit: {area_um2: 4.522, energy_pj: 0}     # FIFO and register bits
+  register_bit: {area_um2: 4.522, energy_pj: 0}     # FIFO, register and pipeline stage bits
   memory_bit: {area_um2: 0.346, energy_pj: 0.15625} # ROM and face-storage bits; energy per
                                                     # bit read, and per FIFO bit moved

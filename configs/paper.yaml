@@ -19,7 +19,7 @@ arith:
 latency:
   mul: 3
   add: 1
-  div: 16               # a radix-2 divider producing 16 quotient bits
+  div: 16               # the exact divider in 16 cycles: 4 of fp64's 55 quotient bits a cycle
   cmp: 1
 
 rom:

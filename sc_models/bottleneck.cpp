@@ -82,4 +82,35 @@ const ResourceBound& limiting(const std::vector<ResourceBound>& bounds) {
                            });
 }
 
+std::vector<ResourceBound> limiting_set(const std::vector<ResourceBound>& bounds,
+                                        double tolerance) {
+  std::vector<ResourceBound> set;
+  if (bounds.empty()) return set;
+  const Cycles largest = limiting(bounds).cycles;
+  // The shortfall against the largest, so that exactly 1% below it counts as within.
+  for (const ResourceBound& b : bounds)
+    if (static_cast<double>(largest - b.cycles) <= tolerance * static_cast<double>(largest))
+      set.push_back(b);
+  std::stable_sort(set.begin(), set.end(), [](const ResourceBound& a, const ResourceBound& b) {
+    return a.cycles > b.cycles;
+  });
+  return set;
+}
+
+LaneImbalance lane_imbalance(const std::vector<std::uint64_t>& work) {
+  LaneImbalance li;
+  if (work.empty()) return li;
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    total += work[i];
+    if (work[i] > li.busiest) {
+      li.busiest = work[i];
+      li.busiest_lane = i;
+    }
+  }
+  li.mean = static_cast<double>(total) / static_cast<double>(work.size());
+  if (total > 0) li.ratio = static_cast<double>(li.busiest) / li.mean;
+  return li;
+}
+
 }  // namespace raycross

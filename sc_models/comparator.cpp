@@ -26,6 +26,7 @@ Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
     ctx.tracer->add(m_best_object, base + ".best_object");
     ctx.tracer->add(m_hits, base + ".hits");
   }
+  m_group.set(-1);  // none resolved yet
   m_best_object.set(-1);
 }
 
@@ -56,11 +57,24 @@ void Comparator::group_resolved(std::uint32_t ray, bool last_of_ray, const Neare
   ++m_outcomes.resolved;
 }
 
+void Comparator::resolve_without_groups() {
+  // No result will ever arrive: the rays are resolved by D1's K_gr = 0 alone.
+  const Cycles d1 = static_cast<Cycles>(m_ctx.config.cross.d1_latency);
+  if (d1 > 0) wait(m_ctx.cycles(d1));
+  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
+    m_outcomes.results[ray] = NearestHit{};
+    m_outcomes.resolved_at[ray] = m_ctx.now();
+    m_outcomes.last_cycle = m_ctx.now();
+    ++m_outcomes.resolved;
+  }
+}
+
 void Comparator::sequential_thread() {
   const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
   const std::uint64_t objects = m_ctx.scene.objects.size();
   const std::uint64_t groups = group_count(objects, kpr);
   const Cycles cmp = m_ctx.timing.cmp;
+  if (groups == 0) return resolve_without_groups();
   for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
     NearestHit best;
     show(best);
@@ -84,6 +98,7 @@ void Comparator::tree_collect_thread() {
   const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
   const std::uint64_t objects = m_ctx.scene.objects.size();
   const std::uint64_t groups = group_count(objects, kpr);
+  if (groups == 0) return resolve_without_groups();
   for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
     for (std::uint64_t g = 0; g < groups; ++g) {
       const std::uint64_t first = g * kpr;

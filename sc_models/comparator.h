@@ -8,7 +8,8 @@
 // - tree: a pipelined tree over kpr inputs plus the merge with the earlier groups, latency
 //   (ceil(log2 kpr) + 1)*C from the group's last result, accepting one group per cycle.
 // A resolved group frees a slot of `cross.groups_in_flight`; the last group of a ray emits the
-// ray's result.
+// ray's result. A scene without objects has no groups (K_gr = 0): every ray is a miss as soon as
+// D1 has found so, `cross.d1_latency` cycles into the run.
 #pragma once
 
 #include <vector>
@@ -56,6 +57,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   void tree_merge_thread();
   ObjectResult take(std::size_t lane, std::uint32_t ray, std::uint64_t object);
   void group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best);
+  void resolve_without_groups();
   void show(const NearestHit& best);
 
   const ModelContext& m_ctx;

@@ -16,6 +16,8 @@ Distributor::Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
     ctx.tracer->add(m_group, std::string(this->name()) + ".group");
     ctx.tracer->add(m_object, std::string(this->name()) + ".object");
   }
+  m_group.set(-1);  // none yet
+  m_object.set(-1);
 }
 
 void Distributor::thread() {

@@ -178,4 +178,49 @@ nlohmann::json ErrorMetrics::to_json() const {
           {"margin_bins", bins}};
 }
 
+ErrorSample error_sample(const ErrorConfig& config, std::uint64_t rays, std::uint64_t objects) {
+  if (config.all_rays) return {rays, false};
+  if (config.rays <= 0) return {0, rays > 0};
+  // rays x objects <= max_pairs, without the product overflowing.
+  if (objects == 0 || rays <= config.max_pairs / objects) return {rays, false};
+  std::uint64_t n = std::min<std::uint64_t>(rays, static_cast<std::uint64_t>(config.rays));
+  n = std::min<std::uint64_t>(n, config.max_pairs / objects);
+  return {n, n < rays};
+}
+
+nlohmann::json error_report(const Config& config, const Scene& scene,
+                            const std::vector<PoseSinCos>& lookups,
+                            const std::vector<NearestHit>& model) {
+  const std::uint64_t rays = scene.rays.size(), objects = scene.objects.size();
+  const ErrorSample sample = error_sample(config.error, rays, objects);
+  const bool on = config.error.all_rays || config.error.rays > 0;
+  nlohmann::json j = {{"rays_sampled", sample.rays},
+                      {"of_rays", rays},
+                      {"sampled", sample.sampled},
+                      {"datapath_format", config.format_name()}};
+  if (on) {
+    // The rotation stage alone, over up to max_pairs objects (no rays needed).
+    const Datapath d = datapath(config);
+    j["rotation"] = rotation_metrics(d.matrix, scene, lookups, config.error.max_pairs).to_json();
+  }
+  if (sample.rays == 0) {
+    j["skipped"] = !on        ? "error.rays is 0"
+                   : rays == 0 ? "the scene has no rays"
+                               : "rays x objects exceeds error.max_pairs for one ray";
+    return j;
+  }
+  const ExactReference datapath_exact(scene, lookups);
+  const ExactReference total_exact(scene);
+  // t is held in the divider stage's format: its ulps.
+  ErrorMetrics datapath_error(config.format(Stage::divider)), total(config.format(Stage::divider));
+  for (std::uint64_t i = 0; i < sample.rays; ++i) {
+    const std::size_t r = static_cast<std::size_t>(i * rays / sample.rays);
+    datapath_error.add(model[r], datapath_exact.trace(scene.rays[r]));
+    total.add(model[r], total_exact.trace(scene.rays[r]));
+  }
+  j["datapath"] = datapath_error.to_json();  // ROM values taken as exact: the arithmetic's error
+  j["total"] = total.to_json();              // exact sin/cos: arithmetic and ROM together
+  return j;
+}
+
 }  // namespace raycross

@@ -55,7 +55,7 @@ NearestHit trace_in_datapath(const S& s, const Scene& scene, const std::vector<P
   return best;
 }
 
-// The rotation stage on its own (NUMERICS.md's "rotation stage" metric), which separates the
+// The rotation stage on its own (docs/numerics.md's `error.rotation`), which separates the
 // ROM's error from the rest of the datapath: over up to `max_objects` objects evenly spaced,
 // the matrix D that MTR2 computes in the datapath's matrix stage from the ROM's words against
 // the rotation of the objects' exact angles (sincos_degrees, correct to double).
@@ -119,6 +119,24 @@ class ErrorMetrics {
   double m_flip_band = 0.0;
   std::vector<std::uint64_t> m_bin_rays, m_bin_flips;
 };
+
+// The rays the error report compares: every ray with `error.rays: all`, and when the whole
+// scene is within error.max_pairs ray-object pairs (the budget allows it, and a sample could
+// only miss flips); otherwise error.rays evenly spaced rays, fewer when they would exceed
+// max_pairs (none when one ray's objects do). error.rays 0 compares none.
+struct ErrorSample {
+  std::uint64_t rays = 0;  // rays compared
+  bool sampled = false;    // fewer than all of the scene's rays
+};
+ErrorSample error_sample(const ErrorConfig& config, std::uint64_t rays, std::uint64_t objects);
+
+// stats.json's `error`: the model's results against the exact reference on error_sample()'s
+// rays (ray i x rays / count), with the ROM's own sin/cos (`datapath`: the arithmetic's error)
+// and with high-precision ones (`total`: arithmetic and ROM together), `rays_sampled` of
+// `of_rays` and `sampled`; and `rotation`, the rotation stage alone.
+nlohmann::json error_report(const Config& config, const Scene& scene,
+                            const std::vector<PoseSinCos>& lookups,
+                            const std::vector<NearestHit>& model);
 
 // Per object: the ROM's words against exact sin/cos, and D against the exact rotation.
 void add_rotation_sample(RotationMetrics& m, const RotationMatrix& d, const PoseSinCos& rom,

@@ -183,6 +183,15 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
   const Cycles to_interval = c.to.pipelined ? 1 : to_latency;
   const Cycles mtr2_interval = c.mtr2.pipelined ? 1 : mtr2_latency;
 
+  if (groups == 0) {
+    // No objects: every ray is a miss once D1 has found K_gr = 0 (comparator.h).
+    for (std::uint32_t r = 0; r < scene.rays.size(); ++r) {
+      out.outcomes.resolved_at[r] = dist_time;
+      out.outcomes.last_cycle = dist_time;
+      ++out.outcomes.resolved;
+    }
+  }
+
   std::uint64_t q = 0;  // global group number
   for (std::uint32_t ray_index = 0; ray_index < scene.rays.size(); ++ray_index) {
     const Ray& ray = scene.rays[ray_index];

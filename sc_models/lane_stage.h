@@ -4,7 +4,8 @@
 // Timing contract. process() returns the kernel's result with its latency L (cycles from
 // acceptance to the result) and initiation interval II (cycles before the next acceptance).
 // - Not pipelined (II == L): one transaction at a time; the block is busy for L cycles, then
-//   stalls while its output FIFO is full.
+//   stalls while its output FIFO is full. Of L, the first `wait` cycles (MTR2 waiting for shared
+//   ROM ports to grant its reads) count as wait_rom, not busy: busy means working.
 // - Pipelined: a transaction is accepted every II cycles and leaves L cycles after acceptance,
 //   in order, at most one per cycle. The pipeline holds ceil(L / II) + 1 transactions; a full
 //   output fills it and then stalls the input (an elastic pipeline).
@@ -34,6 +35,7 @@ class LaneStage : public sc_core::sc_module {
     Out value;
     Cycles latency = 1;
     Cycles interval = 1;
+    Cycles wait = 0;  // of the latency, cycles spent waiting for ROM grants before any work
   };
 
  protected:
@@ -56,6 +58,7 @@ class LaneStage : public sc_core::sc_module {
       m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");
       m_ctx.tracer->add(m_object, std::string(this->name()) + ".object");
     }
+    m_object.set(-1);  // none yet
   }
 
   virtual Timed process(const In& input) = 0;
@@ -72,11 +75,15 @@ class LaneStage : public sc_core::sc_module {
   void sequential_thread() {
     for (;;) {
       const In input = in.read();
-      m_busy.set(true);
       m_object.set(input_object(input));
       const Timed r = process(input);
-      wait(m_ctx.cycles(r.latency));
-      stats.busy += r.latency;
+      if (r.wait > 0) {
+        wait(m_ctx.cycles(r.wait));
+        stats.wait_rom += r.wait;
+      }
+      m_busy.set(true);
+      wait(m_ctx.cycles(r.latency - r.wait));
+      stats.busy += r.latency - r.wait;
       m_busy.set(false);
       const Cycles before = m_ctx.now();
       out.write(r.value);

@@ -1,6 +1,9 @@
 // What every block of one elaborated model shares: the resolved config, the scene with its
 // per-object ROM lookups, the elaboration plan (what is built), the block timings of that
-// architecture, the clock period and the tracer (null when off).
+// architecture, the length of a cycle in kernel time and the tracer (null when off).
+//
+// `period` is only how the kernel counts cycles (Top uses a fixed one, simulation_period() in
+// top.h): clock_period_ns never reaches the kernel, so cycle counts cannot depend on it.
 #pragma once
 
 #include <vector>
@@ -38,12 +41,15 @@ struct ModelContext {
   ElaborationPlan plan;
   Datapath datapath;  // its stages' formats and the divider
   BlockTiming timing;
-  sc_core::sc_time period;
+  sc_core::sc_time period;  // one cycle of kernel time
   Tracer* tracer = nullptr;
   std::vector<bool> traced_lanes;   // per lane: is it in the VCD
 
   Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
-  sc_core::sc_time cycles(Cycles n) const { return period * static_cast<double>(n); }
+  // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
+  sc_core::sc_time cycles(Cycles n) const {
+    return sc_core::sc_time::from_value(n * period.value());
+  }
   bool lane_traced(std::size_t lane) const {
     return tracer && lane < traced_lanes.size() && traced_lanes[lane];
   }

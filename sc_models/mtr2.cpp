@@ -20,8 +20,12 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   const Cycles now = m_ctx.now();
   const Cycles data_ready = m_rom.read(m_lane, m_ctx.timing.rom_reads_per_object);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
+  // Cycles until the last read is granted: waiting for ports, not computing. A pipelined MTR2
+  // accepts its next object meanwhile, so only a sequential one is held by the wait.
+  const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
+  const bool pipelined = m_ctx.config.mtr2.pipelined;
   return {{job, mtr2_matrix(m_ctx.datapath.matrix, m_rom.lookup(job.object))}, latency,
-          m_ctx.config.mtr2.pipelined ? 1 : latency};
+          pipelined ? 1 : latency, pipelined ? 0 : granted_after};
 }
 
 }  // namespace raycross

@@ -4,7 +4,8 @@
 // Timing contract. On accepting an object, MTR2 asks the ROM for three reads in that cycle;
 // the matrix is ready mtr2_compute() = 2*M1 + A1 cycles after the last read's data (see
 // rom.h for grants and contention). Not pipelined by default; `mtr2.pipelined` accepts one
-// object per cycle.
+// object per cycle. The cycles a sequential MTR2 holds an object until its last read is granted
+// are its wait_rom, not busy (block_stats.h).
 #pragma once
 
 #include "lane_stage.h"

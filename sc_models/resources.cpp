@@ -1,9 +1,11 @@
 #include "resources.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "comparator_core.h"
+#include "timing.h"
 
 namespace raycross {
 
@@ -157,10 +159,48 @@ ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan) {
   return r;
 }
 
+namespace {
+// Register sets a block holds: one per cycle of its depth when pipelined (at least one).
+std::uint64_t stage_sets(bool pipelined, Cycles depth) {
+  return pipelined ? std::max<Cycles>(depth, 1) : 1;
+}
+}  // namespace
+
+DividerShape divider_shape(const Config& config) {
+  const DividerConfig& dc = config.divider;
+  const NumberFormat& f = config.format(Stage::divider);
+  DividerShape d;
+  d.pipelined = config.cr.timing == CrTiming::pipelined;
+  d.latency = BlockTiming(config).divider.div;
+  d.register_sets = stage_sets(d.pipelined, d.latency);
+  if (dc.kind == DividerKind::newton_raphson) {
+    const auto it = static_cast<std::uint64_t>(dc.iterations);
+    d.multipliers = d.pipelined ? 2 * it + 1 : 2;
+    d.adders = d.pipelined ? it : 1;
+    d.register_set_bits = 3ull * word_bits(f);
+    return d;
+  }
+  const auto width = static_cast<std::uint64_t>(f.precision()) + 2;  // p + 2-bit remainder
+  const std::uint64_t quotient =
+      dc.kind == DividerKind::digit_recurrence ? static_cast<std::uint64_t>(dc.quotient_bits)
+                                               : width;
+  if (d.pipelined) {
+    d.stages = quotient;
+  } else if (dc.kind == DividerKind::digit_recurrence) {
+    d.stages = std::min<std::uint64_t>(static_cast<std::uint64_t>(dc.bits_per_cycle), quotient);
+  } else {
+    // The latency's last cycle applies the sign and normalises, as the digit recurrence's does.
+    d.stages = d.latency > 1 ? std::min(width, (width + d.latency - 2) / (d.latency - 1)) : width;
+  }
+  d.register_set_bits = 2 * width + quotient;
+  return d;
+}
+
 ResourceCount mtr2_resources(const Config& config) {
   ResourceCount r;
   at(r, Stage::matrix) = {kMtr2Mul, kMtr2Add, 0, 0};
-  r.register_bits = 9ull * word_bits(config, Stage::matrix);
+  r.register_bits = stage_sets(config.mtr2.pipelined, BlockTiming(config).mtr2_compute()) * 9ull *
+                    word_bits(config, Stage::matrix);
   return r;
 }
 
@@ -172,13 +212,15 @@ ResourceCount constant_matrix_resources(const Config& config) {
 
 ResourceCount to_resources(const Config& config, ToForm form) {
   const std::uint64_t w = word_bits(config, Stage::transform);
+  const BlockTiming timing(config);
+  const bool pipelined = config.to.pipelined;
   ResourceCount r;
   if (form == ToForm::rotate) {
     at(r, Stage::transform) = {kToMul, kToAdd, 0, 0};
-    r.register_bits = 6 * w;
+    r.register_bits = stage_sets(pipelined, timing.to()) * 6 * w;
   } else if (form == ToForm::translate) {
     at(r, Stage::transform) = {0, kTranslateAdd, 0, 0};
-    r.register_bits = 3 * w;
+    r.register_bits = stage_sets(pipelined, timing.transform.add) * 3 * w;
   }
   return r;
 }
@@ -192,8 +234,15 @@ ResourceCount cr_resources(const Config& config, const ElaborationPlan& plan) {
                            kCrFaceCmp + kCrDecideCmp};
   const std::uint64_t plane_w = word_bits(config, Stage::plane);
   const std::uint64_t t_w = word_bits(config, Stage::divider);
+  const std::uint64_t face_index = index_bits(plan.face_slots);
   r.face_memory_bits = static_cast<std::uint64_t>(plan.face_slots) * 4 * plane_w;  // normal + d
-  r.register_bits = 2 * t_w + 2ull * index_bits(plan.face_slots);  // t_in, t_out, gin, face counter
+  r.register_bits = 2 * t_w + 2 * face_index;  // t_in, t_out, gin, face counter
+  r.register_bits += divider_shape(config).register_bits();
+  if (config.cr.timing == CrTiming::pipelined) {
+    const BlockTiming timing(config);
+    const Cycles in_divider = config.divider.cross_multiply ? 0 : timing.divider.div;
+    r.register_bits += (timing.cr_face() - in_divider) * (2 * plane_w + face_index);
+  }
   return r;
 }
 
@@ -229,17 +278,25 @@ ResourceCount comparator_resources(const Config& config, const ElaborationPlan& 
   return r;
 }
 
+std::vector<std::pair<std::string, ResourceCount>> block_resources(const Config& config,
+                                                                   const ElaborationPlan& plan) {
+  std::vector<std::pair<std::string, ResourceCount>> b;
+  if (plan.rom) b.emplace_back("rom", rom_resources(config, plan));
+  if (plan.mtr2) b.emplace_back("mtr2", mtr2_resources(config).times(plan.lanes));
+  if (!plan.mtr2 && plan.to == ToForm::rotate)
+    b.emplace_back("constant_matrix", constant_matrix_resources(config));
+  if (plan.to != ToForm::none)
+    b.emplace_back("to", to_resources(config, plan.to).times(plan.lanes));
+  b.emplace_back("cr", cr_resources(config, plan).times(plan.lanes));
+  b.emplace_back("fifos", lane_fifo_resources(config, plan).times(plan.lanes));
+  b.emplace_back("distributor", distributor_resources(plan));
+  b.emplace_back("comparator", comparator_resources(config, plan));
+  return b;
+}
+
 ResourceCount architecture_resources(const Config& config, const ElaborationPlan& plan) {
-  ResourceCount lane;
-  if (plan.mtr2) lane += mtr2_resources(config);
-  lane += to_resources(config, plan.to);
-  lane += cr_resources(config, plan);
-  lane += lane_fifo_resources(config, plan);
-  ResourceCount r = lane.times(plan.lanes);
-  r += rom_resources(config, plan);
-  if (!plan.mtr2 && plan.to == ToForm::rotate) r += constant_matrix_resources(config);
-  r += distributor_resources(plan);
-  r += comparator_resources(config, plan);
+  ResourceCount r;
+  for (const auto& [name, block] : block_resources(config, plan)) r += block;
   return r;
 }
 
@@ -306,11 +363,13 @@ FormatCost stage_cost(const Config& config, Stage stage) {
   if (!f) throw std::logic_error(std::string("no cost table for format ") + name);
   FormatCost c = *f;
   if (format.kind == FormatKind::fixed) {
+    // Products grow with the square of the word, sums and one divider stage with the word; a
+    // division's energy (a stage per quotient bit) with the square.
     const double s = word_bits(format) / 32.0;
-    for (OperatorCost* o : {&c.mul, &c.div}) {
-      o->area_um2 *= s * s;
-      o->energy_pj *= s * s;
-    }
+    c.mul.area_um2 *= s * s;
+    c.mul.energy_pj *= s * s;
+    c.div.area_um2 *= s;
+    c.div.energy_pj *= s * s;
     for (OperatorCost* o : {&c.add, &c.cmp}) {
       o->area_um2 *= s;
       o->energy_pj *= s;
@@ -318,17 +377,20 @@ FormatCost stage_cost(const Config& config, Stage stage) {
   }
   if (stage != Stage::divider) return c;
   const DividerConfig& d = config.divider;
-  if (d.kind == DividerKind::digit_recurrence) {
-    // The exact divider's row is p + 2 radix-2 steps on one stage.
-    const double steps = format.precision() + 2.0;
-    c.div = {c.div.area_um2 * d.bits_per_cycle, c.div.energy_pj * d.quotient_bits / steps};
-  } else if (d.kind == DividerKind::newton_raphson) {
+  const DividerShape shape = divider_shape(config);
+  if (d.kind == DividerKind::newton_raphson) {
     const double seed_bits = std::ldexp(1.0, d.seed_bits) * (d.seed_bits + 2);
     const double it = d.iterations;
-    c.div = {2 * c.mul.area_um2 + c.add.area_um2 + seed_bits * config.cost.memory_bit.area_um2,
+    c.div = {static_cast<double>(shape.multipliers) * c.mul.area_um2 +
+                 static_cast<double>(shape.adders) * c.add.area_um2 +
+                 seed_bits * config.cost.memory_bit.area_um2,
              (2 * it + 1) * c.mul.energy_pj + it * c.add.energy_pj +
                  (d.seed_bits + 2) * config.cost.memory_bit.energy_pj};
+    return c;
   }
+  c.div.area_um2 *= static_cast<double>(shape.stages);
+  if (d.kind == DividerKind::digit_recurrence)
+    c.div.energy_pj *= d.quotient_bits / (format.precision() + 2.0);  // of the p + 2 steps
   return c;
 }
 
@@ -351,6 +413,31 @@ double area_um2(const Config& config, const ResourceCount& r) {
   return operator_sum(config, r.operators, &OperatorCost::area_um2) +
          static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
          static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
+}
+
+std::vector<std::pair<std::string, double>> area_by_block_um2(const Config& config,
+                                                              const ElaborationPlan& plan) {
+  // Every block named, 0 where it is not built, so that the breakdown has the same keys always.
+  std::vector<std::pair<std::string, double>> area = {
+      {"rom", 0.0},         {"mtr2", 0.0},       {"to", 0.0},    {"cr", 0.0},
+      {"distributor", 0.0}, {"comparator", 0.0}, {"fifos", 0.0}, {"registers", 0.0}};
+  const auto entry = [&](const std::string& name) -> double& {
+    for (auto& [n, a] : area)
+      if (n == name) return a;
+    throw std::logic_error("no area entry " + name);
+  };
+  const double register_bit = config.cost.register_bit.area_um2;
+  std::uint64_t register_bits = 0;
+  for (auto [name, block] : block_resources(config, plan)) {
+    register_bits += block.register_bits;
+    block.register_bits = 0;
+    if (name == "fifos")
+      entry("fifos") = static_cast<double>(block.fifo_bits) * register_bit;
+    else if (name != "constant_matrix")  // D's register only
+      entry(name) = area_um2(config, block);
+  }
+  entry("registers") = static_cast<double>(register_bits) * register_bit;
+  return area;
 }
 
 double energy_pj(const Config& config, const ActionCounts& a) {
@@ -377,6 +464,9 @@ json resources_json(const Config& config, const ElaborationPlan& plan, const Sce
     j["word_bits"] = widest;
     j["stage_word_bits"] = words;
     j["area_um2"] = area_um2(c, r);
+    json by_block = json::object();
+    for (const auto& [name, um2] : area_by_block_um2(c, p)) by_block[name] = um2;
+    j["area_by_block_um2"] = by_block;
     const ActionCounts a = run_actions(c, p, scene);
     j["actions"] = a.to_json();
     const double e = energy_pj(c, a);

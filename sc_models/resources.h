@@ -7,6 +7,9 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -57,7 +60,31 @@ struct TransactionBits {
 };
 TransactionBits transaction_bits(const Config& config, const ElaborationPlan& plan);
 
-// Per block, one instance.
+// The divider of t in CR as built. Exact and digit-recurrence dividers are radix-2 stages, each
+// a (p + 2)-bit subtract and quotient-digit select (p: the divider stage's precision; the cost
+// table's `div` entry is one stage): an iterative divider evaluates as many stages per cycle as
+// its latency needs (exact: ceil((p + 2) / (latency - 1)), one cycle left for sign and
+// normalisation; digit recurrence: bits_per_cycle) and holds one register set (partial
+// remainder, divisor, quotient); a fully pipelined one, which CR needs when it takes a face per
+// cycle (cr.timing: pipelined), has every stage and one register set per cycle of its latency.
+// Newton-Raphson has two multipliers and an adder (unrolled, 2 iterations + 1 and iterations,
+// when pipelined) and its seed table; its register set is three words (x, m, the dividend).
+struct DividerShape {
+  bool pipelined = false;
+  std::uint64_t latency = 0;                  // cycles of one division
+  std::uint64_t stages = 0;                   // radix-2 stages built (0 for Newton-Raphson)
+  std::uint64_t multipliers = 0, adders = 0;  // Newton-Raphson's units
+  std::uint64_t register_sets = 0;            // 1, or the latency when pipelined
+  std::uint64_t register_set_bits = 0;
+  std::uint64_t register_bits() const { return register_sets * register_set_bits; }
+};
+DividerShape divider_shape(const Config& config);
+
+// Per block, one instance. A pipelined block holds one stage register set per cycle of its
+// depth: MTR2 9 matrix words (D) over 2 M1 + A1, TO its output words (6, or 3 when it only
+// translates) over its latency, CR a face in flight (dev and div in plane words, and the face
+// index) over the face loop's cycles outside the divider, which holds its own (DividerShape).
+// A sequential block holds its output or state registers only.
 ResourceCount rom_resources(const Config& config, const ElaborationPlan& plan);  // all ROM copies
 ResourceCount mtr2_resources(const Config& config);
 ResourceCount constant_matrix_resources(const Config& config);  // D held when MTR2 is elided
@@ -69,6 +96,12 @@ ResourceCount comparator_resources(const Config& config, const ElaborationPlan& 
 
 // The whole architecture the plan builds.
 ResourceCount architecture_resources(const Config& config, const ElaborationPlan& plan);
+
+// The architecture block by block, all lanes together: rom, mtr2, to, cr, fifos (the lanes'),
+// distributor, comparator and constant_matrix (D's register when MTR2 is elided); only the
+// blocks built. They sum to architecture_resources().
+std::vector<std::pair<std::string, ResourceCount>> block_resources(const Config& config,
+                                                                   const ElaborationPlan& plan);
 
 // Operations performed by one run of the scene on the plan's architecture.
 struct ActionCounts {
@@ -82,18 +115,25 @@ struct ActionCounts {
 ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene);
 
 // One operator of a stage from the cost table row of the stage's format (a fixed-point row is
-// for 32-bit units, scaled to the word). The divider follows divider.kind: the table's divider
-// entry is the exact one (radix 2, p + 2 steps); digit recurrence has bits_per_cycle of its
-// stages and quotient_bits steps; Newton-Raphson is two multipliers, an adder and its seed
-// table, and spends 2 iterations + 1 products, `iterations` additions and one seed read.
+// for 32-bit units, scaled to the word). The divider stage's divider is the DividerShape: its
+// radix-2 stages (the table's `div` area each; its registers count as register bits of CR), or
+// Newton-Raphson's units and seed table. Energy per division: the table's (p + 2 steps) for the
+// exact divider, quotient_bits / (p + 2) of it for a digit recurrence, and for Newton-Raphson
+// 2 iterations + 1 products, `iterations` additions and one seed read.
 FormatCost stage_cost(const Config& config, Stage stage);
 
 // Area in um^2 and energy in pJ from the config's cost table, each stage at its format's row.
 double area_um2(const Config& config, const ResourceCount& r);
 double energy_pj(const Config& config, const ActionCounts& a);
 
-// stats.json's `resources` (built and full: counts and area) and `energy` (per ray and in
-// total, for both) objects.
+// Area per block in um^2: rom, mtr2, to, cr, distributor and comparator (their operators and
+// memories), fifos, and registers (every register bit: outputs, state, pipeline stages, the
+// divider's), 0 for a block not built. The entries sum to area_um2(architecture_resources()).
+std::vector<std::pair<std::string, double>> area_by_block_um2(const Config& config,
+                                                              const ElaborationPlan& plan);
+
+// stats.json's `resources` (built and full: counts, area, area by block, and energy per ray
+// and in total).
 nlohmann::json resources_json(const Config& config, const ElaborationPlan& plan,
                               const Scene& scene);
 

@@ -89,9 +89,9 @@ struct LaneTotals {
   int job_hw = 0, matrix_hw = 0, local_hw = 0, result_hw = 0;
 };
 
+// Everything but the run's times (run_command adds those once the error check is done).
 json collect_stats(const Measurements& m, const ModelContext& ctx, const Config& config,
-                   const Scene& scene, const Scoreboard& sb, double sim_seconds,
-                   double wall_seconds, const std::string& config_path,
+                   const Scene& scene, const Scoreboard& sb, const std::string& config_path,
                    const std::string& scene_path) {
   const RayOutcomes& out = m.outcomes;
   const Cycles cycles = out.last_cycle;
@@ -110,8 +110,6 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["groups"] = m.groups;
   j["cycles_per_ray"] =
       scene.rays.empty() ? 0.0 : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
-  j["wall_seconds"] = wall_seconds;
-  j["simulation_seconds"] = sim_seconds;
 
   std::uint64_t rays_hit = 0, objects_crossed = 0, inside = 0;
   for (const NearestHit& h : out.results) {
@@ -162,6 +160,7 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
 
   LaneTotals totals;
   json lanes = json::array();
+  std::vector<std::uint64_t> lane_work;  // each lane's busiest block's busy cycles
   for (std::size_t i = 0; i < m.lanes.size(); ++i) {
     const LaneMeasurements& lane = m.lanes[i];
     totals.mtr2.add(lane.mtr2);
@@ -172,6 +171,7 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
     totals.local_hw = std::max(totals.local_hw, lane.local_ray_fifo_high_water);
     totals.result_hw = std::max(totals.result_hw, lane.result_fifo_high_water);
     const std::uint64_t busiest = std::max({lane.mtr2.busy, lane.to.busy, lane.cr.busy});
+    lane_work.push_back(busiest);
     // Only the blocks and FIFOs the lane has.
     json l = {{"lane", i}, {"utilisation", cycles ? static_cast<double>(busiest) / cycles : 0.0}};
     json hw = {{"job_fifo", lane.job_fifo_high_water}};
@@ -214,53 +214,39 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
                                                             : "none"}};
   j["elided"] = elided;
   j["resources"] = resources_json(config, plan, scene);
+  // Absolute figures at the configured clock; power is the dynamic power the energy model gives.
+  const double time_per_ray_ns = j["cycles_per_ray"].get<double>() * config.clock_period_ns;
+  const double rays_per_second = time_per_ray_ns > 0.0 ? 1e9 / time_per_ray_ns : 0.0;
+  j["time_per_ray_ns"] = time_per_ray_ns;
+  j["rays_per_second"] = rays_per_second;
+  j["power_w"] =
+      j["resources"]["built"]["energy_per_ray_pj"].get<double>() * 1e-12 * rays_per_second;
   const std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
-  const ResourceBound& limit = limiting(bounds);
-  json bound_list = json::array();
+  const std::vector<ResourceBound> limits = limiting_set(bounds);
+  const ResourceBound& limit = limits.front();
+  const auto share = [cycles](Cycles c) {
+    return cycles ? static_cast<double>(c) / static_cast<double>(cycles) : 0.0;
+  };
+  json bound_list = json::array(), limiting_list = json::array();
   for (const ResourceBound& r : bounds)
     bound_list.push_back({{"resource", r.resource}, {"block", r.block}, {"cycles", r.cycles},
-                          {"utilisation", cycles ? static_cast<double>(r.cycles) / cycles : 0.0}});
+                          {"utilisation", share(r.cycles)}});
+  for (const ResourceBound& r : limits) limiting_list.push_back(r.resource);
   j["bottleneck"] = {{"block", limit.resource},
                      {"stats_key", limit.block},
                      {"bound_cycles", limit.cycles},
-                     {"utilisation", cycles ? static_cast<double>(limit.cycles) / cycles : 0.0},
+                     {"utilisation", share(limit.cycles)},
+                     {"limiting", limiting_list},
                      {"bounds", bound_list}};
+  const LaneImbalance imbalance = lane_imbalance(lane_work);
+  j["lane_imbalance"] = {{"busiest_lane", imbalance.busiest_lane},
+                         {"busiest_cycles", imbalance.busiest},
+                         {"mean_cycles", imbalance.mean},
+                         {"ratio", imbalance.ratio}};
   j["scene_seed"] = scene.generator_seed ? json(*scene.generator_seed) : json(nullptr);
   j["scoreboard"] = {{"checked", sb.checked}, {"mismatches", sb.mismatches},
                      {"first_mismatches", sb.first}};
   j["config"] = config_to_json(config);
-  return j;
-}
-
-// The model's results against the exact reference on an evenly spaced sample of the rays, with
-// the ROM's own sin/cos (the datapath's error) and with high-precision ones (the total error).
-json error_report(const Config& config, const Scene& scene, const std::vector<PoseSinCos>& lookups,
-                  const std::vector<NearestHit>& model) {
-  const std::uint64_t rays = scene.rays.size(), objects = scene.objects.size();
-  std::uint64_t sample = std::min<std::uint64_t>(rays, static_cast<std::uint64_t>(config.error.rays));
-  if (objects > 0) sample = std::min<std::uint64_t>(sample, config.error.max_pairs / objects);
-  json j = {{"rays_sampled", sample}, {"of_rays", rays}, {"datapath_format", config.format_name()}};
-  if (config.error.rays > 0) {
-    // The rotation stage alone, over up to max_pairs objects (no rays needed).
-    const Datapath d = datapath(config);
-    j["rotation"] = rotation_metrics(d.matrix, scene, lookups, config.error.max_pairs).to_json();
-  }
-  if (sample == 0) {
-    j["skipped"] = config.error.rays == 0 ? "error.rays is 0"
-                                          : "rays x objects exceeds error.max_pairs for one ray";
-    return j;
-  }
-  const ExactReference datapath_exact(scene, lookups);
-  const ExactReference total_exact(scene);
-  // t is held in the divider stage's format: its ulps.
-  ErrorMetrics datapath(config.format(Stage::divider)), total(config.format(Stage::divider));
-  for (std::uint64_t i = 0; i < sample; ++i) {
-    const std::size_t r = static_cast<std::size_t>(i * rays / sample);
-    datapath.add(model[r], datapath_exact.trace(scene.rays[r]));
-    total.add(model[r], total_exact.trace(scene.rays[r]));
-  }
-  j["datapath"] = datapath.to_json();  // ROM values taken as exact: the arithmetic's error
-  j["total"] = total.to_json();        // against exact sin/cos: arithmetic and ROM together
   return j;
 }
 
@@ -276,6 +262,13 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << ", groups " << s["groups"] << "\n";
   out << "  cycles " << s["cycles"] << " (" << std::fixed << std::setprecision(1)
       << s["cycles_per_ray"].get<double>() << " per ray)\n";
+  {
+    char line[160];
+    std::snprintf(line, sizeof line, "  at %g ns a cycle: %.1f ns per ray, %.4g rays/s, %.3g W\n",
+                  s["config"]["clock_period_ns"].get<double>(), s["time_per_ray_ns"].get<double>(),
+                  s["rays_per_second"].get<double>(), s["power_w"].get<double>());
+    out << line;
+  }
   out << "  rays hit " << s["rays_hit"] << ", objects crossed " << s["objects_crossed"]
       << ", origin inside " << s["inside"] << "\n";
   const json& b = s["blocks"];
@@ -287,16 +280,50 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << busy("top.cross.lane_*.mtr2") << ", TO " << busy("top.cross.lane_*.to") << ", CR "
       << busy("top.cross.lane_*.cr") << ", comparator " << busy("top.cross.comparator")
       << ", ROM ports " << busy("top.rom") << "\n";
+  // Cycles a block holds an object but waits for ROM grants are not busy (block_stats.h):
+  // shown apart, for the blocks that wait at all.
+  std::string waiting;
+  const std::pair<const char*, const char*> waiters[] = {
+      {"distributor", "top.cross.distributor"}, {"lane MTR2", "top.cross.lane_*.mtr2"},
+      {"TO", "top.cross.lane_*.to"}, {"CR", "top.cross.lane_*.cr"},
+      {"comparator", "top.cross.comparator"}};
+  for (const auto& [name, key] : waiters) {
+    if (!b.contains(key) || !b[key].contains("wait_rom") || b[key]["wait_rom"] == 0) continue;
+    // The lane blocks are summed over the lanes built.
+    const double total = s["cycles"].get<double>() *
+                         (std::string(key).find('*') != std::string::npos
+                              ? s["lanes_built"].get<double>()
+                              : 1.0);
+    const double share = b[key]["wait_rom"].get<double>() / total;
+    waiting += std::string(waiting.empty() ? "" : ", ") + name + " " +
+               (share < 0.0005 ? std::string("<0.1%") : pct(share));  // not shown as none
+  }
+  if (!waiting.empty()) out << "  waiting for ROM grants: " << waiting << "\n";
   const json& res = s["resources"];
   out << "  built: " << res["built"]["lanes"] << " lanes, " << s["elided"].size()
       << " elisions; area " << std::setprecision(3) << res["built"]["area_um2"].get<double>() / 1e6
       << " mm^2 (full " << res["full"]["area_um2"].get<double>() / 1e6 << "), energy "
       << std::setprecision(1) << res["built"]["energy_per_ray_pj"].get<double>() / 1e3
       << " nJ per ray (full " << res["full"]["energy_per_ray_pj"].get<double>() / 1e3 << ")\n";
+  {
+    const json& area = res["built"]["area_by_block_um2"];
+    const std::pair<const char*, const char*> parts[] = {
+        {"ROM", "rom"}, {"MTR2", "mtr2"}, {"TO", "to"}, {"CR", "cr"},
+        {"distributor", "distributor"}, {"comparator", "comparator"}, {"FIFOs", "fifos"},
+        {"registers", "registers"}};
+    out << "  area by block (mm^2):" << std::setprecision(3);
+    const char* sep = " ";
+    for (const auto& [name, key] : parts) {
+      out << sep << name << " " << area[key].get<double>() / 1e6;
+      sep = ", ";
+    }
+    out << "\n";
+  }
   const json& er = s["error"];
   if (er.contains("total")) {
     const json& t = er["total"];
-    out << "  error vs exact (" << er["rays_sampled"] << " rays, "
+    out << "  error vs exact (" << er["rays_sampled"] << " of " << er["of_rays"] << " rays, "
+        << (er["sampled"].get<bool>() ? "a sample, " : "")
         << er["datapath_format"].get<std::string>()
         << "): hits disagree " << t["hit_disagree"]["count"] << " (95% bound "
         << pct(t["hit_disagree"]["upper95"].get<double>()) << "), objects "
@@ -306,11 +333,26 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
         << "\n";
   }
   const json& bn = s["bottleneck"];
-  out << "  bottleneck: " << bn["block"].get<std::string>() << " (its bound is "
-      << pct(bn["utilisation"].get<double>()) << " of the cycles)\n";
+  std::string names, shares;
+  for (const json& r : bn["limiting"]) {
+    const std::string name = r.get<std::string>();
+    for (const json& bound : bn["bounds"])
+      if (bound["resource"] == name) {
+        names += (names.empty() ? "" : ", ") + name;
+        shares += (shares.empty() ? "" : ", ") + pct(bound["utilisation"].get<double>());
+      }
+  }
+  const json& li = s["lane_imbalance"];
+  out << "  bottleneck: " << names
+      << (bn["limiting"].size() > 1 ? " (tied within 1%: bounds " : " (its bound is ") << shares
+      << " of the cycles); lane " << li["busiest_lane"] << ", the busiest, works "
+      << std::setprecision(2) << li["ratio"].get<double>() << "x the mean lane\n";
   out << "  scoreboard: " << s["scoreboard"]["checked"] << " rays checked, "
       << s["scoreboard"]["mismatches"] << " mismatches against the reference model\n";
-  out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>() << " s\n";
+  out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>()
+      << " s (simulation " << s["simulation_seconds"].get<double>() << ", reference "
+      << s["reference_seconds"].get<double>() << ", error check "
+      << s["error_seconds"].get<double>() << ")\n";
   out << "  wrote " << (dir / "results.csv").string() << ", " << (dir / "stats.json").string();
   if (!vcd.empty()) out << ", " << vcd;
   out << "\n";
@@ -327,6 +369,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     std::vector<ConfigOverride> overrides;
     for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
     if (o.no_prune) overrides.push_back({"elaboration.prune", "false"});
+    // Every ray is compared, or a disagreement could hide between the sampled ones.
+    if (o.strict_exact) overrides.push_back({"error.rays", "all"});
     config = load_config(o.config_path, overrides);
     std::vector<KeyOverride> scene_overrides;
     for (const std::string& s : o.scene_overrides)
@@ -369,11 +413,13 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const auto sim_start = std::chrono::steady_clock::now();
     if (fast) {
       rom_values = std::make_unique<SinCosRom>(config.rom);
-      fast_ctx = std::make_unique<ModelContext>(config, scene, *rom_values, clock_period(config));
+      fast_ctx = std::make_unique<ModelContext>(config, scene, *rom_values, simulation_period());
       measured = run_fast_engine(*fast_ctx);
     } else {
       top = std::make_unique<Top>("top", config, scene, TopOptions{vcd});
+      for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
       top->simulate();
+      for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
       measured = top->measurements();
     }
     const double sim_seconds =
@@ -386,21 +432,27 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const double reference_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - ref_start).count();
 
+    const auto error_start = std::chrono::steady_clock::now();
+    json error = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);
+    const double error_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - error_start).count();
+
+    json stats = collect_stats(measured, ctx, config, scene, sb, o.config_path, o.scene_path);
+    stats["error"] = std::move(error);
+    stats["scene_load_seconds"] = load_seconds;
+    stats["simulation_seconds"] = sim_seconds;
+    stats["reference_seconds"] = reference_seconds;
+    stats["error_seconds"] = error_seconds;
+    // The whole run up to its outputs: loading, simulation, reference, error check, statistics.
+    stats["wall_seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (top) stats["trace"] = top->trace_report();  // the VCD's file, window and warnings
     PendingFile results_file(dir / "results.csv");
     PendingFile stats_file(dir / "stats.json");
     results_file.write(results_csv(measured.outcomes.results));
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    json stats = collect_stats(measured, ctx, config, scene, sb, sim_seconds, wall,
-                               o.config_path, o.scene_path);
-    stats["reference_seconds"] = reference_seconds;
-    const auto error_start = std::chrono::steady_clock::now();
-    stats["error"] = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);
-    stats["error_seconds"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - error_start).count();
-    stats["scene_load_seconds"] = load_seconds;
     stats_file.write(stats.dump(2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).
+    if (top) top->publish_trace();
     results_file.publish();
     stats_file.publish();
     print_summary(out, stats, o, dir, vcd);
@@ -408,10 +460,26 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
       err << "error: " << sb.mismatches << " rays differ from the reference model (--strict)\n";
       return 3;
     }
+    if (o.strict_exact && stats["error"].contains("total")) {  // absent only without rays
+      // Against the exact semantics (exact arithmetic and exact sin/cos): the run's answers.
+      const json& total = stats["error"]["total"];
+      const auto count = [&](const char* key) { return total[key]["count"].get<std::uint64_t>(); };
+      const std::uint64_t hits = count("hit_disagree"), objects = count("object_disagree"),
+                          faces = count("face_disagree");
+      if (hits + objects + faces > 0) {
+        err << "error: rays differ from the exact reference (--strict-exact): " << hits
+            << " hits, " << objects << " objects, " << faces << " faces\n";
+        return 3;
+      }
+    }
     return 0;
+  } catch (const InputError& e) {
+    // The trace cannot be written, or its time axis cannot hold the run: refused before it ran.
+    err << e.message() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::error_code ec;
-    if (!vcd.empty()) fs::remove(vcd, ec);
+    if (!vcd.empty() && fs::is_regular_file(vcd, ec)) fs::remove(vcd, ec);
     err << "internal error: " << e.what() << "\n";
     return 3;
   }

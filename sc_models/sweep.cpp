@@ -394,7 +394,8 @@ const char* const kStatColumns =
     "cycles,cycles_per_ray,rays,objects,kpr,bottleneck,bottleneck_utilisation,wall_seconds,"
     "config_hash,version,seed,lanes_built,area_um2,energy_per_ray_pj,full_area_um2,"
     "full_energy_per_ray_pj,error_rays,hit_disagree_rate,object_disagree_rate,"
-    "face_disagree_rate,t_rel_max,t_rel_rms,datapath_hit_disagree_rate,datapath_t_rel_max";
+    "face_disagree_rate,t_rel_max,t_rel_rms,datapath_hit_disagree_rate,datapath_t_rel_max,"
+    "time_per_ray_ns,rays_per_second,power_w,bottleneck_limiting,lane_imbalance";
 
 std::string csv_header(const Sweep& s) {
   std::string h = "point";
@@ -435,6 +436,15 @@ std::string csv_row(const Sweep& s, const Point& p, const json& stats) {
          rate_of(total, "object_disagree") + "," + rate_of(total, "face_disagree") + "," +
          json_field(total, "t_rel_max") + "," + json_field(total, "t_rel_rms") + "," +
          rate_of(datapath, "hit_disagree") + "," + json_field(datapath, "t_rel_max");
+  // Absolute figures at the point's clock, every resource at the limit, and the lanes' spread.
+  std::string limiting;
+  if (bottleneck.contains("limiting"))
+    for (const json& r : bottleneck["limiting"])
+      limiting += (limiting.empty() ? "" : "+") + r.get<std::string>();
+  const json imbalance = stats.contains("lane_imbalance") ? stats["lane_imbalance"] : json();
+  row += "," + json_field(stats, "time_per_ray_ns") + "," + json_field(stats, "rays_per_second") +
+         "," + json_field(stats, "power_w") + "," + csv_field(limiting) + "," +
+         json_field(imbalance, "ratio");
   return row + "\n";
 }
 

@@ -1,9 +1,11 @@
-// The raycross command line (SPEC §3): outputs and their formats, overrides, exit codes, error
+// The raycross command line: outputs and their formats, overrides, exit codes, error
 // messages with file and line, no partial results on failure, VCD tracing, determinism.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "cli_util.h"
@@ -241,6 +243,174 @@ TEST(Cli, StrictPassesWhenModelAndReferenceAgree) {
   args.push_back("--strict");
   const Outcome o = run_raycross(args, tmp);
   EXPECT_EQ(o.status, 0) << o.err;
+}
+
+// ---- the run's figures -------------------------------------------------------------------------
+
+json run_json(std::vector<std::string> args, const TempDir& tmp, Outcome* outcome = nullptr) {
+  const Outcome o = run_raycross(args, tmp);
+  EXPECT_EQ(o.status, 0) << o.err;
+  if (outcome) *outcome = o;
+  return json::parse(tb::slurp(std::filesystem::path(args[6]) / "stats.json"));  // --out
+}
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+// mixed50 seen by a 24 x 18 camera: 432 rays x 50 objects exceed the 20000 pairs of the budget.
+TEST(CliFigures, TheErrorLineSaysHowManyRaysOfHowManyAndWhetherASample) {
+  TempDir tmp;
+  const auto args = with(run_args(source_path("configs/default.yaml"),
+                                  source_path("scenes/mixed50.yaml"), (tmp / "out").string()),
+                         {"--scene-set", "camera.width=24", "--scene-set", "camera.height=18"});
+  Outcome o;
+  json s = run_json(args, tmp, &o);
+  EXPECT_EQ(s["error"]["rays_sampled"], 256);
+  EXPECT_EQ(s["error"]["sampled"], true);
+  EXPECT_NE(o.out.find("  error vs exact (256 of 432 rays, a sample, fp64): hits disagree 0"),
+            std::string::npos)
+      << o.out;
+  s = run_json(with(args, {"--set", "error.rays=all"}), tmp, &o);
+  EXPECT_EQ(s["error"]["rays_sampled"], 432);
+  EXPECT_EQ(s["error"]["sampled"], false);
+  EXPECT_EQ(s["error"]["total"]["rays"], 432);
+  EXPECT_NE(o.out.find("  error vs exact (432 of 432 rays, fp64): "), std::string::npos) << o.out;
+
+  // The wall time is the whole run: its parts, the error check included, fit inside it.
+  const double parts = s["scene_load_seconds"].get<double>() +
+                       s["simulation_seconds"].get<double>() +
+                       s["reference_seconds"].get<double>() + s["error_seconds"].get<double>();
+  EXPECT_GT(s["error_seconds"].get<double>(), 0.0);
+  EXPECT_GE(s["wall_seconds"].get<double>(), parts);
+  EXPECT_NE(o.out.find(" s (simulation "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find(", error check "), std::string::npos) << o.out;
+}
+
+TEST(CliFigures, TimePowerAndRateAreTheCyclesAtTheClockPeriod) {
+  TempDir tmp;
+  tb::write_file(tmp / "scene.yaml", kCubeScene);
+  Outcome o;
+  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
+                                        (tmp / "scene.yaml").string(), (tmp / "out").string()),
+                               {"--set", "clock_period_ns=2.5"}),
+                          tmp, &o);
+  const double cycles_per_ray = s["cycles"].get<double>() / 3.0;
+  EXPECT_DOUBLE_EQ(s["cycles_per_ray"].get<double>(), cycles_per_ray);
+  EXPECT_DOUBLE_EQ(s["time_per_ray_ns"].get<double>(), cycles_per_ray * 2.5);
+  EXPECT_DOUBLE_EQ(s["rays_per_second"].get<double>(), 1e9 / (cycles_per_ray * 2.5));
+  EXPECT_DOUBLE_EQ(s["power_w"].get<double>(),
+                   s["resources"]["built"]["energy_per_ray_pj"].get<double>() * 1e-12 * 1e9 /
+                       (cycles_per_ray * 2.5));
+  char line[160];
+  std::snprintf(line, sizeof line, "  at 2.5 ns a cycle: %.1f ns per ray, %.4g rays/s, %.3g W\n",
+                cycles_per_ray * 2.5, s["rays_per_second"].get<double>(),
+                s["power_w"].get<double>());
+  EXPECT_NE(o.out.find(line), std::string::npos) << o.out;
+  // The area breakdown: one line, the built architecture's blocks in mm^2.
+  const json& area = s["resources"]["built"]["area_by_block_um2"];
+  std::snprintf(line, sizeof line,
+                "  area by block (mm^2): ROM %.3f, MTR2 %.3f, TO %.3f, CR %.3f, ",
+                area["rom"].get<double>() / 1e6, area["mtr2"].get<double>() / 1e6,
+                area["to"].get<double>() / 1e6, area["cr"].get<double>() / 1e6);
+  EXPECT_NE(o.out.find(line), std::string::npos) << o.out;
+}
+
+// Two cubes under kpr 8: lane CR limits alone.
+TEST(CliFigures, OneResourceAtTheLimitIsNamedAlone) {
+  TempDir tmp;
+  tb::write_file(tmp / "scene.yaml", kCubeScene);
+  Outcome o;
+  const json s = run_json(run_args(source_path("configs/default.yaml"),
+                                   (tmp / "scene.yaml").string(), (tmp / "out").string()),
+                          tmp, &o);
+  EXPECT_EQ(s["bottleneck"]["limiting"], json::array({"lane CR"}));
+  EXPECT_NE(o.out.find("  bottleneck: lane CR (its bound is "), std::string::npos) << o.out;
+}
+
+// 2560 four-face objects, one ray, kpr 256: the distributor hands out one object a cycle (16 +
+// 2560 cycles with D1), the comparator takes one a cycle (2560), the three ROM ports serve one
+// object a cycle (2560): all within 1% of the limit. A lane's CR needs 10 x (4 x 19 + 1).
+TEST(CliFigures, ResourcesTiedAtTheLimitAreAllNamed) {
+  TempDir tmp;
+  Outcome o;
+  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
+                                        source_path("scenes/paper/fig7.yaml"),
+                                        (tmp / "out").string()),
+                               {"--set", "kpr=256", "--scene-set", "objects.generate.count=2560",
+                                "--scene-set", "objects.generate.faces=4"}),
+                          tmp, &o);
+  const json& bn = s["bottleneck"];
+  EXPECT_EQ(bn["limiting"], json::array({"distributor", "comparator", "ROM ports"}));
+  EXPECT_EQ(bn["block"], "distributor");
+  std::map<std::string, std::uint64_t> bound;
+  for (const json& b : bn["bounds"]) bound[b["resource"]] = b["cycles"];
+  EXPECT_EQ(bound["distributor"], 2576u);
+  EXPECT_EQ(bound["comparator"], 2560u);
+  EXPECT_EQ(bound["ROM ports"], 2560u);
+  EXPECT_EQ(bound["lane CR"], 770u);
+  EXPECT_NE(o.out.find("  bottleneck: distributor, comparator, ROM ports (tied within 1%: bounds "),
+            std::string::npos)
+      << o.out;
+  // Ten objects in every lane: no imbalance.
+  EXPECT_DOUBLE_EQ(s["lane_imbalance"]["ratio"].get<double>(), 1.0);
+}
+
+// Three cubes on two lanes: lane 0 tests objects 0 and 2, lane 1 object 1. Sequential CR takes
+// 6 x 19 + 1 = 115 cycles per cube, for each of the 3 rays.
+TEST(CliFigures, LaneImbalanceIsTheBusiestLaneAgainstTheMean) {
+  TempDir tmp;
+  std::string scene = kCubeScene;
+  const std::string second = "  - {prototype: cube, position: [0, 0, 20], angles: [90, 0, 0]}\n";
+  scene.insert(scene.find(second) + second.size(),
+               "  - {prototype: cube, position: [0, 0, 30], angles: [0, 45, 0]}\n");
+  tb::write_file(tmp / "scene.yaml", scene);
+  Outcome o;
+  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
+                                        (tmp / "scene.yaml").string(), (tmp / "out").string()),
+                               {"--set", "kpr=2"}),
+                          tmp, &o);
+  ASSERT_EQ(s["objects"], 3);
+  const json& li = s["lane_imbalance"];
+  EXPECT_EQ(li["busiest_lane"], 0);
+  EXPECT_EQ(li["busiest_cycles"], 2 * 3 * 115);
+  EXPECT_EQ(s["lanes"][0]["cr"]["busy"], 2 * 3 * 115);
+  EXPECT_EQ(s["lanes"][1]["cr"]["busy"], 3 * 115);
+  EXPECT_DOUBLE_EQ(li["mean_cycles"].get<double>(), 1.5 * 3 * 115);
+  EXPECT_DOUBLE_EQ(li["ratio"].get<double>(), 4.0 / 3.0);
+  EXPECT_NE(o.out.find("; lane 0, the busiest, works 1.33x the mean lane\n"), std::string::npos)
+      << o.out;
+}
+
+// One ROM port for 256 lanes: each object's three reads wait their turn. MTR2 is busy only for
+// its own work (the read after the grant, then 2 M1 + A1: 8 cycles an object); the cycles it
+// holds an object until the grants come are waiting, shown apart.
+TEST(CliFigures, WaitingForRomGrantsIsNotBusy) {
+  TempDir tmp;
+  Outcome o;
+  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
+                                        source_path("scenes/paper/fig7.yaml"),
+                                        (tmp / "out").string()),
+                               {"--set", "kpr=256", "--set", "rom.ports=1", "--scene-set",
+                                "objects.generate.count=2560", "--scene-set",
+                                "objects.generate.faces=4"}),
+                          tmp, &o);
+  const json& mtr2 = s["blocks"]["top.cross.lane_*.mtr2"];
+  ASSERT_TRUE(mtr2.contains("wait_rom")) << mtr2.dump();
+  EXPECT_EQ(mtr2["busy"], 2560 * 8);
+  const double lane_cycles = s["cycles"].get<double>() * 256;
+  const double waiting = mtr2["wait_rom"].get<double>() / lane_cycles;
+  EXPECT_GT(waiting, 0.5);
+  char line[80];
+  std::snprintf(line, sizeof line, "  waiting for ROM grants: lane MTR2 %.1f%%\n", 100.0 * waiting);
+  EXPECT_NE(o.out.find(line), std::string::npos) << o.out;
+  std::snprintf(line, sizeof line, "lane MTR2 %.1f%%, TO ",
+                100.0 * mtr2["utilisation"].get<double>());
+  EXPECT_NE(o.out.find(line), std::string::npos) << o.out;
+  // 7680 reads through one port bound the run alone.
+  EXPECT_EQ(s["bottleneck"]["limiting"], json::array({"ROM ports"}));
+  EXPECT_EQ(s["bottleneck"]["bound_cycles"], 7680);
 }
 
 }  // namespace

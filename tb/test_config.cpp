@@ -171,7 +171,8 @@ TEST(ConfigLoad, RangeLimitsAreInclusive) {
 TEST(ConfigLoad, LanesAsACountMeanTheFirstNLanes) {
   EXPECT_EQ(load_config_text("trace: {lanes: 3}", "c").trace.lanes, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(load_config_text("trace: {lanes: [7]}", "c").trace.lanes, (std::vector<int>{7}));
-  EXPECT_TRUE(load_config_text("trace: {lanes: []}", "c").trace.lanes.empty());
+  // An empty list would trace no lane silently.
+  EXPECT_CONFIG_ERROR("trace:\n  lanes: []\n", 2, "lists no lane");
   EXPECT_EQ(load_config_text("kpr: 2", "c").trace.lanes, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
 }
 

@@ -188,6 +188,67 @@ TEST(CrossRom, SharedPortsDelayContendingLanes) {
   EXPECT_EQ(top.outcomes().last_cycle, kD1 + 11 + 2 + 8 + lane_tail + 1);
 }
 
+TEST(CrossRom, WaitingForPortsIsNotBusy) {
+  // The contention above: lane j's three reads are granted in cycles 3j .. 3j + 2 after the
+  // request, so MTR2 waits 3j + 2 cycles for its ports and then works its latency of 10.
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.rom.ports = 1;
+  c.cross.groups_in_flight = 1;
+  c.cross.distribution_width = 4;
+  const Scene s = tb::cube_row_scene(4);
+  Top top("top", c, s);
+  top.simulate();
+  const std::uint64_t cycles = top.outcomes().last_cycle;
+  for (std::size_t j = 0; j < 4; ++j) {
+    const BlockStats& m = top.cross.lanes[j].mtr2->stats;
+    EXPECT_EQ(m.busy, kMtr2) << j;  // was 12, 15, 18, 21: the wait counted as work
+    EXPECT_EQ(m.wait_rom, 3 * j + 2) << j;
+    EXPECT_EQ(m.busy + m.wait_rom + m.stall_out + m.stall_in(cycles), cycles) << j;
+    EXPECT_EQ(top.cross.lanes[j].to->stats.wait_rom, 0u);
+  }
+  EXPECT_LE(cycles, run_cycle_bound(top.context()));
+}
+
+// A scene without objects: no group, every ray a miss once D1 has found K_gr = 0, so
+// T = D1 (the closed form of one group in flight with no groups). Used to deadlock.
+void expect_empty_scene_resolves_after_d1(const Config& c) {
+  const Scene s = tb::cube_row_scene(0, 6, 3);
+  Top top("top", c, s);
+  top.simulate();
+  EXPECT_EQ(top.cross.distributor.groups, 0u);
+  EXPECT_EQ(top.outcomes().last_cycle, static_cast<std::uint64_t>(c.cross.d1_latency));
+  EXPECT_EQ(top.outcomes().resolved_at,
+            std::vector<Cycles>(3, static_cast<Cycles>(c.cross.d1_latency)));
+  for (const NearestHit& h : top.outcomes().results) {
+    EXPECT_FALSE(h.hit);
+    EXPECT_EQ(h.object, -1);
+    EXPECT_EQ(h.hits, 0u);
+  }
+  EXPECT_EQ(top.cross.distributor.stats.busy, static_cast<std::uint64_t>(c.cross.d1_latency));
+  EXPECT_EQ(top.cross.comparator.stats.items, 0u);
+}
+
+TEST(CrossEmptyScene, SequentialComparatorResolvesEveryRayAfterD1) {
+  expect_empty_scene_resolves_after_d1(closed_form_config());
+}
+
+TEST(CrossEmptyScene, TreeComparatorWithOneGroupInFlightResolvesEveryRayAfterD1) {
+  Config c = closed_form_config();
+  c.kpr = 4;
+  c.cross.comparator = ComparatorKind::tree;
+  c.cross.groups_in_flight = 1;
+  c.rom.ports = 3;  // the shared ROM is built (no pruning) and never asked
+  expect_empty_scene_resolves_after_d1(c);
+}
+
+TEST(CrossEmptyScene, WithoutD1LatencyEveryRayIsResolvedAtCycleZero) {
+  Config c = closed_form_config();
+  c.cross.d1_latency = 0;
+  c.prune = true;
+  expect_empty_scene_resolves_after_d1(c);
+}
+
 // Every resource bound is a true lower bound, and the named limit is the one expected.
 void expect_bottleneck(const Config& c, const Scene& s, const std::string& resource,
                        double min_utilisation) {
@@ -196,6 +257,7 @@ void expect_bottleneck(const Config& c, const Scene& s, const std::string& resou
   const std::uint64_t cycles = top.outcomes().last_cycle;
   const std::vector<ResourceBound> bounds = resource_bounds(c, s, top.context().timing);
   for (const ResourceBound& b : bounds) EXPECT_LE(b.cycles, cycles) << b.resource;
+  EXPECT_LE(cycles, run_cycle_bound(top.context()));  // and the upper bound above them
   const ResourceBound& limit = limiting(bounds);
   EXPECT_EQ(limit.resource, resource);
   EXPECT_GE(static_cast<double>(limit.cycles) / static_cast<double>(cycles), min_utilisation);

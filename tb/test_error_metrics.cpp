@@ -233,5 +233,62 @@ TEST(RotationMetrics, SeparateTheRomFromTheMatrixStage) {
   EXPECT_EQ(half.sincos_error, 0.0);  // the ROM's words are exact; D is rounded after them
 }
 
+// ---- which rays the report compares ------------------------------------------------------------
+
+ErrorConfig error_config(int rays, std::uint64_t max_pairs, bool all = false) {
+  ErrorConfig e;
+  e.rays = rays;
+  e.max_pairs = max_pairs;
+  e.all_rays = all;
+  return e;
+}
+
+TEST(ErrorSample, EveryRayWithinThePairBudgetElseAnEvenSample) {
+  const auto sample = [](const ErrorConfig& e, std::uint64_t rays, std::uint64_t objects) {
+    const ErrorSample s = error_sample(e, rays, objects);
+    return std::make_pair(s.rays, s.sampled);
+  };
+  using P = std::pair<std::uint64_t, bool>;
+  // 3072 rays x 50 objects exceed 20000 pairs: 256 rays (12800 pairs), a sample.
+  EXPECT_EQ(sample(error_config(256, 20000), 3072, 50), (P{256, true}));
+  // Within the budget every ray is compared, more than error.rays asks for.
+  EXPECT_EQ(sample(error_config(256, 20000), 400, 50), (P{400, false}));
+  EXPECT_EQ(sample(error_config(256, 20000), 401, 50), (P{256, true}));
+  EXPECT_EQ(sample(error_config(10, 20000), 3072, 1), (P{3072, false}));
+  // Beyond it, fewer rays than error.rays when they would exceed it, none when one ray does.
+  EXPECT_EQ(sample(error_config(256, 1000), 3072, 50), (P{20, true}));
+  EXPECT_EQ(sample(error_config(256, 20000), 1, 5000000), (P{0, true}));
+  // `all` ignores the budget; 0 turns the report off.
+  EXPECT_EQ(sample(error_config(256, 1000, true), 3072, 50), (P{3072, false}));
+  EXPECT_EQ(sample(error_config(0, 20000), 3, 1), (P{0, true}));
+  EXPECT_EQ(sample(error_config(256, 20000), 0, 50), (P{0, false}));
+}
+
+// fp16 on mixed50 flips 7 of its 3072 rays; the default sample of 256 sees none of them, and
+// says it is a sample.
+TEST(ErrorReport, TheWholeSceneShowsTheFlipsASampleMisses) {
+  const Scene s = load_scene(std::string(RAYCROSS_SOURCE_DIR) + "/scenes/mixed50.yaml");
+  Config c;
+  c.set_format(NumberFormat::fp16());
+  const std::vector<PoseSinCos> poses = rom_lookups(s, SinCosRom{c.rom});
+  const Datapath d = datapath(c);
+  std::vector<NearestHit> model;
+  for (const Ray& r : s.rays) model.push_back(trace_in_datapath(d, s, poses, r));
+
+  const nlohmann::json sampled = error_report(c, s, poses, model);
+  EXPECT_EQ(sampled["rays_sampled"], 256);
+  EXPECT_EQ(sampled["of_rays"], 3072);
+  EXPECT_EQ(sampled["sampled"], true);
+  EXPECT_EQ(sampled["total"]["hit_disagree"]["count"], 0);
+
+  c.error.all_rays = true;
+  const nlohmann::json all = error_report(c, s, poses, model);
+  EXPECT_EQ(all["rays_sampled"], 3072);
+  EXPECT_EQ(all["sampled"], false);
+  EXPECT_EQ(all["total"]["rays"], 3072);
+  EXPECT_EQ(all["total"]["hit_disagree"]["count"], 7);
+  EXPECT_EQ(all["datapath"]["hit_disagree"]["count"], 7);  // exact sin/cos: the ROM adds none
+}
+
 }  // namespace
 }  // namespace raycross

@@ -63,6 +63,7 @@ Scene random_scene(std::mt19937& rng) {
 void expect_same_stats(const BlockStats& fast, const BlockStats& threads, const std::string& what) {
   EXPECT_EQ(fast.busy, threads.busy) << what;
   EXPECT_EQ(fast.stall_out, threads.stall_out) << what;
+  EXPECT_EQ(fast.wait_rom, threads.wait_rom) << what;
   EXPECT_EQ(fast.items, threads.items) << what;
 }
 
@@ -90,6 +91,8 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
   EXPECT_EQ(fast.outcomes.last_cycle, threads.outcomes.last_cycle);
   EXPECT_EQ(fast.outcomes.resolved_at, threads.outcomes.resolved_at);
   EXPECT_EQ(fast.groups, threads.groups);
+  // The upper bound that sizes the trace's time axis holds on every configuration.
+  EXPECT_LE(threads.outcomes.last_cycle, run_cycle_bound(top.context()));
   ASSERT_EQ(fast.outcomes.results.size(), threads.outcomes.results.size());
   for (std::size_t r = 0; r < fast.outcomes.results.size(); ++r) {
     const NearestHit& a = fast.outcomes.results[r];
@@ -119,6 +122,44 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngine, ::testing::Range(0, 200));
+
+// No objects, no groups: both engines resolve every ray when D1 is done. The fast engine
+// answered 0 cycles where the threads deadlocked.
+void expect_engines_agree_without_objects(const Config& config) {
+  Scene scene = tb::cube_row_scene(0, 6, 4);
+  Top top("top", config, scene);
+  top.simulate();
+  const Measurements threads = top.measurements();
+  const Measurements fast = run_fast_engine(top.context());
+  const Cycles d1 = static_cast<Cycles>(config.cross.d1_latency);
+  EXPECT_EQ(threads.outcomes.last_cycle, d1);
+  EXPECT_EQ(fast.outcomes.last_cycle, d1);
+  EXPECT_EQ(fast.outcomes.resolved, 4u);
+  EXPECT_EQ(fast.outcomes.resolved_at, threads.outcomes.resolved_at);
+  EXPECT_EQ(fast.groups, 0u);
+  expect_same_stats(fast.distributor, threads.distributor, "distributor");
+  expect_same_stats(fast.comparator, threads.comparator, "comparator");
+  ASSERT_EQ(fast.lanes.size(), threads.lanes.size());
+  for (std::size_t j = 0; j < fast.lanes.size(); ++j)
+    expect_same_stats(fast.lanes[j].cr, threads.lanes[j].cr, "cr");
+}
+
+TEST(FastEngineEmptyScene, SequentialComparatorAgreesWithTheThreads) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.kpr = 3;
+  expect_engines_agree_without_objects(c);
+}
+
+TEST(FastEngineEmptyScene, TreeComparatorOneGroupInFlightAgreesWithTheThreads) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.kpr = 5;
+  c.prune = true;
+  c.cross.comparator = ComparatorKind::tree;
+  c.cross.groups_in_flight = 1;
+  expect_engines_agree_without_objects(c);
+}
 
 TEST(FastEngineSupport, SharedRomPortsAndTracingNeedThreads) {
   Config c = tb::timing_config();

@@ -276,5 +276,23 @@ TEST(CommandLine, SceneTablesUseTheShortestExactNumbers) {
   EXPECT_EQ(tb::slurp(tmp / "t.csv"), "prototype,x,y,z,psi,theta,gamma\ncube,0.1,0,10,0.3,0,0\n");
 }
 
+TEST(CommandLine, StrictExactFailsARunThatDisagreesWithTheExactReference) {
+  // Objects far beyond a format's range ran with exit 0; only the summary said so.
+  TempDir tmp;
+  const std::vector<std::string> base = {"run", "--config", source_path("configs/default.yaml"),
+                                         "--scene", source_path("scenes/stiff/far_face_on.yaml"),
+                                         "--out", (tmp / "o").string(), "--strict-exact"};
+  const Outcome exact = run_raycross(base, tmp);
+  EXPECT_EQ(exact.status, 0) << exact.err;
+  std::vector<std::string> fp16 = base;
+  fp16.insert(fp16.end(), {"--set", "arith.format=fp16"});
+  const Outcome reduced = run_raycross(fp16, tmp);
+  EXPECT_EQ(reduced.status, 3) << reduced.err;
+  EXPECT_NE(reduced.err.find("differ from the exact reference (--strict-exact)"), std::string::npos)
+      << reduced.err;
+  // The run itself finished: its outputs are there to look at.
+  EXPECT_TRUE(tb::fs::exists(tmp / "o" / "stats.json"));
+}
+
 }  // namespace
 }  // namespace raycross

@@ -193,13 +193,16 @@ TEST(StageResources, OperatorsBelongToTheirStagesAndCostAtTheirFormats) {
 TEST(StageResources, DividerCostFollowsItsKind) {
   Config c = load_config(tb::source_path("configs/default.yaml"));
   const FormatCost table = stage_cost(c, Stage::divider);
-  EXPECT_EQ(table.div.area_um2, c.cost.find("fp64")->div.area_um2);
+  const double stage = c.cost.find("fp64")->div.area_um2;  // one radix-2 stage
+  // The exact divider in 12 cycles retires 55 quotient bits in 11: 5 stages.
+  EXPECT_DOUBLE_EQ(table.div.area_um2, 5 * stage);
+  EXPECT_EQ(table.div.energy_pj, c.cost.find("fp64")->div.energy_pj);
 
   c.divider.kind = DividerKind::digit_recurrence;
   c.divider.quotient_bits = 24;
   c.divider.bits_per_cycle = 2;
   const FormatCost dr24 = stage_cost(c, Stage::divider);
-  EXPECT_DOUBLE_EQ(dr24.div.area_um2, 2 * table.div.area_um2);  // two radix-2 stages
+  EXPECT_DOUBLE_EQ(dr24.div.area_um2, 2 * stage);  // two radix-2 stages
   c.divider.quotient_bits = 12;
   EXPECT_DOUBLE_EQ(stage_cost(c, Stage::divider).div.energy_pj, dr24.div.energy_pj / 2);
   EXPECT_DOUBLE_EQ(dr24.div.energy_pj, table.div.energy_pj * 24 / 55);  // of p + 2 = 55 steps
@@ -217,7 +220,7 @@ TEST(StageResources, DividerCostFollowsItsKind) {
   EXPECT_NEAR(stage_cost(c, Stage::divider).div.area_um2 - nr3.div.area_um2,
               (512.0 * 11 - 256.0 * 10) * c.cost.memory_bit.area_um2, 1e-9);
   // The other stages have no divider of this kind.
-  EXPECT_EQ(stage_cost(c, Stage::plane).div.area_um2, table.div.area_um2);
+  EXPECT_EQ(stage_cost(c, Stage::plane).div.area_um2, stage);
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ const std::vector<std::string> kStatColumns = {
     "bottleneck_utilisation",   "wall_seconds", "config_hash", "version", "seed",
     "lanes_built", "area_um2", "energy_per_ray_pj", "full_area_um2", "full_energy_per_ray_pj",
     "error_rays", "hit_disagree_rate", "object_disagree_rate", "face_disagree_rate", "t_rel_max",
-    "t_rel_rms", "datapath_hit_disagree_rate", "datapath_t_rel_max"};
+    "t_rel_rms", "datapath_hit_disagree_rate", "datapath_t_rel_max", "time_per_ray_ns",
+    "rays_per_second", "power_w", "bottleneck_limiting", "lane_imbalance"};
 
 std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -214,6 +215,15 @@ TEST(Sweep, GridIsACartesianProductAndTheCsvCarriesEachPointsStatistics) {
     EXPECT_EQ(r[column(h, "bottleneck")],
               s.contains("bottleneck") ? stat_text(s["bottleneck"]["block"]) : "");
     EXPECT_EQ(r[column(h, "seed")], s.contains("scene_seed") ? stat_text(s["scene_seed"]) : "");
+    EXPECT_EQ(r[column(h, "time_per_ray_ns")], s["time_per_ray_ns"].dump());
+    EXPECT_EQ(r[column(h, "rays_per_second")], s["rays_per_second"].dump());
+    EXPECT_EQ(r[column(h, "power_w")], s["power_w"].dump());
+    std::string limiting;
+    for (const json& l : s["bottleneck"]["limiting"])
+      limiting += (limiting.empty() ? "" : "+") + l.get<std::string>();
+    EXPECT_EQ(r[column(h, "bottleneck_limiting")], limiting);
+    EXPECT_FALSE(limiting.empty());
+    EXPECT_EQ(r[column(h, "lane_imbalance")], s["lane_imbalance"]["ratio"].dump());
     // Both the swept and the fixed keys reached the point.
     EXPECT_EQ(s["config"]["kpr"].dump(), order[i].first);
     EXPECT_EQ(s["config"]["cr"]["timing"], order[i].second);

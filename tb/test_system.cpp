@@ -1,6 +1,9 @@
 // System tests: whole runs of the shipped scenes under both shipped configs agree with the
 // reference model ray by ray, and the hand-checked scenes give the answers written beside them.
 #include <filesystem>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +69,8 @@ TEST_P(ShippedScene, ModelAgreesWithReferenceRayByRay) {
   // Every resource bound of the bottleneck report is a true lower bound on the cycles.
   for (const ResourceBound& b : resource_bounds(config, scene, top.context().timing))
     EXPECT_LE(b.cycles, top.outcomes().last_cycle) << b.resource;
+  // And the upper bound the trace's time axis is sized by is above them.
+  EXPECT_LE(top.outcomes().last_cycle, run_cycle_bound(top.context()));
   // The hand-checked scenes carry their answers; the ideal datapath must reproduce them.
   fs::path expected_csv = GetParam().scene;
   expected_csv.replace_extension(".expected.csv");
@@ -113,6 +118,69 @@ TEST(SystemScale, FourThousandLanesElaborateAndAgreeWithTheReference) {
   // Only the first 50 lanes ever receive an object.
   EXPECT_EQ(top.cross.lanes[49].cr->stats.items, scene.rays.size());
   EXPECT_EQ(top.cross.lanes[50].cr->stats.items, 0u);
+}
+
+}  // namespace
+}  // namespace raycross
+
+namespace raycross {
+namespace {
+
+// A scene without objects is valid: every ray misses, in both engines, pruned or not, traced or
+// not, however the empty object list is written. D1 alone runs: 16 cycles under both shipped
+// configs. The thread engine deadlocked (exit 3) where the fast engine answered 0 cycles.
+TEST(EmptyScene, EveryRayMissesInEveryEngineAndConfiguration) {
+  tb::TempDir tmp;
+  const std::string head = R"(prototypes:
+  cube:
+    vertices: [[-1,-1,-1], [1,-1,-1], [1,1,-1], [-1,1,-1], [-1,-1,1], [1,-1,1], [1,1,1], [-1,1,1]]
+    faces: [[4,5,6,7], [0,3,2,1], [1,2,6,5], [0,4,7,3], [2,3,7,6], [0,1,5,4]]
+)";
+  const std::string rays = R"(rays:
+  - {origin: [0, 0, 0], direction: [0, 0, 1]}
+  - {origin: [5, 5, 0], direction: [0, 0, 1]}
+)";
+  tb::write_file(tmp / "list.yaml", head + "objects: []\n" + rays);
+  tb::write_file(tmp / "objects.csv", "prototype,x,y,z,psi,theta,gamma\n");
+  tb::write_file(tmp / "table.yaml", head + "objects: {file: objects.csv}\n" + rays);
+  tb::write_file(tmp / "one.yaml",
+                 head + "objects:\n  - {prototype: cube, position: [0, 0, 10]}\n" + rays);
+  const std::vector<std::vector<std::string>> scenes = {
+      {"--scene", (tmp / "list.yaml").string()},
+      {"--scene", (tmp / "table.yaml").string()},
+      {"--scene", (tmp / "one.yaml").string(), "--scene-set", "objects=[]"}};
+  const std::vector<std::vector<std::string>> variants = {
+      {},
+      {"--no-prune"},
+      {"--set", "trace.enabled=true"},
+      {"--no-prune", "--set", "trace.enabled=true", "--set", "cross.comparator=tree"},
+      {"--set", "sim.engine=threads", "--set", "rom.ports=0"},
+      {"--set", "sim.engine=fast", "--set", "rom.ports=0", "--set", "cross.groups_in_flight=1"}};
+  std::set<std::string> engines;
+  int run = 0;
+  for (const char* config : {"configs/default.yaml", "configs/paper.yaml"})
+    for (const auto& scene : scenes)
+      for (const auto& variant : variants) {
+        const fs::path out = tmp / ("out" + std::to_string(run++));
+        std::vector<std::string> args = {"run", "--config", tb::source_path(config), "--out",
+                                         out.string()};
+        args.insert(args.end(), scene.begin(), scene.end());
+        args.insert(args.end(), variant.begin(), variant.end());
+        std::string what = config;
+        for (const std::string& a : args) what += " " + a;
+        const tb::Outcome o = tb::run_raycross(args, tmp);
+        ASSERT_EQ(o.status, 0) << what << "\n" << o.err;
+        EXPECT_EQ(tb::slurp(out / "results.csv"),
+                  "ray,hit,object,face,t,hits\n0,0,-1,-1,,0\n1,0,-1,-1,,0\n")
+            << what;
+        const nlohmann::json st = nlohmann::json::parse(tb::slurp(out / "stats.json"));
+        EXPECT_EQ(st["cycles"], 16) << what;  // cross.d1_latency
+        EXPECT_EQ(st["objects"], 0) << what;
+        EXPECT_EQ(st["groups"], 0) << what;
+        EXPECT_EQ(st["scoreboard"]["mismatches"], 0) << what;
+        engines.insert(st["engine"].get<std::string>());
+      }
+  EXPECT_EQ(engines, (std::set<std::string>{"threads", "fast"}));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ endif()
 
 option(RAYCROSS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RAYCROSS_TESTS "Build the GoogleTest suite" ON)
+option(RAYCROSS_FUZZ "Build the libFuzzer target of the input loaders (tb/fuzz, clang only)" OFF)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SystemC REQUIRED IMPORTED_TARGET systemc)
@@ -120,4 +121,19 @@ if(RAYCROSS_TESTS)
   raycross_test(test_bottleneck)
   raycross_test(test_tracing)
   raycross_test(test_input_limits)
+endif()
+
+# The loaders' fuzz target (docs/fuzzing.md). Everything is built with coverage, ASan and UBSan so
+# that libFuzzer is guided by, and finds faults in, the loaders themselves.
+if(RAYCROSS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAYCROSS_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  target_compile_options(raycross_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(raycross_options INTERFACE -fsanitize=address,undefined)
+  # sweep.cpp alone rather than raycross_sc: the SystemC modules would double the build time.
+  add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/sweep.cpp)
+  target_link_libraries(raycross_fuzz PRIVATE raycross_core)
+  target_link_options(raycross_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

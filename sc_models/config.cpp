@@ -340,6 +340,7 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
       } else if (l.IsSequence()) {
         // A listed lane must exist: a silent empty trace would look like an idle lane.
         c.trace.lanes = r.int_list(l, "trace.lanes", 0, c.kpr - 1);
+        c.trace.lanes_listed = true;
         if (c.trace.lanes.empty())
           r.fail(l, "trace.lanes", "trace.lanes lists no lane: give a count N or at least one lane");
         for (std::size_t i = 0; i < c.trace.lanes.size(); ++i)

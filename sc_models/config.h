@@ -95,6 +95,7 @@ struct TraceConfig {
   bool enabled = false;
   std::string file = "trace.vcd";  // relative to the run's --out directory
   std::vector<int> lanes = {0, 1, 2, 3, 4, 5, 6, 7};  // lanes traced (those that exist)
+  bool lanes_listed = false;       // given as a list: each lane was asked for by name
   std::uint64_t start_cycle = 0;   // first cycle recorded
   std::uint64_t end_cycle = 0;     // last cycle recorded; 0: until the end
 };

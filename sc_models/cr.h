@@ -1,4 +1,4 @@
-// Block CR: the per-face plane test of SPEC §1 on the ray in object coordinates, giving cross,
+// Block CR: the per-face plane test of docs/format.md §1 on the ray in object coordinates, giving cross,
 // the entry face gin, t0 and whether the origin is inside.
 //
 // Timing contract (F = the object's face count, L = cr_face() = P0BL + A1 + DIV + CMP):

@@ -1,5 +1,5 @@
 // Kernel of block CR: ray (in object coordinates) against one convex polyhedron, face by face
-// in the prototype's order (SPEC §1; Haines' test with the paper's P0BL dot products).
+// in the prototype's order (docs/format.md §1; Haines' test with the paper's P0BL dot products).
 //
 // Generic over the datapath arithmetic (number_format.h): the face's normal and first vertex are
 // rounded into the format, d = -(n . p0) is a P0BL as in the block (timing.h), then
@@ -59,7 +59,7 @@ inline bool divider_operands(const P& p, const Q& q, const Face& face, const Loc
   return true;
 }
 
-// The interval state after the faces and the decision of SPEC §1 on it (shared by the CR
+// The interval state after the faces and the decision of docs/format.md §1 on it (shared by the CR
 // variants so that they decide alike).
 inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
   CrResult r;

@@ -1,4 +1,4 @@
-// Exact reference of SPEC §1: the same algorithm as reference.h's double model (MTR2's matrix,
+// Exact reference of docs/format.md §1: the same algorithm as reference.h's double model (MTR2's matrix,
 // TO's transform, CR's faces, the comparator's nearest object), evaluated in exact rational
 // arithmetic. Every scene double is a dyadic rational and so is every sin/cos value fed in, so
 // the matrix, o, v, dev and div are exact dyadic numbers (big integer times a power of two) and
@@ -51,7 +51,7 @@ struct ExactObjectResult {
   double margin = std::numeric_limits<double>::infinity();
 };
 
-// One ray against the scene, exactly: SPEC §1's CROSS on the exact per-object results.
+// One ray against the scene, exactly: docs/format.md §1's CROSS on the exact per-object results.
 struct ExactRayResult {
   bool hit = false;
   std::int64_t object = -1;  // lowest index among exactly equal t0

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <systemc>
 
+#include "input_error.h"
 #include "run.h"
 #include "scene_command.h"
 #include "stability.h"
@@ -173,13 +174,23 @@ int sc_main(int argc, char* argv[]) {
     std::cerr << "error: " << e.what() << "\n" << "run 'raycross --help' for usage\n";
     return 2;
   }
-  if (*run_cmd) return raycross::run_command(run, std::cout, std::cerr);
-  if (*sweep_cmd) {
-    sweep.self_binary = "/proc/self/exe";
-    sweep.progress_bar = isatty(STDERR_FILENO) != 0;
-    return raycross::sweep_command(sweep, std::cout, std::cerr);
+  // Each command answers bad input itself (exit 2); anything else escaping one is a defect of
+  // raycross, reported as such rather than by the SystemC library's handler (exit 1).
+  try {
+    if (*run_cmd) return raycross::run_command(run, std::cout, std::cerr);
+    if (*sweep_cmd) {
+      sweep.self_binary = "/proc/self/exe";
+      sweep.progress_bar = isatty(STDERR_FILENO) != 0;
+      return raycross::sweep_command(sweep, std::cout, std::cerr);
+    }
+    if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
+    if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
+  } catch (const raycross::InputError& e) {
+    std::cerr << e.message() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
   }
-  if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
-  if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
   return 2;
 }

@@ -1,4 +1,4 @@
-// Block MTR2: builds the object's rotation matrix D (SPEC §1) from its three angles, whose
+// Block MTR2: builds the object's rotation matrix D (docs/format.md §1) from its three angles, whose
 // sin/cos it reads from the shared ROM.
 //
 // Timing contract. On accepting an object, MTR2 asks the ROM for three reads in that cycle;

@@ -19,6 +19,7 @@
 #include "exact_reference.h"
 #include "fast_engine.h"
 #include "input_error.h"
+#include "json_text.h"
 #include "reference.h"
 #include "resources.h"
 #include "scene.h"
@@ -450,7 +451,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     PendingFile results_file(dir / "results.csv");
     PendingFile stats_file(dir / "stats.json");
     results_file.write(results_csv(measured.outcomes.results));
-    stats_file.write(stats.dump(2) + "\n");
+    stats_file.write(json_text(stats, 2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).
     if (top) top->publish_trace();
     results_file.publish();

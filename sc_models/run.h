@@ -1,5 +1,5 @@
 // `raycross run`: load, elaborate, simulate, check against the reference model, write
-// results.csv / stats.json (and trace.vcd), print a one-screen summary. SPEC §3.
+// results.csv / stats.json (and trace.vcd), print a one-screen summary. docs/format.md §3.
 #pragma once
 
 #include <iosfwd>
@@ -24,10 +24,10 @@ struct RunOptions {
   bool no_prune = false;               // build the full architecture (elaboration.prune: false)
 };
 
-// results.csv of SPEC §3: header, then one row per ray; t with 17 significant digits.
+// results.csv of docs/format.md §3: header, then one row per ray; t with 17 significant digits.
 std::string results_csv(const std::vector<NearestHit>& results);
 
-// Exit status of SPEC §3: 0 done, 2 invalid input, 3 internal failure (including a scoreboard
+// Exit status of docs/format.md §3: 0 done, 2 invalid input, 3 internal failure (including a scoreboard
 // mismatch under --strict).
 int run_command(const RunOptions& options, std::ostream& out, std::ostream& err);
 

@@ -22,7 +22,7 @@ namespace raycross {
 
 namespace {
 
-// Geometry tolerances of SPEC §2, relative to the prototype's size (bounding-box diagonal).
+// Geometry tolerances of docs/format.md §2, relative to the prototype's size (bounding-box diagonal).
 constexpr double kPlaneTolerance = 1e-9;     // planarity and convexity
 constexpr double kNormalAgreement = 1e-6;    // explicit normal vs the loop's Newell normal
 constexpr double kDegenerateArea = 1e-12;    // Newell vector (twice the area) vs size^2
@@ -497,7 +497,7 @@ void parse_objects(const YamlReader& r, const YAML::Node& node, PrototypeCatalog
     } catch (const InputError& e) {
       r.fail(file_node, "objects.file", "objects.file: " + e.reason());
     }
-    load_object_table(path, text, catalog, scene.objects);
+    load_object_table(path, normalise_line_ends(std::move(text)), catalog, scene.objects);
     return;
   }
   if (!node.IsSequence())
@@ -562,6 +562,12 @@ void parse_camera(const YamlReader& r, const YAML::Node& node, Scene& scene) {
                                          kMaxPixels));
   cam.height = static_cast<int>(r.integer(r.required(node, "camera", "height"), "camera.height",
                                           1, kMaxPixels));
+  // Each side alone may be long, but the image is one ray per pixel held in memory at once.
+  constexpr std::int64_t kMaxRays = std::int64_t{1} << 24;
+  if (std::int64_t{cam.width} * cam.height > kMaxRays)
+    r.fail(node, "camera",
+           "camera: " + std::to_string(cam.width) + " x " + std::to_string(cam.height) +
+               " pixels is more than the 16777216 (4096 x 4096) rays one run holds");
 
   const glm::dvec3 view = cam.look_at - cam.eye;
   if (view == glm::dvec3(0.0)) r.fail(look, "camera.look_at", "camera.look_at equals camera.eye");

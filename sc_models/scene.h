@@ -1,6 +1,6 @@
-// The scene of SPEC §2: prototypes (convex polyhedra in their own coordinates), objects (a
+// The scene of docs/format.md §2: prototypes (convex polyhedra in their own coordinates), objects (a
 // prototype placed with a position and three angles) and primary rays (a list or a camera).
-// load_scene() validates everything SPEC §2 lists and throws InputError with file and line.
+// load_scene() validates everything docs/format.md §2 lists and throws InputError with file and line.
 #pragma once
 
 #include <cstdint>

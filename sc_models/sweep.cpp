@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "input_error.h"
+#include "json_text.h"
 #include "yaml_input.h"
 
 namespace raycross {
@@ -124,7 +125,7 @@ void finish_definition(Sweep& s) {
   json points = json::array();
   for (const Point& p : s.points) points.push_back({p.id, settings_json(p.settings)});
   d["points"] = points;
-  s.definition_hash = hash_hex(d.dump());
+  s.definition_hash = hash_hex(json_text(d));
 }
 
 class SweepReader {
@@ -185,9 +186,8 @@ std::string file_path(const YamlReader& r, const YAML::Node& node, const char* k
   return resolved.string();
 }
 
-Sweep load_sweep(const std::string& file) {
+Sweep load_sweep_text(const std::string& text, const std::string& file) {
   Sweep s;
-  const std::string text = read_text_file(file);
   s.file_abs = fs::absolute(file).lexically_normal().string();
   s.file_hash = hash_hex(text);
   const YAML::Node root = yaml_load_text(text, file);
@@ -323,6 +323,8 @@ json manifest_json(const Sweep& s, int shard_index, int shard_count) {
   return m;
 }
 
+Sweep load_sweep(const std::string& file) { return load_sweep_text(read_text_file(file), file); }
+
 Sweep sweep_from_manifest(const json& m) {
   Sweep s;
   s.file_abs = m.at("sweep_file").get<std::string>();
@@ -387,7 +389,7 @@ std::string json_field(const json& parent, const char* key) {
   const json& v = parent[key];
   if (v.is_null()) return "";
   if (v.is_string()) return csv_field(v.get<std::string>());
-  return csv_field(v.dump());
+  return csv_field(json_text(v));
 }
 
 const char* const kStatColumns =
@@ -415,7 +417,7 @@ std::string csv_row(const Sweep& s, const Point& p, const json& stats) {
          json_field(stats, "rays") + "," + json_field(stats, "objects") + "," +
          json_field(stats, "kpr") + "," + json_field(bottleneck, "block") + "," +
          json_field(bottleneck, "utilisation") + "," + json_field(stats, "wall_seconds") + "," +
-         (stats.contains("config") ? hash_hex(stats["config"].dump()) : std::string()) + "," +
+         (stats.contains("config") ? hash_hex(json_text(stats["config"])) : std::string()) + "," +
          json_field(stats, "raycross_version") + "," + json_field(stats, "scene_seed");
   // Resources of the built and of the full architecture (resources.h).
   const json resources = stats.contains("resources") ? stats["resources"] : json();
@@ -711,7 +713,7 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
   std::error_code ec;
   fs::create_directories(dir / "points", ec);
   if (ec) throw InputError(o.out_dir, 0, "cannot create the output directory: " + ec.message());
-  write_atomically(dir / "sweep.json", manifest_json(s, o.shard_index, o.shard_count).dump(2) + "\n");
+  write_atomically(dir / "sweep.json", json_text(manifest_json(s, o.shard_index, o.shard_count), 2) + "\n");
 
   const std::string self = resolve_self(o.self_binary);
   const int jobs = o.jobs > 0 ? o.jobs
@@ -908,7 +910,7 @@ int merge_sweep(const SweepOptions& o, const std::optional<Sweep>& from_file, st
   std::error_code ec;
   fs::create_directories(dir / "points", ec);
   if (ec) throw InputError(o.out_dir, 0, "cannot create the output directory: " + ec.message());
-  write_atomically(dir / "sweep.json", manifest_json(s, 0, 1).dump(2) + "\n");
+  write_atomically(dir / "sweep.json", json_text(manifest_json(s, 0, 1), 2) + "\n");
 
   std::vector<std::optional<std::string>> rows(s.points.size());
   std::size_t copied = 0, present = 0;
@@ -1003,6 +1005,10 @@ int emit_slurm(const SweepOptions& o, const Sweep& s, std::ostream& out) {
 }
 
 }  // namespace
+
+void check_sweep_text(const std::string& text, const std::string& file) {
+  load_sweep_text(text, file);
+}
 
 int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   try {

@@ -21,6 +21,10 @@ struct SweepOptions {
   bool progress_bar = false;          // a terminal: progress bar with ETA; else plain lines
 };
 
+// Validates a sweep file's text as `raycross sweep` would before running anything (its config
+// and scene paths, relative to `file`'s folder, must exist); InputError otherwise.
+void check_sweep_text(const std::string& text, const std::string& file);
+
 // Exit status as for run: 0 done, 2 invalid input, 3 a point failed.
 int sweep_command(const SweepOptions& options, std::ostream& out, std::ostream& err);
 

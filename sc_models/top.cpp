@@ -147,7 +147,9 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
         .push_back(lane);
   if (wanted.empty())
     m_trace_warnings.push_back("trace.lanes is empty: no lane is traced");
-  if (!m_lanes_not_built.empty()) {
+  // A count ("the first N lanes", the default 8) traces those of them that exist; a lane
+  // asked for by name that is not built gets a warning.
+  if (!m_lanes_not_built.empty() && config.trace.lanes_listed) {
     const auto plural = [](std::uint64_t n, const char* one, const char* many) {
       return std::to_string(n) + " " + (n == 1 ? one : many);
     };

@@ -112,20 +112,45 @@ class InputScreen : public YAML::EventHandler {
   int m_documents = 0;
 };
 
-// Old Mac files end lines with a lone CR, which yaml-cpp does not take as a line break (the
-// whole file would read as one comment or one scalar): each becomes a LF, so lines still count.
-std::string normalise_line_ends(const std::string& text) {
-  if (text.find('\r') == std::string::npos) return text;
-  std::string out = text;
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (out[i] == '\r' && (i + 1 == out.size() || out[i + 1] != '\n')) out[i] = '\n';
-  return out;
+// Every string read ends up in stats.json, which must be UTF-8: refuse other bytes at their line.
+void require_utf8(const std::string& text, const std::string& file) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3
+                                     : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k)
+      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (valid && length > 1) {
+      // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8 either.
+      std::uint32_t cp = c & (0xFF >> (length + 1));
+      for (std::size_t k = 1; k < length; ++k)
+        cp = (cp << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+      static constexpr std::uint32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+      valid = cp >= kSmallest[length] && cp <= 0x10FFFF && (cp < 0xD800 || cp > 0xDFFF);
+    }
+    if (!valid) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", c);
+      throw InputError(file, line, std::string("byte ") + hex + " is not UTF-8 text");
+    }
+    if (c == '\n') ++line;
+    i += length;
+  }
 }
 
 }  // namespace
 
+std::string normalise_line_ends(std::string text) {
+  for (std::size_t i = text.find('\r'); i != std::string::npos; i = text.find('\r', i + 1))
+    if (i + 1 == text.size() || text[i + 1] != '\n') text[i] = '\n';
+  return text;
+}
+
 YAML::Node yaml_load_text(const std::string& raw_text, const std::string& file) {
   const std::string text = normalise_line_ends(raw_text);
+  require_utf8(text, file);
   YAML::Node root;
   try {
     std::istringstream stream(text);
@@ -367,6 +392,11 @@ void apply_override(YAML::Node root, const KeyOverride& ov, const std::string& l
   }
   for (const std::string& part : parts)
     if (part.empty()) throw InputError(label, 0, "malformed key '" + ov.key + "'");
+  // A document that is a list or a single word has no keys to set (yaml-cpp would throw
+  // BadSubscript on the first lookup).
+  if (!root.IsMap() && !root.IsNull())
+    throw InputError(label, 0, "the file's top level is not a map of keys, so " + ov.key +
+                                   " cannot be set");
 
   YAML::Node current = root;
   std::string prefix;

@@ -23,6 +23,10 @@ int yaml_line(const YAML::Node& node);
 // Parses YAML text; a syntax error or a repeated key in any map is an InputError with the line.
 YAML::Node yaml_load_text(const std::string& text, const std::string& file);
 
+// Old Mac files end lines with a lone CR, which yaml-cpp does not take as a line break (the
+// whole file would read as one line): each becomes a LF, so lines still count. CRLF stays.
+std::string normalise_line_ends(std::string text);
+
 // Reads a whole file at once; a file that cannot be read is an InputError with line 0.
 std::string read_text_file(const std::string& path);
 

@@ -1,4 +1,4 @@
-# The example scene of SPEC section 2: a cube of side 2 at (0, 0, 10) turned by angles
+# The example scene of docs/format.md §2: a cube of side 2 at (0, 0, 10) turned by angles
 # [30, 0, 45], with a few more rays. Expected (double-precision reference):
 #   ray 0: from the origin along +z: hit, object 0, face 1, t = 8.5857864376269042 (10 - sqrt 2).
 #   ray 1: from (5, 5, 0) along +z: miss.

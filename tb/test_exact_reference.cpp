@@ -1,5 +1,5 @@
 // Exact reference: against the double reference on every shipped scene, against an independent
-// cpp_rational evaluation of SPEC §1, on hand-made cases where double rounding decides wrongly,
+// cpp_rational evaluation of docs/format.md §1, on hand-made cases where double rounding decides wrongly,
 // its ties and margins, and the high-precision sin/cos.
 #include <algorithm>
 #include <chrono>
@@ -84,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene,
                            return n;
                          });
 
-// SPEC §1 written out directly in cpp_rational: no shortcuts, no shared code.
+// docs/format.md §1 written out directly in cpp_rational: no shortcuts, no shared code.
 struct RationalResult {
   bool cross = false, inside = false;
   int gin = -1;

@@ -13,6 +13,7 @@
 #include "config.h"
 #include "expect_input_error.h"
 #include "scene.h"
+#include "sweep.h"
 #include "yaml_input.h"
 
 namespace raycross {
@@ -112,6 +113,41 @@ TEST(YamlLimits, ScenesAndConfigsRefuseAliasesAndTags) {
       "--set", "--set kpr=&a [*a]", 0, "aliases");
 }
 
+TEST(YamlLimits, TextMustBeUtf8) {
+  // A non-UTF-8 trace file name loaded, ran, and then failed writing stats.json (exit 3).
+  EXPECT_INPUT_ERROR(yaml_error("kpr: 8\ntrace: {file: \"\xd1.vcd\"}\n"), "0xd1", "in.yaml", 2,
+                     "byte 0xd1 is not UTF-8");
+  EXPECT_INPUT_ERROR(yaml_error("a: \"\xc0\xaf\"\n"), "overlong", "in.yaml", 1, "0xc0");
+  EXPECT_INPUT_ERROR(yaml_error("a: \"\xed\xa0\x80\"\n"), "surrogate", "in.yaml", 1, "0xed");
+  EXPECT_NO_THROW(yaml_load_text("a: \"\xc3\xa9t\xc3\xa9 \xf0\x9f\x99\x82\"\n", "in.yaml"));
+}
+
+TEST(YamlLimits, KeysCannotBeSetInADocumentThatIsNotAMap) {
+  // Once an uncaught YAML::BadSubscript (exit 1).
+  for (const char* key : {"rays", "objects.generate.count"}) {
+    EXPECT_INPUT_ERROR(
+        scene_error("objects\n", {parse_override(std::string(key) + "=[]", "--scene-set")}),
+        key, std::string("--scene-set ") + key + "=[]", 0, "top level is not a map");
+    EXPECT_INPUT_ERROR(scene_error("[1, 2]\n", {parse_override(std::string(key) + "=1")}), key,
+                       std::string("--scene-set ") + key + "=1", 0, "top level is not a map");
+  }
+}
+
+TEST(YamlLimits, SweepFilesAreScreenedLikeTheRest) {
+  TempDir tmp;
+  const auto sweep_error = [&](const std::string& text) {
+    return tb::input_error_of([&] { check_sweep_text(text, (tmp / "s.yaml").string()); });
+  };
+  const std::string file = (tmp / "s.yaml").string();
+  EXPECT_INPUT_ERROR(sweep_error("config: &a [*a]\n"), "alias", file, 1, "aliases");
+  // A non-UTF-8 grid value was an internal error (exit 3) while hashing the definition.
+  tb::write_file(tmp / "c.yaml", "kpr: 8\n");
+  tb::write_file(tmp / "sc.yaml", "objects: []\nrays: []\n");
+  EXPECT_INPUT_ERROR(sweep_error("config: c.yaml\nscene: sc.yaml\ngrid: {kpr: [\"\xd1\"]}\n"),
+                     "utf8", file, 3, "not UTF-8");
+  EXPECT_NO_THROW(check_sweep_text("config: c.yaml\nscene: sc.yaml\ngrid: {kpr: [1, 2]}\n", file));
+}
+
 // ---- files that are not files ---------------------------------------------------------------
 
 TEST(FileLimits, AFolderIsNotAFile) {
@@ -180,6 +216,31 @@ TEST(CoordinateRange, ObjectTablesAndGeneratorsAreHeldToTheSameRange) {
       "objects: {generate: {count: 10, seed: 1, faces: 6, position: {min: [0,0,0], max: "
       "[1,1,1e10]}}}\nrays: [{origin: [0,0,0], direction: [0,0,1]}]\n";
   EXPECT_INPUT_ERROR(scene_error(generated), "generator", "s.yaml", 1, "outside the supported");
+}
+
+TEST(SceneLimits, CameraImagesAreBoundedByTheirPixelCount) {
+  // 65536 x 65536 passed each side's check, then asked for 206 GB of rays (exit 1).
+  const std::string camera =
+      "objects: []\ncamera: {eye: [0,0,0], look_at: [0,0,1], up: [0,1,0], fov_deg: 40, ";
+  EXPECT_INPUT_ERROR(scene_error(camera + "width: 65536, height: 65536}\n"), "camera", "s.yaml", 2,
+                     "65536 x 65536 pixels is more than the 16777216");
+  EXPECT_EQ(load_scene_text(camera + "width: 4096, height: 4096}\n", "s.yaml").rays.size(),
+            16777216u);
+}
+
+TEST(SceneLimits, ObjectTablesWithLoneCarriageReturnsLoad) {
+  TempDir tmp;
+  tb::write_file(tmp / "t.csv", "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\r"
+                                "cube,0,0,20,90,0,0\r");
+  tb::write_file(tmp / "s.yaml", kCube + "objects: {file: t.csv}\n"
+                                         "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
+  const Scene scene = load_scene((tmp / "s.yaml").string());
+  ASSERT_EQ(scene.objects.size(), 2u);
+  EXPECT_EQ(scene.objects[1].angles_deg.x, 90.0);
+  // Rows are still counted: row 3 is reported as line 3.
+  tb::write_file(tmp / "t.csv", "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\rcub,0,0,1,0,0,0\r");
+  EXPECT_INPUT_ERROR(tb::input_error_of([&] { load_scene((tmp / "s.yaml").string()); }), "table",
+                     (tmp / "t.csv").string(), 3, "unknown prototype 'cub'");
 }
 
 // ---- the command line -----------------------------------------------------------------------
@@ -251,6 +312,20 @@ TEST(CommandLine, EveryCommandsHelpNamesItsOutputsAndExitCodes) {
     EXPECT_NE(o.out.find("Exit status: 0 done; 2 invalid input"), std::string::npos) << command;
     EXPECT_NE(o.out.find("rite"), std::string::npos) << command << ": names no output";
   }
+}
+
+TEST(CommandLine, SetupHelpPrintsUsageAndBuildsNothing) {
+  // --help once ran the whole build.
+  TempDir tmp;
+  const std::string script = tb::quote(source_path("tools/setup.sh"));
+  const std::string log = tb::quote((tmp / "out.txt").string());
+  EXPECT_EQ(WEXITSTATUS(std::system((script + " --help >" + log + " 2>&1").c_str())), 0);
+  const std::string help = tb::slurp(tmp / "out.txt");
+  EXPECT_EQ(help.rfind("usage: tools/setup.sh", 0), 0u) << help;
+  EXPECT_EQ(help.find("ninja"), std::string::npos) << "it built:\n" << help;
+  EXPECT_EQ(WEXITSTATUS(std::system((script + " --bogus >" + log + " 2>&1").c_str())), 2);
+  EXPECT_NE(tb::slurp(tmp / "out.txt").find("error: unknown argument '--bogus'"),
+            std::string::npos);
 }
 
 TEST(CommandLine, StabilityRunsFromAnyFolder) {

@@ -1,4 +1,4 @@
-// Scene loading (SPEC §2): every rejection rule with its line and reason, the exact face data
+// Scene loading (docs/format.md §2): every rejection rule with its line and reason, the exact face data
 // the CR block consumes, camera rays, object tables, and the shipped scenes.
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ std::optional<InputError> scene_error(const std::string& text) {
 #define EXPECT_SCENE_ERROR(text, expected_line, fragment) \
   EXPECT_INPUT_ERROR(scene_error(text), text, "t.yaml", expected_line, fragment)
 
-// A one-prototype scene around the SPEC cube whose parts tests replace; it keeps track of the
+// A one-prototype scene around the format page's cube whose parts tests replace; it keeps track of the
 // line each part lands on.
 struct CubeScene {
   std::string vertices =
@@ -115,7 +115,7 @@ std::string table_scene(const std::string& csv_name) {
 }
 constexpr int kTableFileLine = 20;  // `objects: {file: ...}` in table_scene()
 
-// ---- the CR/CROSS rules of SPEC §1, written out plainly, to check the hand-made answers ------
+// ---- the CR/CROSS rules of docs/format.md §1, written out plainly, to check the hand-made answers ------
 
 struct RefResult {
   bool hit = false;

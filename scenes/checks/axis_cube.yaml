@@ -1,6 +1,6 @@
 # Hand-checked scene: one axis-aligned cube of side 2 centred at (0, 0, 5), so it spans
-# x, y in [-1, 1] and z in [4, 6]. Face order as in SPEC section 2: 0 +z, 1 -z, 2 +x, 3 -x,
-# 4 +y, 5 -y. Expected results (SPEC section 3 format): axis_cube.expected.csv.
+# x, y in [-1, 1] and z in [4, 6]. Face order as in docs/format.md §2: 0 +z, 1 -z, 2 +x, 3 -x,
+# 4 +y, 5 -y. Expected results (docs/format.md §3 format): axis_cube.expected.csv.
 #   ray 0: from the origin along +z: enters the -z face (face 1) at z = 4: hit, t = 4.
 #   ray 1: the same with direction (0, 0, 2): t is in units of the direction: t = 2.
 #   ray 2: x = 3 is outside the x slab (the +x face has div = 0 and dev > 0): miss.

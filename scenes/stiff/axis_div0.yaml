@@ -1,5 +1,5 @@
 # Axis-aligned rays against an axis-aligned cube: every face parallel to the ray has div = 0
-# exactly, so only the sign of dev decides (SPEC §1).
+# exactly, so only the sign of dev decides (docs/format.md §1).
 objects:
   - {prototype: faces6, position: [0, 0, 5]}
 rays:

@@ -189,6 +189,7 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
   if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
     c.clock_period_ns = r.finite_double(n, "clock_period_ns");
+    c.clock_period_at = r.where(n, "clock_period_ns");
     if (!(c.clock_period_ns > 0.0)) r.fail(n, "clock_period_ns", "clock_period_ns must be > 0");
   }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "divider_config.h"
+#include "input_error.h"
 #include "key_override.h"
 #include "number_format.h"
 
@@ -137,7 +138,8 @@ CostConfig cost_defaults();
 struct Config {
   std::string file;             // where it came from, for messages
   int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
-  double clock_period_ns = 1.0; // only scales the VCD time axis
+  double clock_period_ns = 1.0; // scales the VCD time axis and the absolute figures, never cycles
+  InputLocation clock_period_at; // where it was given: the trace checks it against the scene
   SimEngine sim_engine = SimEngine::automatic;
   // arith.*: every stage's format unless arith.stages gives it its own. fixed with int_bits
   // `auto`: the full architecture has the widest word (53 bits) and elaboration derives the

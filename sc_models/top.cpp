@@ -13,6 +13,16 @@ namespace raycross {
 
 sc_core::sc_time simulation_period() { return sc_core::sc_time::from_value(1); }
 
+namespace {
+
+// clock_period_ns's file and line, or the config file when the period is the default.
+InputLocation period_origin(const Config& config) {
+  return config.clock_period_at.file.empty() ? InputLocation{config.file, 0}
+                                             : config.clock_period_at;
+}
+
+}  // namespace
+
 std::uint64_t trace_period_ps(const Config& config) {
   const long double ps = std::round(static_cast<long double>(config.clock_period_ns) * 1000.0L /
                                     2.0L) * 2.0L;
@@ -21,7 +31,7 @@ std::uint64_t trace_period_ps(const Config& config) {
     std::ostringstream msg;
     msg << "clock_period_ns = " << config.clock_period_ns
         << " is too long for the trace's time axis, which counts 1 ps steps in 64 bits";
-    throw InputError(config.file, 0, msg.str());
+    throw InputError(period_origin(config), msg.str());
   }
   return ps < 2.0L ? 2 : static_cast<std::uint64_t>(ps);
 }
@@ -105,7 +115,7 @@ Tracer* make_tracer(const TopOptions& options, const ModelContext& ctx, const st
         << fits << " cycles of this period, and this trace can reach cycle " << last
         << (config.trace.end_cycle ? " (trace.end_cycle + 1)" : " (an upper bound of this run)")
         << "; shorten clock_period_ns or set trace.end_cycle";
-    throw InputError(config.file, 0, msg.str());
+    throw InputError(period_origin(config), msg.str());
   }
   holder = std::make_unique<Tracer>(options.vcd_path, period, simulation_period(),
                                     config.trace.start_cycle, config.trace.end_cycle,

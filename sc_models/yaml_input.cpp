@@ -236,16 +236,21 @@ void YamlReader::attribute(std::string path_prefix, std::string label) {
   m_attributions.emplace_back(std::move(path_prefix), std::move(label));
 }
 
-void YamlReader::fail(const YAML::Node& node, const std::string& path,
-                      const std::string& reason) const {
+InputLocation YamlReader::where(const YAML::Node& node, const std::string& path) const {
   for (auto it = m_attributions.rbegin(); it != m_attributions.rend(); ++it) {
     const std::string& prefix = it->first;
     const bool covered =
         path.compare(0, prefix.size(), prefix) == 0 &&
         (path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[');
-    if (covered) throw InputError(it->second, 0, reason);
+    if (covered) return {it->second, 0};
   }
-  throw InputError(m_file, yaml_line(node), reason);
+  return {m_file, yaml_line(node)};
+}
+
+void YamlReader::fail(const YAML::Node& node, const std::string& path,
+                      const std::string& reason) const {
+  const InputLocation at = where(node, path);
+  throw InputError(at.file, at.line, reason);
 }
 
 void YamlReader::require_map(const YAML::Node& node, const std::string& path,

@@ -53,6 +53,8 @@ class YamlReader {
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
                          const std::string& reason) const;
+  // Where an error about `node` at `path` is reported: its file and line, or the override.
+  InputLocation where(const YAML::Node& node, const std::string& path) const;
 
   // The node must be a map whose keys are all in `allowed`.
   void require_map(const YAML::Node& node, const std::string& path,

@@ -267,24 +267,34 @@ TEST(TracePeriod, ALongPeriodScalesOnlyTheTimeAxis) {
 
 TEST(TracePeriod, APeriodTheTraceCannotHoldIsRefused) {
   TempDir tmp;
-  const std::string config = source_path("configs/default.yaml");
   // An open window needs the run's upper bound (1523 cycles for the cube): 1e15 ns is too long.
   expect_refused(run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e15", "--set",
                                                       "trace.enabled=true"}),
                               tmp),
-                 tmp / "out", "error: " + config + ": clock_period_ns = 1e+15 (1000000000000000000 ps a cycle) is too long");
+                 tmp / "out",
+                 "error: --set clock_period_ns=1e15: clock_period_ns = 1e+15 (1000000000000000000 "
+                 "ps a cycle) is too long");
   // Two cycles of 1e19 ps do not fit.
   expect_refused(run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e16", "--set",
                                                       "trace.enabled=true", "--set",
                                                       "trace.end_cycle=1"}),
                               tmp),
-                 tmp / "out", "error: " + config + ": clock_period_ns = 1e+16");
+                 tmp / "out", "error: --set clock_period_ns=1e16: clock_period_ns = 1e+16");
   // Not even one cycle.
   expect_refused(run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e17", "--set",
                                                       "trace.enabled=true"}),
                               tmp),
-                 tmp / "out", "error: " + config + ": clock_period_ns = 1e+17 is too long");
+                 tmp / "out", "error: --set clock_period_ns=1e17: clock_period_ns = 1e+17 is too long");
   EXPECT_FALSE(fs::exists(tmp / "out" / "trace.vcd.partial"));
+  // Written in a file, the refusal names its line.
+  tb::write_file(tmp / "c.yaml", "kpr: 8\nclock_period_ns: 1e17\ntrace: {enabled: true}\n");
+  const Outcome o = run_raycross({"run", "--config", (tmp / "c.yaml").string(), "--scene",
+                                  source_path("scenes/cube.yaml"), "--out", (tmp / "out").string()},
+                                 tmp);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("error: " + (tmp / "c.yaml").string() + ":2: clock_period_ns = 1e+17"),
+            std::string::npos)
+      << o.err;
 }
 
 TEST(TracePeriod, TheRunBoundOfTheCube) {

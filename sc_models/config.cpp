@@ -123,16 +123,6 @@ FormatChoice read_format(const YamlReader& r, const YAML::Node& n, const std::st
 
 }  // namespace
 
-const char* stage_name(Stage s) {
-  switch (s) {
-    case Stage::matrix: return "matrix";
-    case Stage::transform: return "transform";
-    case Stage::plane: return "plane";
-    case Stage::divider: return "divider";
-  }
-  return "divider";
-}
-
 namespace {
 
 // Unit latencies `u` with the by_format row of `kind` applied.

@@ -12,14 +12,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "datapath_stage.h"
 #include "divider_config.h"
 #include "input_error.h"
 #include "key_override.h"
 #include "number_format.h"
+#include "rom_config.h"
 
 namespace raycross {
 
-enum class RomValues { ideal, table };           // exact sin/cos, or a quantised table
 enum class CrTiming { sequential, pipelined };   // paper's CR, or one face per cycle
 enum class ComparatorKind { sequential, tree };  // one result per compare, or a pipelined tree
 // Which simulator evaluates the model: a SystemC thread per block, the exact recurrences of
@@ -32,16 +33,6 @@ struct UnitLatencies {
   int div = 12; // the exact divider of t = -dev/div (the other dividers' follow from divider.*)
   int cmp = 1;  // one comparator
 };
-
-// The datapath stages that can each have their own number format (arith.stages): MTR2's
-// matrix, TO's transform, CR's plane test (dev and div) and CR's divider (t = -dev/div, the t
-// comparisons of CR and the comparator). A value entering a stage is rounded into its format.
-enum class Stage { matrix, transform, plane, divider };
-constexpr int kStageCount = 4;
-constexpr Stage kStages[kStageCount] = {Stage::matrix, Stage::transform, Stage::plane,
-                                        Stage::divider};
-const char* stage_name(Stage s);  // "matrix", "transform", "plane", "divider"
-inline std::size_t index(Stage s) { return static_cast<std::size_t>(s); }
 
 // The inherited fields are the unit latencies of arith.format (its by_format row applied).
 struct LatencyConfig : UnitLatencies {
@@ -65,15 +56,6 @@ struct ErrorConfig {
   int rays = 256;                       // rays compared, evenly spaced over the scene's; 0: off
   bool all_rays = false;                // `rays: all`: every ray, whatever max_pairs says
   std::uint64_t max_pairs = 20000;      // at most this many ray-object pairs (fewer rays)
-};
-
-struct RomConfig {
-  RomValues values = RomValues::ideal;
-  int entries = 4096;      // table entries over the full circle (table only)
-  int word_frac_bits = 0;  // fractional bits of a table word; 0 keeps full double (table only)
-  int latency = 1;         // cycles from a read's grant to its data
-  int ports = 3;           // reads granted per cycle, shared by all lanes; 0: private ROMs
-  bool linear = false;     // table only: interpolate between the two nearest nodes
 };
 
 struct StageConfig {

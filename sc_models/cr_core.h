@@ -12,7 +12,7 @@
 #include <limits>
 
 #include "number_format.h"
-#include "scene.h"
+#include "geometry.h"
 #include "to_core.h"
 
 namespace raycross {

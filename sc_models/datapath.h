@@ -1,4 +1,4 @@
-// The configured datapath as its four stages (config.h Stage), each an arithmetic in its own
+// The datapath as its four stages (datapath_stage.h), each an arithmetic in its own
 // number format: MTR2 computes D in `matrix`, TO the local ray in `transform`, CR dev and div in
 // `plane` and t = -dev/div in `divider`. A value entering a stage is rounded into the stage's
 // format (Arith::in); between stages of one format that is the identity, so a uniform datapath
@@ -7,7 +7,7 @@
 
 #include <type_traits>
 
-#include "config.h"
+#include "datapath_stage.h"
 #include "cr_core.h"
 #include "divider_core.h"
 #include "mtr2_core.h"
@@ -37,13 +37,6 @@ const A& stage_of(const Stages<A>& s, Stage stage) {
 }
 
 using Datapath = Stages<DividerArith>;
-
-// Every stage in its configured format, with the configured divider.
-inline Datapath datapath(const Config& config) {
-  const auto stage = [&](Stage s) { return DividerArith(config.format(s), config.divider); };
-  return {stage(Stage::matrix), stage(Stage::transform), stage(Stage::plane),
-          stage(Stage::divider)};
-}
 
 // The datapath of one format throughout.
 inline Datapath uniform_datapath(const NumberFormat& format, const DividerConfig& divider = {}) {

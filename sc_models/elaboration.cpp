@@ -6,7 +6,7 @@
 #include <unordered_set>
 
 #include "comparator_core.h"
-#include "datapath.h"
+#include "configured_datapath.h"
 #include "reference.h"
 #include "input_error.h"
 #include "rom_core.h"

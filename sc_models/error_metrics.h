@@ -33,7 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include "comparator_core.h"
-#include "datapath.h"
+#include "configured_datapath.h"
 #include "exact_reference.h"
 #include "number_format.h"
 

@@ -11,6 +11,7 @@
 #include <systemc>
 
 #include "config.h"
+#include "configured_datapath.h"
 #include "elaboration.h"
 #include "reference.h"
 #include "scene.h"

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "config.h"
+#include "rom_config.h"
 
 namespace raycross {
 

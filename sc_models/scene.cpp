@@ -584,16 +584,6 @@ void parse_camera(const YamlReader& r, const YAML::Node& node, Scene& scene) {
 
 }  // namespace
 
-std::size_t Scene::max_faces() const {
-  std::size_t n = 0;
-  for (const Prototype& p : prototypes) n = std::max(n, p.faces.size());
-  return n;
-}
-
-double plane_offset(const glm::dvec3& normal, const glm::dvec3& p0) {
-  return -((normal.x * p0.x + normal.y * p0.y) + normal.z * p0.z);
-}
-
 std::vector<Ray> camera_rays(const Camera& camera) {
   const glm::dvec3 forward = unit(camera.look_at - camera.eye);
   const glm::dvec3 right = unit(glm::cross(forward, camera.up));

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "config.h"
-#include "datapath.h"
+#include "configured_datapath.h"
 #include "number_format.h"
 
 namespace raycross {

@@ -9,7 +9,7 @@
 
 #include "bench.h"
 #include "cli_util.h"
-#include "datapath.h"
+#include "configured_datapath.h"
 #include "error_metrics.h"
 #include "exact_reference.h"
 #include "reference.h"

@@ -33,48 +33,66 @@ if(RAYCROSS_SANITIZE)
   target_link_options(raycross_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Kernel-free part: scene and config loading, the blocks' arithmetic, the reference model.
-add_library(raycross_core STATIC
-  sc_models/yaml_input.cpp
-  sc_models/builtin_prototypes.cpp
-  sc_models/scene.cpp
-  sc_models/config.cpp
-  sc_models/rom_core.cpp
-  sc_models/reference.cpp
-  sc_models/timing.cpp
-  sc_models/bottleneck.cpp
-  sc_models/number_format.cpp
-  sc_models/divider_core.cpp
-  sc_models/exact_reference.cpp
-  sc_models/error_metrics.cpp
-  sc_models/elaboration.cpp
-  sc_models/resources.cpp
-)
-target_include_directories(raycross_core PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
-target_link_libraries(raycross_core PUBLIC raycross_options glm::glm yaml-cpp
-                      nlohmann_json::nlohmann_json PkgConfig::SystemC Boost::headers)
+# One library per layer, each linked only to the layers below it, so a source that reaches up a
+# layer fails to link; includes are written from sc_models/ ("datapath/cr_core.h"). The
+# kernel-free layers (util to architecture) may use SystemC's fixed-point datatypes but not its
+# simulation kernel: util/kernel_free.h is forced into each of their sources and poisons the
+# kernel's names, so including <systemc> there fails to compile (tb/layers checks both rules).
+function(raycross_layer name)
+  cmake_parse_arguments(L "KERNEL_FREE" "" "SOURCES;LINK" ${ARGN})
+  add_library(raycross_${name} STATIC ${L_SOURCES})
+  add_library(raycross::${name} ALIAS raycross_${name})
+  target_include_directories(raycross_${name} PUBLIC ${PROJECT_SOURCE_DIR}/sc_models)
+  target_link_libraries(raycross_${name} PUBLIC raycross_options ${L_LINK})
+  if(L_KERNEL_FREE)
+    target_compile_options(raycross_${name} PRIVATE
+                           -include ${PROJECT_SOURCE_DIR}/sc_models/util/kernel_free.h)
+  endif()
+endfunction()
 
-# SystemC modules and the run driver.
-add_library(raycross_sc STATIC
-  sc_models/tracing.cpp
-  sc_models/rom.cpp
-  sc_models/mtr2.cpp
-  sc_models/cr.cpp
-  sc_models/lane.cpp
-  sc_models/distributor.cpp
-  sc_models/comparator.cpp
-  sc_models/cross.cpp
-  sc_models/top.cpp
-  sc_models/fast_engine.cpp
-  sc_models/run.cpp
-  sc_models/sweep.cpp
-  sc_models/scene_command.cpp
-  sc_models/stability.cpp
-)
-target_link_libraries(raycross_sc PUBLIC raycross_core)
+# Atomic files, input errors, strict YAML reading, key overrides.
+raycross_layer(util KERNEL_FREE
+  SOURCES sc_models/util/yaml_input.cpp
+  LINK yaml-cpp nlohmann_json::nlohmann_json glm::glm)
+# Number formats, dividers, the ROM's tables and the MTR2/TO/CR/comparator arithmetic.
+raycross_layer(datapath KERNEL_FREE
+  SOURCES sc_models/datapath/number_format.cpp sc_models/datapath/divider_core.cpp
+          sc_models/datapath/rom_core.cpp
+  LINK raycross::util PkgConfig::SystemC)
+# The configuration, the scene, built-in prototypes, object tables and the generator.
+raycross_layer(input KERNEL_FREE
+  SOURCES sc_models/input/config.cpp sc_models/input/scene.cpp
+          sc_models/input/builtin_prototypes.cpp
+  LINK raycross::datapath)
+# The golden model, the exact reference and the error metrics.
+raycross_layer(reference KERNEL_FREE
+  SOURCES sc_models/reference/reference.cpp sc_models/reference/exact_reference.cpp
+          sc_models/reference/error_metrics.cpp
+  LINK raycross::input Boost::headers)
+# Timing, elaboration, resources and costs, bottleneck bounds.
+raycross_layer(architecture KERNEL_FREE
+  SOURCES sc_models/architecture/timing.cpp sc_models/architecture/elaboration.cpp
+          sc_models/architecture/resources.cpp sc_models/architecture/bottleneck.cpp
+  LINK raycross::reference)
+# The SystemC model: the top, CROSS, the lanes, tracing, and model/blocks (the paper's blocks).
+raycross_layer(model
+  SOURCES sc_models/model/tracing.cpp sc_models/model/lane.cpp sc_models/model/cross.cpp
+          sc_models/model/top.cpp sc_models/model/blocks/rom.cpp sc_models/model/blocks/mtr2.cpp
+          sc_models/model/blocks/cr.cpp sc_models/model/blocks/distributor.cpp
+          sc_models/model/blocks/comparator.cpp
+  LINK raycross::architecture PkgConfig::SystemC)
+# The fast engine: the same model as exact recurrences, without threads.
+raycross_layer(engine
+  SOURCES sc_models/engine/fast_engine.cpp
+  LINK raycross::model)
+# The commands: run, sweep, scene, stability.
+raycross_layer(cli
+  SOURCES sc_models/cli/run.cpp sc_models/cli/sweep.cpp sc_models/cli/scene_command.cpp
+          sc_models/cli/stability.cpp
+  LINK raycross::engine)
 
-add_executable(raycross sc_models/main.cpp)
-target_link_libraries(raycross PRIVATE raycross_sc CLI11::CLI11)
+add_executable(raycross sc_models/cli/main.cpp)
+target_link_libraries(raycross PRIVATE raycross::cli CLI11::CLI11)
 
 if(RAYCROSS_TESTS)
   find_package(GTest REQUIRED)
@@ -83,44 +101,71 @@ if(RAYCROSS_TESTS)
   # One executable per block (SystemC elaborates once per process); ctest runs each TEST in a
   # fresh process through gtest_discover_tests.
   # The shared sc_main of every test executable, compiled once.
-  add_library(raycross_test_main OBJECT tb/test_main.cpp)
+  add_library(raycross_test_main OBJECT tb/common/test_main.cpp)
   target_link_libraries(raycross_test_main PRIVATE raycross_options GTest::gtest PkgConfig::SystemC)
-  function(raycross_test name)
-    add_executable(${name} tb/${name}.cpp ${ARGN})
-    target_link_libraries(${name} PRIVATE raycross_test_main raycross_sc GTest::gtest)
+  # raycross_test(FOLDER NAME unit|system LAYER): tb/FOLDER/NAME.cpp against its layer's library.
+  # A unit test runs in-process only; a system test also runs the raycross executable, which it
+  # then depends on (ctest -L unit runs without it).
+  function(raycross_test folder name label layer)
+    add_executable(${name} tb/${folder}/${name}.cpp)
+    target_link_libraries(${name} PRIVATE raycross_test_main raycross::${layer} GTest::gtest)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tb)
-    target_compile_definitions(${name} PRIVATE RAYCROSS_BINARY="$<TARGET_FILE:raycross>"
-                               RAYCROSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(${name} raycross)
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         PROPERTIES TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+    target_compile_definitions(${name} PRIVATE RAYCROSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(label STREQUAL "system")
+      target_compile_definitions(${name} PRIVATE RAYCROSS_BINARY="$<TARGET_FILE:raycross>")
+      add_dependencies(${name} raycross)
+    elseif(NOT label STREQUAL "unit")
+      message(FATAL_ERROR "raycross_test ${name}: label must be unit or system, not ${label}")
+    endif()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 120 LABELS ${label})
   endfunction()
 
-  raycross_test(test_scene)
-  raycross_test(test_scene_generate)
-  raycross_test(test_config)
-  raycross_test(test_rom)
-  raycross_test(test_mtr2)
-  raycross_test(test_to)
-  raycross_test(test_cr)
-  raycross_test(test_comparator)
-  raycross_test(test_cross)
-  raycross_test(test_fast_engine)
-  raycross_test(test_system)
-  raycross_test(test_cli)
-  raycross_test(test_sweep)
-  raycross_test(test_number_format)
-  raycross_test(test_divider)
-  raycross_test(test_exact_reference)
-  raycross_test(test_error_metrics)
-  raycross_test(test_paper_reproduction)
-  raycross_test(test_elaboration)
-  raycross_test(test_datapath)
-  raycross_test(test_stability)
-  raycross_test(test_stages)
-  raycross_test(test_bottleneck)
-  raycross_test(test_tracing)
-  raycross_test(test_input_limits)
+  raycross_test(datapath test_number_format unit datapath)
+  raycross_test(datapath test_divider unit input)
+  raycross_test(datapath test_datapath system cli)
+  raycross_test(datapath test_stages system cli)
+  raycross_test(input test_scene unit input)
+  raycross_test(input test_scene_generate system cli)
+  raycross_test(input test_config unit input)
+  raycross_test(input test_input_limits unit cli)
+  raycross_test(reference test_exact_reference unit reference)
+  raycross_test(reference test_error_metrics unit cli)
+  raycross_test(architecture test_elaboration system cli)
+  raycross_test(architecture test_bottleneck unit architecture)
+  raycross_test(model test_cross unit engine)
+  raycross_test(model test_tracing system cli)
+  raycross_test(model/blocks test_rom unit model)
+  raycross_test(model/blocks test_mtr2 unit model)
+  raycross_test(model/blocks test_to unit model)
+  raycross_test(model/blocks test_cr unit model)
+  raycross_test(model/blocks test_comparator unit model)
+  raycross_test(engine test_fast_engine unit engine)
+  raycross_test(cli test_cli system cli)
+  raycross_test(cli test_cli_errors system cli)
+  raycross_test(cli test_sweep system cli)
+  raycross_test(cli test_stability system cli)
+  raycross_test(cli test_system system cli)
+  raycross_test(cli test_paper_reproduction system cli)
+
+  # The layering itself: includes only point down (tb/layers/check_includes.cmake), and a
+  # kernel-free source that includes <systemc> does not compile while the fixed-point types do.
+  add_test(NAME Layers.IncludesPointDown
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/tb/layers/check_includes.cmake)
+  get_target_property(systemc_includes PkgConfig::SystemC INTERFACE_INCLUDE_DIRECTORIES)
+  set(kernel_free_compile ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -DSC_INCLUDE_FX
+      -include ${PROJECT_SOURCE_DIR}/sc_models/util/kernel_free.h -I${PROJECT_SOURCE_DIR}/sc_models)
+  foreach(dir ${systemc_includes})
+    list(APPEND kernel_free_compile -I${dir})
+  endforeach()
+  add_test(NAME Layers.KernelFreeCodeMayUseFixedPoint
+           COMMAND ${kernel_free_compile} ${PROJECT_SOURCE_DIR}/tb/layers/uses_fixed_point.cpp)
+  add_test(NAME Layers.KernelFreeCodeCannotIncludeTheKernel
+           COMMAND ${kernel_free_compile} ${PROJECT_SOURCE_DIR}/tb/layers/includes_kernel.cpp)
+  set_tests_properties(Layers.KernelFreeCodeCannotIncludeTheKernel PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(Layers.IncludesPointDown Layers.KernelFreeCodeMayUseFixedPoint
+                       Layers.KernelFreeCodeCannotIncludeTheKernel PROPERTIES LABELS unit)
 endif()
 
 # The loaders' fuzz target (docs/fuzzing.md). Everything is built with coverage, ASan and UBSan so
@@ -132,8 +177,8 @@ if(RAYCROSS_FUZZ)
   target_compile_options(raycross_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(raycross_options INTERFACE -fsanitize=address,undefined)
-  # sweep.cpp alone rather than raycross_sc: the SystemC modules would double the build time.
-  add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/sweep.cpp)
-  target_link_libraries(raycross_fuzz PRIVATE raycross_core)
+  # sweep.cpp alone rather than raycross::cli: the SystemC model would double the build time.
+  add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/cli/sweep.cpp)
+  target_link_libraries(raycross_fuzz PRIVATE raycross::architecture)
   target_link_options(raycross_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

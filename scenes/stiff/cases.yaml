@@ -1,5 +1,5 @@
 # The stiff and extreme cases `raycross stability` runs in every datapath format against the
-# exact reference (sc_models/stability.h). may_fail lists the formats whose error bound does
+# exact reference (sc_models/cli/stability.h). may_fail lists the formats whose error bound does
 # not hold on the case, and why; any other failure is a defect. A case with `rom` reads its
 # sin/cos from that table ROM (entries, word_frac_bits, interpolation), and its expected
 # results are the exact reference on the ROM's own values; the others use exact sin/cos.

@@ -1,6 +1,6 @@
 # Two cubes sharing the face x = 0: no ray passes between them, including rays in that plane
 # and rays 1e-12 to either side of it (which side wins is below the resolution of formats
-# narrower than fp64 at |O - P| ~ 1, but a hit it always is: tb/test_stability.cpp).
+# narrower than fp64 at |O - P| ~ 1, but a hit it always is: tb/cli/test_stability.cpp).
 objects:
   - {prototype: faces6, position: [-1, 0, 5]}
   - {prototype: faces6, position: [1, 0, 5]}

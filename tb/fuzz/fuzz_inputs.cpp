@@ -17,13 +17,13 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "config.h"
-#include "elaboration.h"
-#include "input_error.h"
-#include "key_override.h"
-#include "scene.h"
-#include "sweep.h"
-#include "yaml_input.h"
+#include "input/config.h"
+#include "architecture/elaboration.h"
+#include "util/input_error.h"
+#include "util/key_override.h"
+#include "input/scene.h"
+#include "cli/sweep.h"
+#include "util/yaml_input.h"
 
 // libsystemc.so refers to sc_main; the loaders never start SystemC.
 extern "C" int sc_main(int, char**) { return 0; }

@@ -1,0 +1,47 @@
+// Kernel of block ROM: the sin/cos source that MTR2 reads. Either ideal (sin/cos of the angle in
+// degrees, exact to double precision, with exact values at multiples of 90 degrees) or a table
+// of `entries` words over the full circle, an angle reading its nearest node, each word rounded
+// to `word_frac_bits` fractional bits with SystemC's sc_fix.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "datapath/rom_config.h"
+
+namespace raycross {
+
+struct SinCos {
+  double sin = 0.0;
+  double cos = 0.0;
+};
+
+// sin and cos of an angle in degrees, reduced exactly to [0, 90) so that sin(180) == 0 and
+// cos(90) == 0 hold bit for bit (std::sin(M_PI) does not).
+SinCos sincos_degrees(double degrees);
+
+class SinCosRom {
+ public:
+  explicit SinCosRom(const RomConfig& config);
+
+  // Table index an angle reads: round(angle / 360 * entries) wrapped into [0, entries).
+  std::uint32_t index_of(double degrees) const;
+  // With linear interpolation: the lower node and the fraction of the step beyond it, in
+  // [0, 1); an angle on a node has fraction 0 and reads that node's words unchanged.
+  std::uint32_t lower_node(double degrees, double& fraction) const;
+  bool linear() const { return m_linear; }
+  SinCos read(double degrees) const;
+
+  bool ideal() const { return m_ideal; }
+  std::uint32_t entries() const { return static_cast<std::uint32_t>(m_table.size()); }
+  // Step between table nodes in degrees (0 for the ideal ROM).
+  double step_degrees() const;
+
+ private:
+  bool m_ideal;
+  bool m_linear = false;
+  int m_word_frac_bits = 0;
+  std::vector<SinCos> m_table;
+};
+
+}  // namespace raycross

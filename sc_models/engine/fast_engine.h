@@ -1,0 +1,28 @@
+// The fast engine: the same model as the thread-per-block SystemC blocks (same kernels, same
+// timing contract as lane_stage.h, distributor.h and comparator.h), evaluated as exact
+// recurrences over the objects in dispatch order instead of as communicating threads.
+//
+// Why it is exact. Every block takes its transactions in order, and every time in the model is
+// a max of earlier times plus latencies: a block reads item k at max(item k written, itself
+// free); it writes item k at max(done, the reader took item k - depth). Each such term belongs
+// to an earlier object in dispatch order, so one pass over the objects computes every read,
+// write and completion time the threads would reach. tb/engine/test_fast_engine.cpp checks the two
+// engines agree cycle for cycle on randomised configurations.
+//
+// What it does not model: arbitration of shared ROM ports (lanes asking in the same cycle are
+// served in lane order, which needs time order, not object order) and VCD tracing. For those
+// the thread engine runs; `sim.engine: auto` picks this engine whenever it applies.
+#pragma once
+
+#include "input/config.h"
+#include "model/measurements.h"
+#include "model/model_context.h"
+
+namespace raycross {
+
+// Why the fast engine cannot run this configuration, or empty when it can.
+std::string fast_engine_unsupported(const Config& config, bool tracing);
+
+Measurements run_fast_engine(const ModelContext& ctx);
+
+}  // namespace raycross

@@ -1,0 +1,139 @@
+#include "model/blocks/comparator.h"
+
+#include <sstream>
+
+namespace raycross {
+
+Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
+                       sc_core::sc_semaphore* group_slots, RayOutcomes& outcomes)
+    : sc_core::sc_module(name),
+      result_in("result_in", static_cast<std::size_t>(ctx.plan.lanes)),
+      m_ctx(ctx),
+      m_group_slots(group_slots),
+      m_outcomes(outcomes),
+      m_tree("tree", static_cast<int>(ctx.timing.tree_latency()) + 1) {
+  SC_HAS_PROCESS(Comparator);
+  if (ctx.config.cross.comparator == ComparatorKind::tree) {
+    SC_THREAD(tree_collect_thread);
+    SC_THREAD(tree_merge_thread);
+  } else {
+    SC_THREAD(sequential_thread);
+  }
+  if (ctx.tracer) {
+    const std::string base = this->name();
+    ctx.tracer->add(m_group, base + ".group");
+    ctx.tracer->add(m_best_t, base + ".best_t");
+    ctx.tracer->add(m_best_object, base + ".best_object");
+    ctx.tracer->add(m_hits, base + ".hits");
+  }
+  m_group.set(-1);  // none resolved yet
+  m_best_object.set(-1);
+}
+
+ObjectResult Comparator::take(std::size_t lane, std::uint32_t ray, std::uint64_t object) {
+  const ObjectResult r = result_in[lane]->read();
+  if (r.job.ray != ray || r.job.object != object) {
+    std::ostringstream msg;
+    msg << "lane " << lane << " delivered " << r.job << ", expected ray " << ray << " object "
+        << object;
+    SC_REPORT_FATAL("raycross/comparator", msg.str().c_str());
+  }
+  return r;
+}
+
+void Comparator::show(const NearestHit& best) {
+  m_best_t.set(best.hit ? best.t : 0.0);
+  m_best_object.set(best.object);
+  m_hits.set(static_cast<std::int64_t>(best.hits));
+}
+
+void Comparator::group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best) {
+  m_group.set(static_cast<std::int64_t>(m_groups_resolved++));
+  if (m_group_slots) m_group_slots->post();
+  if (!last_of_ray) return;
+  m_outcomes.results[ray] = best;
+  m_outcomes.resolved_at[ray] = m_ctx.now();
+  m_outcomes.last_cycle = m_ctx.now();
+  ++m_outcomes.resolved;
+}
+
+void Comparator::resolve_without_groups() {
+  // No result will ever arrive: the rays are resolved by D1's K_gr = 0 alone.
+  const Cycles d1 = static_cast<Cycles>(m_ctx.config.cross.d1_latency);
+  if (d1 > 0) wait(m_ctx.cycles(d1));
+  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
+    m_outcomes.results[ray] = NearestHit{};
+    m_outcomes.resolved_at[ray] = m_ctx.now();
+    m_outcomes.last_cycle = m_ctx.now();
+    ++m_outcomes.resolved;
+  }
+}
+
+void Comparator::sequential_thread() {
+  const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
+  const std::uint64_t objects = m_ctx.scene.objects.size();
+  const std::uint64_t groups = group_count(objects, kpr);
+  const Cycles cmp = m_ctx.timing.cmp;
+  if (groups == 0) return resolve_without_groups();
+  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
+    NearestHit best;
+    show(best);
+    for (std::uint64_t g = 0; g < groups; ++g) {
+      const std::uint64_t first = g * kpr;
+      const std::uint64_t n = std::min(kpr, objects - first);
+      for (std::uint64_t j = 0; j < n; ++j) {
+        const ObjectResult r = take(static_cast<std::size_t>(j), ray, first + j);
+        wait(m_ctx.cycles(cmp));
+        stats.busy += cmp;
+        ++stats.items;
+        offer(best, static_cast<std::int64_t>(first + j), r.result);
+        show(best);
+      }
+      group_resolved(ray, g + 1 == groups, best);
+    }
+  }
+}
+
+void Comparator::tree_collect_thread() {
+  const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
+  const std::uint64_t objects = m_ctx.scene.objects.size();
+  const std::uint64_t groups = group_count(objects, kpr);
+  if (groups == 0) return resolve_without_groups();
+  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
+    for (std::uint64_t g = 0; g < groups; ++g) {
+      const std::uint64_t first = g * kpr;
+      const std::uint64_t n = std::min(kpr, objects - first);
+      GroupMin group;
+      group.ray = ray;
+      group.last_of_ray = g + 1 == groups;
+      // The tree's result does not depend on arrival order; offering in index order gives
+      // the same lowest-index tie-break as the tree's strict compares.
+      for (std::uint64_t j = 0; j < n; ++j) {
+        const ObjectResult r = take(static_cast<std::size_t>(j), ray, first + j);
+        offer(group.best, static_cast<std::int64_t>(first + j), r.result);
+        ++stats.items;
+      }
+      group.ready = m_ctx.now() + m_ctx.timing.tree_latency();
+      const Cycles before = m_ctx.now();
+      m_tree.write(group);
+      stats.stall_out += m_ctx.now() - before;
+      wait(m_ctx.cycles(1));  // one group enters the tree per cycle
+      ++stats.busy;
+    }
+  }
+}
+
+void Comparator::tree_merge_thread() {
+  NearestHit best;
+  for (;;) {
+    const GroupMin group = m_tree.read();
+    const Cycles now = m_ctx.now();
+    if (group.ready > now) wait(m_ctx.cycles(group.ready - now));
+    merge_later(best, group.best);
+    show(best);
+    group_resolved(group.ray, group.last_of_ray, best);
+    if (group.last_of_ray) best = NearestHit{};
+  }
+}
+
+}  // namespace raycross

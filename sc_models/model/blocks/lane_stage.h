@@ -1,0 +1,136 @@
+// The shared clocked wrapper of the lane blocks (MTR2, TO, CR): take a transaction from the
+// input FIFO, call the block's kernel, spend the block's cycles, push the result.
+//
+// Timing contract. process() returns the kernel's result with its latency L (cycles from
+// acceptance to the result) and initiation interval II (cycles before the next acceptance).
+// - Not pipelined (II == L): one transaction at a time; the block is busy for L cycles, then
+//   stalls while its output FIFO is full. Of L, the first `wait` cycles (MTR2 waiting for shared
+//   ROM ports to grant its reads) count as wait_rom, not busy: busy means working.
+// - Pipelined: a transaction is accepted every II cycles and leaves L cycles after acceptance,
+//   in order, at most one per cycle. The pipeline holds ceil(L / II) + 1 transactions; a full
+//   output fills it and then stalls the input (an elastic pipeline).
+// The simulator does O(1) work per transaction: it waits whole latencies, never clock edges.
+#pragma once
+
+#include <algorithm>
+#include <string>
+
+#include <systemc>
+
+#include "model/block_stats.h"
+#include "model/model_context.h"
+#include "model/stat_fifo.h"
+#include "model/transactions.h"
+
+namespace raycross {
+
+template <class In, class Out>
+class LaneStage : public sc_core::sc_module {
+ public:
+  sc_core::sc_fifo_in<In> in;
+  sc_core::sc_fifo_out<Out> out;
+  BlockStats stats;
+
+  struct Timed {
+    Out value;
+    Cycles latency = 1;
+    Cycles interval = 1;
+    Cycles wait = 0;  // of the latency, cycles spent waiting for ROM grants before any work
+  };
+
+ protected:
+  LaneStage(sc_core::sc_module_name name, const ModelContext& ctx, bool pipelined,
+            std::size_t pipeline_slots, bool traced)
+      : sc_core::sc_module(name),
+        in("in"),
+        out("out"),
+        m_ctx(ctx),
+        m_pipelined(pipelined),
+        m_in_flight(pipelined ? static_cast<int>(pipeline_slots) : 1) {
+    SC_HAS_PROCESS(LaneStage);
+    if (pipelined) {
+      SC_THREAD(accept_thread);
+      SC_THREAD(emit_thread);
+    } else {
+      SC_THREAD(sequential_thread);
+    }
+    if (traced) {
+      m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");
+      m_ctx.tracer->add(m_object, std::string(this->name()) + ".object");
+    }
+    m_object.set(-1);  // none yet
+  }
+
+  virtual Timed process(const In& input) = 0;
+
+  const ModelContext& m_ctx;
+
+ private:
+  struct InFlight {
+    Out value;
+    Cycles ready = 0;
+  };
+  friend std::ostream& operator<<(std::ostream& os, const InFlight&) { return os << "in-flight"; }
+
+  void sequential_thread() {
+    for (;;) {
+      const In input = in.read();
+      m_object.set(input_object(input));
+      const Timed r = process(input);
+      if (r.wait > 0) {
+        wait(m_ctx.cycles(r.wait));
+        stats.wait_rom += r.wait;
+      }
+      m_busy.set(true);
+      wait(m_ctx.cycles(r.latency - r.wait));
+      stats.busy += r.latency - r.wait;
+      m_busy.set(false);
+      const Cycles before = m_ctx.now();
+      out.write(r.value);
+      stats.stall_out += m_ctx.now() - before;
+      ++stats.items;
+    }
+  }
+
+  void accept_thread() {
+    for (;;) {
+      const In input = in.read();
+      m_object.set(input_object(input));
+      const Timed r = process(input);
+      const Cycles before = m_ctx.now();
+      m_in_flight.write({r.value, before + r.latency});
+      stats.stall_out += m_ctx.now() - before;
+      m_busy.set(++m_inside > 0);
+      wait(m_ctx.cycles(r.interval));
+      stats.busy += r.interval;
+    }
+  }
+
+  void emit_thread() {
+    Cycles next_slot = 0;  // at most one result leaves per cycle
+    for (;;) {
+      const InFlight item = m_in_flight.read();
+      const Cycles leave = std::max(item.ready, next_slot);
+      const Cycles now = m_ctx.now();
+      if (leave > now) wait(m_ctx.cycles(leave - now));
+      out.write(item.value);
+      next_slot = m_ctx.now() + 1;
+      m_busy.set(--m_inside > 0);
+      ++stats.items;
+    }
+  }
+
+  static std::int64_t input_object(const ObjectJob& j) { return j.object; }
+  template <class T>
+  static std::int64_t input_object(const T& t) {
+    return t.job.object;
+  }
+
+  bool m_pipelined;
+  sc_core::sc_fifo<InFlight> m_in_flight;
+  int m_inside = 0;
+  Traced<bool> m_busy;
+  Traced<std::int64_t> m_object;
+};
+
+}  // namespace raycross

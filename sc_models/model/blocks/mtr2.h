@@ -1,0 +1,30 @@
+// Block MTR2: builds the object's rotation matrix D (docs/format.md §1) from its three angles, whose
+// sin/cos it reads from the shared ROM.
+//
+// Timing contract. On accepting an object, MTR2 asks the ROM for three reads in that cycle;
+// the matrix is ready mtr2_compute() = 2*M1 + A1 cycles after the last read's data (see
+// rom.h for grants and contention). Not pipelined by default; `mtr2.pipelined` accepts one
+// object per cycle. The cycles a sequential MTR2 holds an object until its last read is granted
+// are its wait_rom, not busy (block_stats.h).
+#pragma once
+
+#include "model/blocks/lane_stage.h"
+#include "model/resource_reporter.h"
+#include "model/blocks/rom.h"
+#include "model/transactions.h"
+
+namespace raycross {
+
+class Mtr2 : public LaneStage<ObjectJob, MatrixJob>, public ResourceReporter {
+ public:
+  Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
+       bool traced);
+  ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
+
+ private:
+  Timed process(const ObjectJob& job) override;
+  Rom& m_rom;
+  std::size_t m_lane;
+};
+
+}  // namespace raycross

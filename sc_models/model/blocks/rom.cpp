@@ -1,0 +1,103 @@
+#include "model/blocks/rom.h"
+
+#include <algorithm>
+
+namespace raycross {
+
+Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
+    : sc_core::sc_module(name), m_ctx(ctx) {
+  SC_HAS_PROCESS(Rom);
+  if (m_ctx.timing.rom_ports > 0) SC_THREAD(arbiter_thread);
+  if (m_ctx.tracer) {
+    m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
+    SC_THREAD(trace_thread);
+  }
+}
+
+Cycles Rom::read(std::size_t lane, unsigned reads) {
+  if (m_ctx.timing.rom_ports == 0) {
+    // Every lane has a private ROM with a port per read: no contention, nothing to book.
+    stats.reads += reads;
+    stats.port_cycles_used += reads;
+    return m_ctx.now() + m_ctx.timing.rom_latency;
+  }
+  Request request{lane, reads, 0};
+  if (m_pending.empty()) m_requested.notify(sc_core::SC_ZERO_TIME);
+  m_pending.push_back(&request);
+  wait(m_granted);
+  return request.ready;
+}
+
+void Rom::arbiter_thread() {
+  for (;;) {
+    wait(m_requested);
+    // Let every process that still runs in this cycle ask first, so that the grants do not
+    // depend on the order in which the kernel happens to run the lanes.
+    while (sc_core::sc_pending_activity_at_current_time()) wait(sc_core::SC_ZERO_TIME);
+    std::sort(m_pending.begin(), m_pending.end(),
+              [](const Request* a, const Request* b) { return a->lane < b->lane; });
+    const Cycles now = m_ctx.now();
+    for (Request* r : m_pending) r->ready = book(now, r->reads);
+    m_pending.clear();
+    m_granted.notify();
+  }
+}
+
+Cycles Rom::book(Cycles now, unsigned reads) {
+  // Cycles before `now` can take no more grants.
+  while (m_base < now && !m_used.empty()) {
+    m_used.pop_front();
+    ++m_base;
+  }
+  if (m_used.empty()) m_base = now;
+  stats.reads += reads;
+  const std::uint32_t ports = static_cast<std::uint32_t>(m_ctx.timing.rom_ports);
+  Cycles cycle = now;
+  Cycles last = now;
+  unsigned left = reads;
+  while (left > 0) {
+    const std::size_t slot = static_cast<std::size_t>(cycle - m_base);
+    if (slot >= m_used.size()) m_used.resize(slot + 1, 0);
+    const std::uint32_t granted = std::min<std::uint32_t>(ports - m_used[slot], left);
+    if (granted > 0) {
+      m_used[slot] += granted;
+      left -= granted;
+      last = cycle;
+      stats.port_cycles_used += granted;
+      stats.wait_cycles += granted * (cycle - now);
+      stats.max_wait = std::max<std::uint64_t>(stats.max_wait, cycle - now);
+      if (m_ctx.tracer) {
+        const std::uint32_t in_use = m_trace_plan[cycle] += granted;
+        if (cycle == now) m_ports_in_use.set(in_use);
+      }
+    }
+    ++cycle;
+  }
+  if (m_ctx.tracer) m_booked.notify(sc_core::SC_ZERO_TIME);
+  return last + m_ctx.timing.rom_latency;
+}
+
+void Rom::trace_thread() {
+  // Replays the grant calendar into the VCD; a cycle's entry stays until time has passed it,
+  // because lanes may still book reads in the cycle being shown.
+  for (;;) {
+    const Cycles now = m_ctx.now();
+    while (!m_trace_plan.empty() && m_trace_plan.begin()->first < now)
+      m_trace_plan.erase(m_trace_plan.begin());
+    if (m_trace_plan.empty()) {
+      m_ports_in_use.set(0);
+      wait(m_booked);
+      continue;
+    }
+    const auto first = m_trace_plan.begin();
+    if (first->first > now) {
+      m_ports_in_use.set(0);
+      wait(m_ctx.cycles(first->first - now));
+      continue;
+    }
+    m_ports_in_use.set(first->second);
+    wait(m_ctx.cycles(1));
+  }
+}
+
+}  // namespace raycross

@@ -1,0 +1,65 @@
+// Block ROM: the sin/cos tables MTR2 reads, shared by all lanes.
+//
+// Timing contract. The ROM grants up to `rom.ports` reads per cycle; a read granted in cycle c
+// delivers its (sin, cos) pair at c + `rom.latency`. One object needs three reads (psi, theta,
+// gamma), six with linear interpolation (two nodes per angle, then M1 + A1 after the data).
+// Lanes asking in the same cycle contend and are served in lane order (lane 0 first);
+// reads that do not fit go to the next cycles with a free port, after those already granted.
+// `rom.ports` = 0 gives every lane a private three-port ROM: no contention.
+// Arbitration runs once per cycle in which someone asks, after every request of that cycle is
+// in, and books a grant calendar: no process wakes on idle cycles.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <vector>
+
+#include <systemc>
+
+#include "model/model_context.h"
+#include "model/resource_reporter.h"
+
+namespace raycross {
+
+struct RomStats {
+  std::uint64_t reads = 0;
+  std::uint64_t port_cycles_used = 0;  // read slots granted (one port for one cycle each)
+  std::uint64_t wait_cycles = 0;       // sum over reads of grant cycle - request cycle
+  std::uint64_t max_wait = 0;
+};
+
+class Rom : public sc_core::sc_module, public ResourceReporter {
+ public:
+  Rom(sc_core::sc_module_name name, const ModelContext& ctx);
+
+  // Called from a lane's thread: asks for `reads` reads in the current cycle and returns, in
+  // the same cycle, the cycle at which the last one's data is ready.
+  Cycles read(std::size_t lane, unsigned reads);
+  // The (sin, cos) pairs the reads return for an object.
+  const PoseSinCos& lookup(std::uint32_t object) const { return m_ctx.lookups[object]; }
+
+  RomStats stats;
+  ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }
+
+ private:
+  struct Request {
+    std::size_t lane;
+    unsigned reads;
+    Cycles ready;
+  };
+  void arbiter_thread();
+  void trace_thread();
+  Cycles book(Cycles now, unsigned reads);
+
+  const ModelContext& m_ctx;
+  Cycles m_base = 0;                // cycle of m_used.front()
+  std::deque<std::uint32_t> m_used; // ports granted per cycle from m_base on
+  // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
+  std::map<Cycles, std::uint32_t> m_trace_plan;
+  std::vector<Request*> m_pending;  // requests of the current cycle
+  sc_core::sc_event m_requested, m_granted, m_booked;
+  Traced<std::uint32_t> m_ports_in_use;
+};
+
+}  // namespace raycross

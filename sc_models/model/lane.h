@@ -1,0 +1,49 @@
+// One of the parallel lanes of CROSS: MTR2 -> TO -> CR, joined by FIFOs, fed by the
+// distributor through job_fifo and read by the comparator through result_fifo. A lane holds
+// only the blocks the elaboration plan builds (elaboration.h): without MTR2, TO reads the job
+// FIFO and uses the scene's constant matrix; without TO, CR reads the job FIFO.
+#pragma once
+
+#include <memory>
+
+#include "model/blocks/cr.h"
+#include "model/blocks/mtr2.h"
+#include "model/resource_reporter.h"
+#include "model/stat_fifo.h"
+#include "model/blocks/to.h"
+
+namespace raycross {
+
+class Lane : public sc_core::sc_module, public ResourceReporter {
+ public:
+  Lane(sc_core::sc_module_name name, std::size_t index, const ModelContext& ctx, Rom* rom);
+
+  StatFifo<ObjectJob> job_fifo;
+  std::unique_ptr<Mtr2> mtr2;
+  std::unique_ptr<StatFifo<MatrixJob>> matrix_fifo;
+  std::unique_ptr<To> to;                  // after MTR2
+  std::unique_ptr<ToConstant> to_constant;  // MTR2 elided: the scene's constant D
+  std::unique_ptr<StatFifo<LocalRayJob>> local_ray_fifo;
+  std::unique_ptr<Cr> cr;                  // after TO
+  std::unique_ptr<CrDirect> cr_direct;      // TO elided
+  StatFifo<ObjectResult> result_fifo;
+
+  const std::size_t index;
+
+  // Statistics of the blocks as built (zero for an elided block).
+  BlockStats mtr2_stats() const { return mtr2 ? mtr2->stats : BlockStats{}; }
+  BlockStats to_stats() const;
+  BlockStats cr_stats() const { return cr ? cr->stats : cr_direct->stats; }
+  int matrix_fifo_high_water() const { return matrix_fifo ? matrix_fifo->high_water() : 0; }
+  int local_ray_fifo_high_water() const {
+    return local_ray_fifo ? local_ray_fifo->high_water() : 0;
+  }
+
+  // The lane's FIFOs (its blocks report their own resources).
+  ResourceCount resources() const override;
+
+ private:
+  const ModelContext& m_ctx;
+};
+
+}  // namespace raycross

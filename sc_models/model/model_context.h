@@ -1,0 +1,59 @@
+// What every block of one elaborated model shares: the resolved config, the scene with its
+// per-object ROM lookups, the elaboration plan (what is built), the block timings of that
+// architecture, the length of a cycle in kernel time and the tracer (null when off).
+//
+// `period` is only how the kernel counts cycles (Top uses a fixed one, simulation_period() in
+// top.h): clock_period_ns never reaches the kernel, so cycle counts cannot depend on it.
+#pragma once
+
+#include <vector>
+
+#include <systemc>
+
+#include "input/config.h"
+#include "input/configured_datapath.h"
+#include "architecture/elaboration.h"
+#include "reference/reference.h"
+#include "input/scene.h"
+#include "architecture/timing.h"
+#include "model/tracing.h"
+
+namespace raycross {
+
+struct ModelContext {
+  ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
+      : config(c),
+        scene(s),
+        lookups(rom_lookups(s, rom)),
+        plan(plan_elaboration(c, s, lookups)),
+        datapath(raycross::datapath(built(config, plan))),
+        timing(config, plan),
+        period(clock) {}
+
+  // The configuration as built: the user's, with the fixed-point words the plan chose.
+  static const Config& built(Config& c, const ElaborationPlan& p) {
+    for (Stage s : kStages) c.stages[index(s)].format.int_bits = p.int_bits[index(s)];
+    return c;
+  }
+
+  Config config;
+  const Scene& scene;
+  std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
+  ElaborationPlan plan;
+  Datapath datapath;  // its stages' formats and the divider
+  BlockTiming timing;
+  sc_core::sc_time period;  // one cycle of kernel time
+  Tracer* tracer = nullptr;
+  std::vector<bool> traced_lanes;   // per lane: is it in the VCD
+
+  Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
+  // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
+  sc_core::sc_time cycles(Cycles n) const {
+    return sc_core::sc_time::from_value(n * period.value());
+  }
+  bool lane_traced(std::size_t lane) const {
+    return tracer && lane < traced_lanes.size() && traced_lanes[lane];
+  }
+};
+
+}  // namespace raycross

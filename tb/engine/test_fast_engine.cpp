@@ -1,0 +1,174 @@
+// The fast engine against the thread-per-block SystemC model: on randomised configurations and
+// scenes, both must give the same results and the same cycles, block statistics and FIFO
+// high-water marks, down to the last cycle.
+#include <random>
+
+#include "common/bench.h"
+#include "engine/fast_engine.h"
+#include "model/top.h"
+
+namespace raycross {
+namespace {
+
+Config random_config(std::mt19937& rng) {
+  auto pick = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  Config c = tb::timing_config();
+  c.kpr = pick(1, 9);
+  c.fifo_depth = pick(1, 3);
+  c.latency.mul = pick(1, 4);
+  c.latency.add = pick(1, 3);
+  c.latency.div = pick(1, 12);
+  c.latency.cmp = pick(1, 3);
+  c.rom.latency = pick(1, 3);
+  c.rom.ports = 0;
+  c.mtr2.pipelined = pick(0, 1) == 1;
+  c.to.pipelined = pick(0, 1) == 1;
+  c.cr.timing = pick(0, 1) ? CrTiming::pipelined : CrTiming::sequential;
+  c.cross.comparator = pick(0, 1) ? ComparatorKind::tree : ComparatorKind::sequential;
+  c.cross.distribution_width = pick(1, 4);
+  c.cross.group_overhead = pick(0, 3);
+  c.cross.groups_in_flight = pick(0, 3);
+  c.cross.d1_latency = pick(0, 5);
+  c.prune = pick(0, 1) == 1;  // both the full and the scene-driven architecture
+  c.divider.cross_multiply = pick(0, 3) == 0;
+  return c;
+}
+
+Scene random_scene(std::mt19937& rng) {
+  auto pick = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  Scene s;
+  s.file = "random";
+  for (int faces : {6, 7, 9, 14}) s.prototypes.push_back(tb::padded_box(static_cast<std::size_t>(faces)));
+  const int objects = pick(1, 40);
+  // Scenes that let elaboration drop blocks: one pose for all (no ROM, no MTR2), and
+  // identity poses (no TO either).
+  const int kind = pick(0, 2);
+  const bool zero_angles = kind >= 1, at_origin = kind == 2;
+  for (int i = 0; i < objects; ++i) {
+    Object o;
+    o.prototype = static_cast<std::uint32_t>(pick(0, 3));
+    o.position = {pick(-2, 2) * 0.5, pick(-2, 2) * 0.5, 4.0 + 3.0 * i};
+    o.angles_deg = {15.0 * pick(0, 23), 15.0 * pick(0, 23), 15.0 * pick(0, 23)};
+    if (zero_angles) o.angles_deg = {0, 0, 0};
+    if (at_origin) o.position = {0, 0, 0};
+    s.objects.push_back(o);
+  }
+  const int rays = pick(1, 4);
+  for (int r = 0; r < rays; ++r)
+    s.rays.push_back({{0.1 * r, 0.05 * r, at_origin ? -20.0 : 0.0},
+                      {0.02 * pick(-2, 2), 0.01 * r, 1}});
+  return s;
+}
+
+void expect_same_stats(const BlockStats& fast, const BlockStats& threads, const std::string& what) {
+  EXPECT_EQ(fast.busy, threads.busy) << what;
+  EXPECT_EQ(fast.stall_out, threads.stall_out) << what;
+  EXPECT_EQ(fast.wait_rom, threads.wait_rom) << what;
+  EXPECT_EQ(fast.items, threads.items) << what;
+}
+
+class FastEngine : public ::testing::TestWithParam<int> {};
+
+TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
+  std::mt19937 rng(static_cast<unsigned>(GetParam()) * 7919u + 1u);
+  const Config config = random_config(rng);
+  const Scene scene = random_scene(rng);
+  ASSERT_EQ(fast_engine_unsupported(config, false), "");
+
+  Top top("top", config, scene);
+  top.simulate();
+  const Measurements threads = top.measurements();
+  const Measurements fast = run_fast_engine(top.context());
+
+  SCOPED_TRACE(::testing::Message()
+               << "kpr " << config.kpr << " fifo " << config.fifo_depth << " mtr2p "
+               << config.mtr2.pipelined << " top " << config.to.pipelined << " crp "
+               << (config.cr.timing == CrTiming::pipelined) << " tree "
+               << (config.cross.comparator == ComparatorKind::tree) << " width "
+               << config.cross.distribution_width << " overhead " << config.cross.group_overhead
+               << " in_flight " << config.cross.groups_in_flight << " objects "
+               << scene.objects.size() << " rays " << scene.rays.size());
+  EXPECT_EQ(fast.outcomes.last_cycle, threads.outcomes.last_cycle);
+  EXPECT_EQ(fast.outcomes.resolved_at, threads.outcomes.resolved_at);
+  EXPECT_EQ(fast.groups, threads.groups);
+  // The upper bound that sizes the trace's time axis holds on every configuration.
+  EXPECT_LE(threads.outcomes.last_cycle, run_cycle_bound(top.context()));
+  ASSERT_EQ(fast.outcomes.results.size(), threads.outcomes.results.size());
+  for (std::size_t r = 0; r < fast.outcomes.results.size(); ++r) {
+    const NearestHit& a = fast.outcomes.results[r];
+    const NearestHit& b = threads.outcomes.results[r];
+    EXPECT_EQ(a.hit, b.hit) << r;
+    EXPECT_EQ(a.object, b.object) << r;
+    EXPECT_EQ(a.face, b.face) << r;
+    EXPECT_EQ(a.t, b.t) << r;
+    EXPECT_EQ(a.hits, b.hits) << r;
+    EXPECT_EQ(a.inside, b.inside) << r;
+  }
+  expect_same_stats(fast.distributor, threads.distributor, "distributor");
+  expect_same_stats(fast.comparator, threads.comparator, "comparator");
+  EXPECT_EQ(fast.rom.reads, threads.rom.reads);
+  ASSERT_EQ(fast.lanes.size(), threads.lanes.size());
+  for (std::size_t j = 0; j < fast.lanes.size(); ++j) {
+    const std::string lane = "lane " + std::to_string(j);
+    expect_same_stats(fast.lanes[j].mtr2, threads.lanes[j].mtr2, lane + " mtr2");
+    expect_same_stats(fast.lanes[j].to, threads.lanes[j].to, lane + " to");
+    expect_same_stats(fast.lanes[j].cr, threads.lanes[j].cr, lane + " cr");
+    EXPECT_EQ(fast.lanes[j].job_fifo_high_water, threads.lanes[j].job_fifo_high_water) << lane;
+    EXPECT_EQ(fast.lanes[j].matrix_fifo_high_water, threads.lanes[j].matrix_fifo_high_water) << lane;
+    EXPECT_EQ(fast.lanes[j].local_ray_fifo_high_water, threads.lanes[j].local_ray_fifo_high_water)
+        << lane;
+    EXPECT_EQ(fast.lanes[j].result_fifo_high_water, threads.lanes[j].result_fifo_high_water) << lane;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngine, ::testing::Range(0, 200));
+
+// No objects, no groups: both engines resolve every ray when D1 is done. The fast engine
+// answered 0 cycles where the threads deadlocked.
+void expect_engines_agree_without_objects(const Config& config) {
+  Scene scene = tb::cube_row_scene(0, 6, 4);
+  Top top("top", config, scene);
+  top.simulate();
+  const Measurements threads = top.measurements();
+  const Measurements fast = run_fast_engine(top.context());
+  const Cycles d1 = static_cast<Cycles>(config.cross.d1_latency);
+  EXPECT_EQ(threads.outcomes.last_cycle, d1);
+  EXPECT_EQ(fast.outcomes.last_cycle, d1);
+  EXPECT_EQ(fast.outcomes.resolved, 4u);
+  EXPECT_EQ(fast.outcomes.resolved_at, threads.outcomes.resolved_at);
+  EXPECT_EQ(fast.groups, 0u);
+  expect_same_stats(fast.distributor, threads.distributor, "distributor");
+  expect_same_stats(fast.comparator, threads.comparator, "comparator");
+  ASSERT_EQ(fast.lanes.size(), threads.lanes.size());
+  for (std::size_t j = 0; j < fast.lanes.size(); ++j)
+    expect_same_stats(fast.lanes[j].cr, threads.lanes[j].cr, "cr");
+}
+
+TEST(FastEngineEmptyScene, SequentialComparatorAgreesWithTheThreads) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.kpr = 3;
+  expect_engines_agree_without_objects(c);
+}
+
+TEST(FastEngineEmptyScene, TreeComparatorOneGroupInFlightAgreesWithTheThreads) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  c.kpr = 5;
+  c.prune = true;
+  c.cross.comparator = ComparatorKind::tree;
+  c.cross.groups_in_flight = 1;
+  expect_engines_agree_without_objects(c);
+}
+
+TEST(FastEngineSupport, SharedRomPortsAndTracingNeedThreads) {
+  Config c = tb::timing_config();
+  c.rom.ports = 0;
+  EXPECT_EQ(fast_engine_unsupported(c, false), "");
+  EXPECT_NE(fast_engine_unsupported(c, true), "");
+  c.rom.ports = 2;
+  EXPECT_NE(fast_engine_unsupported(c, false), "");
+}
+
+}  // namespace
+}  // namespace raycross

@@ -1,0 +1,216 @@
+// Block CR: the per-face plane test (kernel) and the module's timing (sequential and
+// pipelined), with random back-pressure changing only timing.
+#include <cmath>
+#include <limits>
+
+#include "common/bench.h"
+#include "model/blocks/cr.h"
+
+namespace raycross {
+namespace {
+
+using tb::box_prototype;
+
+const Prototype kCube = box_prototype("cube", 1, 1, 1);  // faces +x -x +y -y +z -z
+
+CrResult test(glm::dvec3 o, glm::dvec3 v) { return cr_test(kCube, LocalRay{o, v}); }
+
+TEST(CrKernel, AxisAlignedHitEntersThroughMinusX) {
+  const CrResult r = test({-5, 0, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.gin, 1);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_FALSE(r.inside);
+}
+
+TEST(CrKernel, ParallelOutsideSlabMisses) {
+  EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross);
+}
+
+TEST(CrKernel, RayInFacePlaneCountsAsInside) {
+  const CrResult r = test({-5, 1, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);
+  // Variant where the face giving dev = 0, div = 0 is the last one tested (-z).
+  const CrResult b = test({-5, 0, -1}, {1, 0, 0});
+  EXPECT_TRUE(b.cross);
+  EXPECT_EQ(b.t0, 4.0);
+}
+
+TEST(CrKernel, RayAlongEdgeHits) {
+  const CrResult r = test({-5, 1, 1}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+}
+
+TEST(CrKernel, VertexTieKeepsFirstFaceInOrder) {
+  const CrResult r = test({-5, -5, -5}, {1, 1, 1});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);  // -x comes before -y and -z
+  const CrResult y_first = test({-5, -5, -6}, {1, 1, 1});  // -x and -y tie, -z is later
+  EXPECT_EQ(y_first.gin, 5);                               // t = 5 through -z wins
+}
+
+TEST(CrKernel, GrazingAnEdgeIsAMiss) {
+  // t_in = t_out = 2 exactly: strict t_in < t_out rejects it.
+  EXPECT_FALSE(test({-3, -1, 0}, {1, 1, 0}).cross);
+}
+
+TEST(CrKernel, OriginOnEntryFaceHitsAtZero) {
+  const CrResult r = test({-1, 0, 0}, {1, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 0.0);
+  EXPECT_EQ(r.gin, 1);
+}
+
+TEST(CrKernel, OriginInsideIsNotAHit) {
+  const CrResult r = test({0, 0, 0}, {1, 0, 0});
+  EXPECT_FALSE(r.cross);
+  EXPECT_TRUE(r.inside);
+  EXPECT_EQ(r.gin, -1);
+}
+
+TEST(CrKernel, ObjectBehindTheRayMisses) {
+  const CrResult r = test({5, 0, 0}, {1, 0, 0});
+  EXPECT_FALSE(r.cross);
+  EXPECT_FALSE(r.inside);
+}
+
+TEST(CrKernel, NegativeZeroDirectionComponentsBehaveAsZero) {
+  const CrResult r = test({-5, 0, 0}, {1, -0.0, -0.0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 4.0);
+  EXPECT_EQ(r.gin, 1);
+}
+
+TEST(CrKernel, UnnormalisedDirectionScalesT) {
+  const CrResult r = test({-5, 0, 0}, {4, 0, 0});
+  EXPECT_TRUE(r.cross);
+  EXPECT_EQ(r.t0, 1.0);
+}
+
+TEST(CrKernel, NanInTheRayIsAMiss) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(test({-5, nan, 0}, {1, 0, 0}).cross);
+  EXPECT_FALSE(test({-5, 0, 0}, {1, nan, 0}).cross);
+}
+
+TEST(CrKernel, InfiniteOriginGivesNoHit) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(test({-inf, 0, 0}, {1, 0, 0}).cross);  // t = inf - inf style NaN or inf bounds
+}
+
+// --- SystemC module ----------------------------------------------------------------------
+
+Config cr_config(CrTiming timing) {
+  Config c = tb::timing_config();
+  c.cr.timing = timing;
+  return c;
+}
+
+std::vector<LocalRayJob> alternating_jobs(std::size_t n) {
+  std::vector<LocalRayJob> jobs;
+  for (std::size_t i = 0; i < n; ++i) {
+    LocalRayJob j;
+    j.job = {0, static_cast<std::uint32_t>(i), 0};
+    // Alternate hits (t = 4 + i) and misses so results are distinguishable.
+    j.ray = i % 2 == 0 ? LocalRay{{-5.0 - static_cast<double>(i), 0, 0}, {1, 0, 0}}
+                       : LocalRay{{-5, 3, 0}, {1, 0, 0}};
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+// Source -> FIFO -> CR -> FIFO -> sink, over 64 cubes (the jobs name objects 0..n-1).
+struct CrHarness {
+  CrHarness(CrTiming timing, std::size_t n, int fifo_depth, tb::Pacer src_pace = {0, 0},
+            tb::Pacer sink_pace = {0, 0})
+      : config(cr_config(timing)),
+        scene(tb::cube_row_scene(64)),
+        rom(config.rom),
+        ctx(config, scene, rom, tb::period()),
+        src("src", ctx, alternating_jobs(n), src_pace),
+        in_fifo("in_fifo", fifo_depth),
+        out_fifo("out_fifo", fifo_depth),
+        cr("cr", ctx, false),
+        sink("sink", ctx, sink_pace) {
+    src.out(in_fifo);
+    cr.in(in_fifo);
+    cr.out(out_fifo);
+    sink.in(out_fifo);
+  }
+
+  void expect_results(std::size_t n) const {
+    ASSERT_EQ(sink.items.size(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(sink.items[i].job.object, i);
+      EXPECT_EQ(sink.items[i].result.cross, i % 2 == 0) << i;
+      if (i % 2 == 0) {
+        EXPECT_EQ(sink.items[i].result.t0, 4.0 + static_cast<double>(i));
+        EXPECT_EQ(sink.items[i].result.gin, 1);
+      }
+    }
+  }
+
+  Config config;
+  Scene scene;
+  SinCosRom rom;
+  ModelContext ctx;
+  tb::Source<LocalRayJob> src;
+  sc_core::sc_fifo<LocalRayJob> in_fifo;
+  sc_core::sc_fifo<ObjectResult> out_fifo;
+  Cr cr;
+  tb::Sink<ObjectResult> sink;
+};
+
+TEST(CrModule, SequentialTakesFacesTimesFaceLatencyPlusDecision) {
+  CrHarness h(CrTiming::sequential, 3, 2);
+  // Face: P0BL (3 + 2*2) + add 2 + div 7 + cmp 1 = 17; six faces, then one compare.
+  ASSERT_EQ(h.ctx.timing.cr_face(), 17u);
+  const std::uint64_t latency = 6 * 17 + 1;
+  sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
+  h.expect_results(3);
+  EXPECT_EQ(h.sink.received_at, (std::vector<std::uint64_t>{latency, 2 * latency, 3 * latency}));
+  EXPECT_EQ(h.cr.stats.busy, 3 * latency);
+  EXPECT_EQ(h.cr.stats.items, 3u);
+}
+
+TEST(CrModule, PipelinedAcceptsAnObjectEveryFaceCountCycles) {
+  CrHarness h(CrTiming::pipelined, 4, 2);
+  const std::uint64_t latency = 17 + (6 - 1) + 1;
+  sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
+  h.expect_results(4);
+  EXPECT_EQ(h.sink.received_at, (std::vector<std::uint64_t>{latency, latency + 6, latency + 12,
+                                                            latency + 18}));
+  EXPECT_EQ(h.cr.stats.busy, 4u * 6u);
+}
+
+class CrBackPressure : public ::testing::TestWithParam<CrTiming> {};
+
+TEST_P(CrBackPressure, RandomPacingChangesOnlyTiming) {
+  const std::size_t n = 40;
+  CrHarness h(GetParam(), n, 1, tb::Pacer(7, 60), tb::Pacer(11, 300));
+  sc_core::sc_start(sc_core::sc_time(1e6, sc_core::SC_NS));
+  h.expect_results(n);
+  const std::uint64_t latency = h.ctx.timing.cr_latency(6);
+  const std::uint64_t interval = h.ctx.timing.cr_interval(6);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Never earlier than the block allows: latency after the job was offered,
+    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[i] + latency) << i;
+    // ...and never faster than one interval per object since the first was offered.
+    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[0] + latency + i * interval) << i;
+  }
+  // The sink's pauses exceed the block's pace, so the block must have stalled on its output.
+  EXPECT_GT(h.cr.stats.stall_out, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure,
+                         ::testing::Values(CrTiming::sequential, CrTiming::pipelined),
+                         [](const auto& info) {
+                           return info.param == CrTiming::pipelined ? "pipelined" : "sequential";
+                         });
+
+}  // namespace
+}  // namespace raycross

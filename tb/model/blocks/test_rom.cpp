@@ -1,0 +1,249 @@
+// Block ROM: sin/cos values (ideal and table, index rounding and wrap, word quantisation) and
+// the shared-port arbitration (lane order, contention, latency).
+#include <cmath>
+
+#include "common/bench.h"
+#include "model/blocks/rom.h"
+
+namespace raycross {
+namespace {
+
+TEST(SinCosDegrees, QuarterTurnsAreExact) {
+  const double angles[] = {0, 90, 180, 270, 360, -90, -180, 450, 720, -720};
+  const double sines[] = {0, 1, 0, -1, 0, -1, 0, 1, 0, 0};
+  const double cosines[] = {1, 0, -1, 0, 1, 0, -1, 0, 1, 1};
+  for (int i = 0; i < 10; ++i) {
+    const SinCos sc = sincos_degrees(angles[i]);
+    EXPECT_EQ(sc.sin, sines[i]) << angles[i];
+    EXPECT_EQ(sc.cos, cosines[i]) << angles[i];
+    EXPECT_FALSE(std::signbit(sc.sin) && sc.sin == 0.0) << "no -0.0 at " << angles[i];
+    EXPECT_FALSE(std::signbit(sc.cos) && sc.cos == 0.0) << "no -0.0 at " << angles[i];
+  }
+}
+
+TEST(SinCosDegrees, AgreesWithLibmWithinAnUlpOrTwo) {
+  for (double a = -725.0; a <= 725.0; a += 0.37) {
+    const SinCos sc = sincos_degrees(a);
+    const double rad = a * 3.14159265358979323846 / 180.0;
+    EXPECT_NEAR(sc.sin, std::sin(rad), 1e-14) << a;
+    EXPECT_NEAR(sc.cos, std::cos(rad), 1e-14) << a;
+    EXPECT_NEAR(sc.sin * sc.sin + sc.cos * sc.cos, 1.0, 4e-16) << a;
+  }
+}
+
+TEST(SinCosDegrees, TinyNegativeAngleWrapsToZero) {
+  const SinCos sc = sincos_degrees(-1e-300);
+  EXPECT_EQ(sc.cos, 1.0);
+  EXPECT_LE(std::fabs(sc.sin), 1e-300);
+}
+
+RomConfig table(int entries, int frac_bits = 0) {
+  RomConfig c;
+  c.values = RomValues::table;
+  c.entries = entries;
+  c.word_frac_bits = frac_bits;
+  return c;
+}
+
+TEST(SinCosTable, IndexRoundsToNearestNodeAndWraps) {
+  const SinCosRom rom(table(8));  // 45-degree step
+  EXPECT_EQ(rom.index_of(0), 0u);
+  EXPECT_EQ(rom.index_of(22.4), 0u);
+  EXPECT_EQ(rom.index_of(22.6), 1u);
+  EXPECT_EQ(rom.index_of(359.0), 0u);  // wraps: entry 8 is entry 0
+  EXPECT_EQ(rom.index_of(360.0), 0u);
+  EXPECT_EQ(rom.index_of(-45.0), 7u);
+  EXPECT_EQ(rom.index_of(-180.0), 4u);
+  EXPECT_EQ(rom.index_of(-0.0), 0u);
+  EXPECT_EQ(rom.index_of(725.0), 0u);
+  EXPECT_DOUBLE_EQ(rom.step_degrees(), 45.0);
+}
+
+TEST(SinCosTable, NodesOnQuarterTurnsHoldExactValues) {
+  const SinCosRom rom(table(4096));
+  EXPECT_EQ(rom.read(90).sin, 1.0);
+  EXPECT_EQ(rom.read(90).cos, 0.0);
+  EXPECT_EQ(rom.read(180).sin, 0.0);
+  EXPECT_EQ(rom.read(180).cos, -1.0);
+}
+
+TEST(SinCosTable, QuantisedAngleReadsTheNodeValue) {
+  const SinCosRom rom(table(360));  // one-degree nodes
+  const SinCos node = sincos_degrees(17.0);
+  EXPECT_EQ(rom.read(17.3).sin, node.sin);
+  EXPECT_EQ(rom.read(16.7).cos, node.cos);
+}
+
+TEST(SinCosTable, WordsAreRoundedToTheirFractionalBits) {
+  const SinCosRom rom(table(360, 8));
+  for (double a = 0; a < 360; a += 7) {
+    const SinCos exact = sincos_degrees(a);
+    const SinCos word = rom.read(a);
+    EXPECT_EQ(word.sin * 256.0, std::nearbyint(word.sin * 256.0)) << a;
+    EXPECT_LE(std::fabs(word.sin - exact.sin), 0.5 / 256.0 + 1e-15) << a;
+    EXPECT_LE(std::fabs(word.cos - exact.cos), 0.5 / 256.0 + 1e-15) << a;
+  }
+}
+
+TEST(SinCosRomIdeal, ReadsExactValues) {
+  const SinCosRom rom(RomConfig{});
+  EXPECT_TRUE(rom.ideal());
+  EXPECT_EQ(rom.read(33.3).sin, sincos_degrees(33.3).sin);
+}
+
+// --- SystemC module: port arbitration -----------------------------------------------------
+
+// Each requester asks for `reads` reads at a given cycle and records when its data is ready.
+class Requester : public sc_core::sc_module {
+ public:
+  Requester(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
+            std::uint64_t at, unsigned reads)
+      : sc_core::sc_module(name), m_ctx(ctx), m_rom(rom), m_lane(lane), m_at(at), m_reads(reads) {
+    SC_HAS_PROCESS(Requester);
+    SC_THREAD(thread);
+  }
+  std::uint64_t ready = 0;
+  std::uint64_t asked_at = 0;
+
+ private:
+  void thread() {
+    wait(m_ctx.cycles(m_at));
+    asked_at = m_ctx.now();
+    ready = m_rom.read(m_lane, m_reads);
+    EXPECT_EQ(m_ctx.now(), asked_at) << "a read request takes no simulated time";
+  }
+  const ModelContext& m_ctx;
+  Rom& m_rom;
+  std::size_t m_lane;
+  std::uint64_t m_at;
+  unsigned m_reads;
+};
+
+Config rom_config(int ports, int latency) {
+  Config c = tb::timing_config();
+  c.rom.ports = ports;
+  c.rom.latency = latency;
+  return c;
+}
+
+struct RomBench {
+  explicit RomBench(int ports, int latency = 2) : config(rom_config(ports, latency)) {}
+  Config config;
+  Scene scene = tb::cube_row_scene(1);
+  SinCosRom values{config.rom};
+  ModelContext ctx{config, scene, values, tb::period()};
+};
+
+TEST(RomModule, LanesAskingInOneCycleAreServedInLaneOrder) {
+  RomBench b(2);
+  Rom rom("rom", b.ctx);
+  // Constructed in reverse so that the kernel's process order cannot explain lane order.
+  Requester r2("r2", b.ctx, rom, 2, 10, 3);
+  Requester r1("r1", b.ctx, rom, 1, 10, 3);
+  Requester r0("r0", b.ctx, rom, 0, 10, 3);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  // Two ports: lane 0 gets cycles 10, 10, 11; lane 1 11, 12, 12; lane 2 13, 13, 14.
+  EXPECT_EQ(r0.ready, 11u + 2);
+  EXPECT_EQ(r1.ready, 12u + 2);
+  EXPECT_EQ(r2.ready, 14u + 2);
+  EXPECT_EQ(rom.stats.reads, 9u);
+  EXPECT_EQ(rom.stats.wait_cycles, (0u + 0 + 1) + (1 + 2 + 2) + (3 + 3 + 4));
+  EXPECT_EQ(rom.stats.max_wait, 4u);
+}
+
+TEST(RomModule, LaterRequestsQueueBehindEarlierGrants) {
+  RomBench b(1, 3);
+  Rom rom("rom", b.ctx);
+  Requester a("a", b.ctx, rom, 5, 0, 3);  // cycles 0, 1, 2
+  Requester c("c", b.ctx, rom, 0, 1, 3);  // lane 0 but later: cycles 3, 4, 5
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(a.ready, 2u + 3);
+  EXPECT_EQ(c.ready, 5u + 3);
+}
+
+TEST(RomModule, EnoughPortsMeansNoWait) {
+  RomBench b(3);
+  Rom rom("rom", b.ctx);
+  Requester a("a", b.ctx, rom, 0, 4, 3);
+  Requester c("c", b.ctx, rom, 1, 5, 3);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(a.ready, 4u + 2);
+  EXPECT_EQ(c.ready, 5u + 2);
+  EXPECT_EQ(rom.stats.wait_cycles, 0u);
+}
+
+TEST(RomModule, PrivateRomsNeverContend) {
+  RomBench b(0);
+  Rom rom("rom", b.ctx);
+  Requester a("a", b.ctx, rom, 0, 4, 3);
+  Requester c("c", b.ctx, rom, 1, 4, 3);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(a.ready, 4u + 2);
+  EXPECT_EQ(c.ready, 4u + 2);
+  EXPECT_EQ(rom.stats.reads, 6u);
+}
+
+// Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing the ROM"),
+// node words unchanged on nodes, and the word format applied to the interpolated value.
+TEST(RomTable, LinearInterpolationSquaresTheStepError) {
+  for (int entries : {256, 1024, 4096}) {
+    RomConfig nearest_cfg;
+    nearest_cfg.values = RomValues::table;
+    nearest_cfg.entries = entries;
+    RomConfig linear_cfg = nearest_cfg;
+    linear_cfg.linear = true;
+    const SinCosRom nearest(nearest_cfg), linear(linear_cfg);
+    const double step = 2.0 * M_PI / entries;
+    double worst_nearest = 0.0, worst_linear = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      const double deg = -720.0 + 1440.0 * k / 20000.0 + 0.0123;
+      const SinCos exact = sincos_degrees(deg);
+      worst_nearest = std::max(worst_nearest, std::fabs(nearest.read(deg).sin - exact.sin));
+      worst_linear = std::max(worst_linear, std::fabs(linear.read(deg).sin - exact.sin));
+    }
+    EXPECT_LE(worst_nearest, step / 2 * 1.0001) << entries;
+    EXPECT_GT(worst_nearest, step / 2 * 0.9) << entries;
+    EXPECT_LE(worst_linear, step * step / 8 * 1.0001) << entries;
+    EXPECT_GT(worst_linear, step * step / 8 * 0.9) << entries;
+  }
+}
+
+TEST(RomTable, LinearInterpolationOnANodeReadsTheNode) {
+  RomConfig c;
+  c.values = RomValues::table;
+  c.entries = 360;
+  c.word_frac_bits = 12;
+  c.linear = true;
+  const SinCosRom rom(c);
+  RomConfig n = c;
+  n.linear = false;
+  const SinCosRom nearest(n);
+  for (double deg : {0.0, 1.0, 37.0, 359.0, -90.0, 720.0}) {
+    double f = 1.0;
+    rom.lower_node(deg, f);
+    EXPECT_EQ(f, 0.0) << deg;
+    EXPECT_EQ(rom.read(deg).sin, nearest.read(deg).sin) << deg;
+    EXPECT_EQ(rom.read(deg).cos, nearest.read(deg).cos) << deg;
+  }
+  // Half-way between nodes 10 and 11: the mean, rounded to a 12-bit word.
+  const double mid = rom.read(10.5).sin;
+  EXPECT_EQ(mid * 4096.0, std::round(mid * 4096.0));
+  EXPECT_NEAR(mid, 0.5 * (nearest.read(10).sin + nearest.read(11).sin), 0.5 / 4096 + 1e-15);
+  // The wrap from the last node to node 0.
+  EXPECT_NEAR(rom.read(359.5).cos, 0.5 * (nearest.read(359).cos + 1.0), 0.5 / 4096 + 1e-15);
+}
+
+TEST(RomTiming, InterpolationReadsTwoNodesAndAddsAMultiplyAndAnAdd) {
+  Config c = tb::timing_config();
+  c.rom.values = RomValues::table;
+  c.rom.linear = true;
+  const BlockTiming t(c);
+  EXPECT_EQ(t.rom_reads_per_object, 6u);
+  EXPECT_EQ(t.rom_latency, static_cast<Cycles>(c.rom.latency + c.latency.mul + c.latency.add));
+  c.rom.linear = false;
+  EXPECT_EQ(BlockTiming(c).rom_reads_per_object, 3u);
+  EXPECT_EQ(BlockTiming(c).rom_latency, static_cast<Cycles>(c.rom.latency));
+}
+
+}  // namespace
+}  // namespace raycross

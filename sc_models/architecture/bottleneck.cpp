@@ -26,7 +26,8 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
     cr_per_lane[i % kpr] += timing.cr_interval(faces);
     cr_latency_of_object[i] = timing.cr_latency(faces);
   }
-  const Cycles busiest_cr = cr_per_lane.empty() ? 0 : *std::max_element(cr_per_lane.begin(), cr_per_lane.end());
+  const Cycles busiest_cr =
+      cr_per_lane.empty() ? 0 : *std::max_element(cr_per_lane.begin(), cr_per_lane.end());
   const std::uint64_t busiest_count = objects ? (objects + kpr - 1) / kpr : 0;  // lane 0's objects
 
   std::vector<ResourceBound> b;
@@ -39,13 +40,13 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
   Cycles distribution = static_cast<Cycles>(config.cross.d1_latency);
   for (std::uint64_t g = 0; g < groups; ++g) {
     const std::uint64_t n = std::min(kpr, objects - g * kpr);
-    distribution += rays * (static_cast<Cycles>(config.cross.group_overhead) + (n + width - 1) / width);
+    distribution +=
+        rays * (static_cast<Cycles>(config.cross.group_overhead) + (n + width - 1) / width);
   }
   b.push_back({"distributor", "top.cross.distributor", distribution});
 
-  const Cycles comparator = config.cross.comparator == ComparatorKind::tree
-                                ? rays * groups
-                                : rays * objects * timing.cmp;
+  const Cycles comparator =
+      config.cross.comparator == ComparatorKind::tree ? rays * groups : rays * objects * timing.cmp;
   b.push_back({"comparator", "top.cross.comparator", comparator});
 
   if (config.rom.ports > 0 && timing.mtr2_built)
@@ -61,12 +62,12 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
     for (std::uint64_t g = 0; g < groups; ++g) {
       const std::uint64_t first = g * kpr, n = std::min(kpr, objects - first);
       Cycles slowest = 0;
-      for (std::uint64_t j = 0; j < n; ++j) slowest = std::max(slowest, cr_latency_of_object[first + j]);
-      const Cycles compare = config.cross.comparator == ComparatorKind::tree
-                                 ? timing.tree_latency()
-                                 : n * timing.cmp;
-      serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency + timing.to_latency() +
-                slowest + compare;
+      for (std::uint64_t j = 0; j < n; ++j)
+        slowest = std::max(slowest, cr_latency_of_object[first + j]);
+      const Cycles compare =
+          config.cross.comparator == ComparatorKind::tree ? timing.tree_latency() : n * timing.cmp;
+      serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency +
+                timing.to_latency() + slowest + compare;
     }
     b.push_back({"group serialisation", "top.cross",
                  static_cast<Cycles>(config.cross.d1_latency) +
@@ -76,10 +77,9 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
 }
 
 const ResourceBound& limiting(const std::vector<ResourceBound>& bounds) {
-  return *std::max_element(bounds.begin(), bounds.end(),
-                           [](const ResourceBound& a, const ResourceBound& b) {
-                             return a.cycles < b.cycles;
-                           });
+  return *std::max_element(
+      bounds.begin(), bounds.end(),
+      [](const ResourceBound& a, const ResourceBound& b) { return a.cycles < b.cycles; });
 }
 
 std::vector<ResourceBound> limiting_set(const std::vector<ResourceBound>& bounds,

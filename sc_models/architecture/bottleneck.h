@@ -9,16 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "architecture/timing.h"
 #include "input/config.h"
 #include "input/scene.h"
-#include "architecture/timing.h"
 
 namespace raycross {
 
 struct ResourceBound {
-  std::string resource;     // e.g. "lane CR", "distributor"
-  std::string block;        // the block it belongs to, as in stats.json's blocks
-  std::uint64_t cycles = 0; // no run can take fewer cycles than this
+  std::string resource;      // e.g. "lane CR", "distributor"
+  std::string block;         // the block it belongs to, as in stats.json's blocks
+  std::uint64_t cycles = 0;  // no run can take fewer cycles than this
 };
 
 // Bounds for: each lane block (the busiest lane's summed initiation intervals), the
@@ -32,8 +32,8 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
 const ResourceBound& limiting(const std::vector<ResourceBound>& bounds);
 
 // Every resource whose bound is within `tolerance` of the largest (largest - cycles <=
-// tolerance x largest), largest first, equal bounds in the order resource_bounds() lists them: several
-// resources at the limit are all the limit, and relieving one alone gains nothing.
+// tolerance x largest), largest first, equal bounds in the order resource_bounds() lists them:
+// several resources at the limit are all the limit, and relieving one alone gains nothing.
 constexpr double kLimitTolerance = 0.01;
 std::vector<ResourceBound> limiting_set(const std::vector<ResourceBound>& bounds,
                                         double tolerance = kLimitTolerance);

@@ -6,10 +6,10 @@
 #include <unordered_set>
 
 #include "datapath/comparator_core.h"
+#include "datapath/rom_core.h"
 #include "input/configured_datapath.h"
 #include "reference/reference.h"
 #include "util/input_error.h"
-#include "datapath/rom_core.h"
 
 namespace raycross {
 
@@ -77,7 +77,8 @@ std::vector<bool> prototypes_used(const Scene& scene) {
 std::uint32_t largest_prototype(const Scene& scene, const std::vector<bool>& used) {
   std::uint32_t faces = 0;
   for (std::size_t p = 0; p < scene.prototypes.size(); ++p)
-    if (used[p]) faces = std::max(faces, static_cast<std::uint32_t>(scene.prototypes[p].faces.size()));
+    if (used[p])
+      faces = std::max(faces, static_cast<std::uint32_t>(scene.prototypes[p].faces.size()));
   return faces;
 }
 
@@ -199,8 +200,9 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     p.rom = false;
     p.mtr2 = false;
     p.constant_matrix = mtr2_matrix(datapath(config).matrix, lookups.front());
-    const std::string why = "every object reads the same sin/cos (one pose for the whole scene): "
-                            "D is a constant register";
+    const std::string why =
+        "every object reads the same sin/cos (one pose for the whole scene): "
+        "D is a constant register";
     p.elided.push_back({"top.rom", "rom+mtr2", why});
     p.elided.push_back({"top.cross.lane_*.mtr2", "rom+mtr2", why});
     p.rom_entries = 0;
@@ -210,9 +212,10 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     const Datapath arith = datapath(config);
     if (identity_matrix(matrix_in(arith.transform, *p.constant_matrix)) &&
         !any_negative_zero_in_rays(scene) && differences_finite(scene, to_format)) {
-      const bool at_origin = std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
-        return o.position.x == 0.0 && o.position.y == 0.0 && o.position.z == 0.0;
-      });
+      const bool at_origin =
+          std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
+            return o.position.x == 0.0 && o.position.y == 0.0 && o.position.z == 0.0;
+          });
       if (at_origin && ray_rounding_unchanged(scene, to_format, config.format(Stage::plane))) {
         p.to = ToForm::none;
         p.elided.push_back({"top.cross.lane_*.to", "to",
@@ -230,11 +233,10 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   // lanes: no lane would ever receive an object.
   if (objects < kpr) {
     p.lanes = static_cast<std::uint32_t>(std::max<std::uint64_t>(objects, 1));
-    p.elided.push_back({"top.cross.lane_" + std::to_string(p.lanes) + ".." +
-                            std::to_string(kpr - 1),
-                        "lanes",
-                        count(objects, "object") + " for kpr " + std::to_string(kpr) +
-                            ": only " + count(p.lanes, "lane") + " built"});
+    p.elided.push_back(
+        {"top.cross.lane_" + std::to_string(p.lanes) + ".." + std::to_string(kpr - 1), "lanes",
+         count(objects, "object") + " for kpr " + std::to_string(kpr) + ": only " +
+             count(p.lanes, "lane") + " built"});
   }
 
   // merge: the tree's merge with earlier groups has nothing to merge with.
@@ -250,8 +252,10 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   const std::uint32_t faces = largest_prototype(scene, used);
   if (faces < p.face_slots) {
     p.elided.push_back({"top.cross.lane_*.cr.faces", "faces",
-                        "face storage and counters for " + count(faces, "face") + " (the largest "
-                        "prototype used), not capacity.faces = " + std::to_string(p.face_slots)});
+                        "face storage and counters for " + count(faces, "face") +
+                            " (the largest "
+                            "prototype used), not capacity.faces = " +
+                            std::to_string(p.face_slots)});
     p.face_slots = faces;
   }
   const std::uint64_t prototypes = used_prototypes(used);
@@ -298,13 +302,12 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
       const std::string fits = " fits " + std::to_string(needed[i]) + " integer bits (of " +
                                std::to_string(p.int_bits[i]) + ")";
       if (uniform && s == Stage::matrix)
-        p.elided.push_back({"top.datapath.int_bits", "arith.int_bits",
-                            "every value of this scene" + fits});
+        p.elided.push_back(
+            {"top.datapath.int_bits", "arith.int_bits", "every value of this scene" + fits});
       else if (!uniform)
-        p.elided.push_back({std::string("top.datapath.") + stage_name(s) + ".int_bits",
-                            "arith.int_bits",
-                            std::string("every value of this scene in the ") + stage_name(s) +
-                                " stage" + fits});
+        p.elided.push_back(
+            {std::string("top.datapath.") + stage_name(s) + ".int_bits", "arith.int_bits",
+             std::string("every value of this scene in the ") + stage_name(s) + " stage" + fits});
       p.int_bits[i] = needed[i];
     }
   }

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "input/config.h"
 #include "datapath/mtr2_core.h"
+#include "input/config.h"
 #include "input/scene.h"
 
 namespace raycross {
@@ -49,20 +49,20 @@ struct Elision {
 };
 
 struct ElaborationPlan {
-  bool pruned = false;            // false: the full architecture (--no-prune)
-  std::uint32_t lanes = 1;        // lanes built
-  bool rom = true;                // the sin/cos ROM
-  bool rom_interpolation = false; // its linear interpolators (rom.interpolation: linear)
-  bool mtr2 = true;               // per-lane MTR2
+  bool pruned = false;             // false: the full architecture (--no-prune)
+  std::uint32_t lanes = 1;         // lanes built
+  bool rom = true;                 // the sin/cos ROM
+  bool rom_interpolation = false;  // its linear interpolators (rom.interpolation: linear)
+  bool mtr2 = true;                // per-lane MTR2
   std::optional<RotationMatrix> constant_matrix;  // D when MTR2 is not built
   ToForm to = ToForm::rotate;
-  bool comparator_merge = true;   // tree comparator: merge with earlier groups' minimum
+  bool comparator_merge = true;  // tree comparator: merge with earlier groups' minimum
   // Sizes the hardware is built for.
-  std::uint32_t face_slots = 0;       // face planes stored per lane
-  std::uint64_t rom_entries = 0;      // ROM entries (sin, cos pairs) kept; 0 when no ROM
-  std::uint64_t max_objects = 0;      // object index range
-  std::uint64_t max_groups = 0;       // group counter range
-  std::uint64_t prototypes = 0;       // prototype index range
+  std::uint32_t face_slots = 0;   // face planes stored per lane
+  std::uint64_t rom_entries = 0;  // ROM entries (sin, cos pairs) kept; 0 when no ROM
+  std::uint64_t max_objects = 0;  // object index range
+  std::uint64_t max_groups = 0;   // group counter range
+  std::uint64_t prototypes = 0;   // prototype index range
   // Per stage (config.h Stage), fixed point: the word's integer bits as built.
   std::array<int, kStageCount> int_bits{};
   std::vector<Elision> elided;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "datapath/comparator_core.h"
 #include "architecture/timing.h"
+#include "datapath/comparator_core.h"
 
 namespace raycross {
 
@@ -88,9 +88,13 @@ OperatorCount ActionCounts::total() const { return sum(operations); }
 
 json ActionCounts::to_json() const {
   const OperatorCount t = total();
-  return {{"mul", t.mul}, {"add", t.add}, {"div", t.div}, {"cmp", t.cmp},
+  return {{"mul", t.mul},
+          {"add", t.add},
+          {"div", t.div},
+          {"cmp", t.cmp},
           {"by_stage", by_stage(operations)},
-          {"rom_bits_read", rom_bits_read}, {"fifo_bits_moved", fifo_bits_moved}};
+          {"rom_bits_read", rom_bits_read},
+          {"fifo_bits_moved", fifo_bits_moved}};
 }
 
 unsigned word_bits(const NumberFormat& f) {
@@ -181,9 +185,9 @@ DividerShape divider_shape(const Config& config) {
     return d;
   }
   const auto width = static_cast<std::uint64_t>(f.precision()) + 2;  // p + 2-bit remainder
-  const std::uint64_t quotient =
-      dc.kind == DividerKind::digit_recurrence ? static_cast<std::uint64_t>(dc.quotient_bits)
-                                               : width;
+  const std::uint64_t quotient = dc.kind == DividerKind::digit_recurrence
+                                     ? static_cast<std::uint64_t>(dc.quotient_bits)
+                                     : width;
   if (d.pipelined) {
     d.stages = quotient;
   } else if (dc.kind == DividerKind::digit_recurrence) {
@@ -442,7 +446,8 @@ std::vector<std::pair<std::string, double>> area_by_block_um2(const Config& conf
 
 double energy_pj(const Config& config, const ActionCounts& a) {
   return operator_sum(config, a.operations, &OperatorCost::energy_pj) +
-         static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) * config.cost.memory_bit.energy_pj;
+         static_cast<double>(a.rom_bits_read + a.fifo_bits_moved) *
+             config.cost.memory_bit.energy_pj;
 }
 
 json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene) {
@@ -475,7 +480,7 @@ json resources_json(const Config& config, const ElaborationPlan& plan, const Sce
     return j;
   };
   return {{"format", config.uniform_format() ? std::string(to_string(config.arith.format.kind))
-                                              : config.format_name()},
+                                             : config.format_name()},
           {"built", side(built, plan, built_r)},
           {"full", side(config, full, full_r)}};
 }

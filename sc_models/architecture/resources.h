@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "input/config.h"
 #include "architecture/elaboration.h"
+#include "input/config.h"
 #include "input/scene.h"
 
 namespace raycross {
@@ -108,7 +108,7 @@ struct ActionCounts {
   StageOperators operations{};
   std::uint64_t rom_bits_read = 0;
   std::uint64_t fifo_bits_moved = 0;  // written and read again
-  OperatorCount total() const;  // over the stages
+  OperatorCount total() const;        // over the stages
   // mul, add, div, cmp (totals), the bits and `by_stage`.
   nlohmann::json to_json() const;
 };

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "input/config.h"
 #include "architecture/elaboration.h"
+#include "input/config.h"
 
 namespace raycross {
 
@@ -70,7 +70,7 @@ struct BlockTiming {
   bool cr_pipelined;
   bool cross_multiply = false;  // divider.cross_multiply
   std::uint32_t kpr;
-  std::uint32_t lanes;            // lanes built (kpr, or fewer when pruned)
+  std::uint32_t lanes;  // lanes built (kpr, or fewer when pruned)
   bool mtr2_built = true;
   ToForm to_form = ToForm::rotate;
   bool comparator_merge = true;

@@ -10,11 +10,11 @@
 #include <CLI/CLI.hpp>
 #include <systemc>
 
-#include "util/input_error.h"
 #include "cli/run.h"
 #include "cli/scene_command.h"
 #include "cli/stability.h"
 #include "cli/sweep.h"
+#include "util/input_error.h"
 
 // The library's banner would precede every summary and every error. It is printed before
 // sc_main runs, so a static initializer turns it off.
@@ -70,8 +70,9 @@ int sc_main(int argc, char* argv[]) {
   CLI::App app{"raycross: a transaction-level model of a ray-tracing accelerator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("raycross ") + RAYCROSS_VERSION);
-  app.footer("Formats of every input and output: docs/format.md. Each command's --help names "
-             "its outputs.");
+  app.footer(
+      "Formats of every input and output: docs/format.md. Each command's --help names "
+      "its outputs.");
 
   raycross::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "simulate a scene on an architecture");
@@ -82,16 +83,16 @@ int sc_main(int argc, char* argv[]) {
   run_cmd->add_option("--scene-set", run.scene_overrides,
                       "override a scene key: key=value, e.g. objects.generate.count=1000");
   run_cmd->add_option("--vcd", run.vcd_path, "write a VCD trace to FILE");
-  run_cmd->add_flag("--strict", run.strict,
-                    "exit 3 when a ray differs from the reference model");
+  run_cmd->add_flag("--strict", run.strict, "exit 3 when a ray differs from the reference model");
   run_cmd->add_flag("--strict-exact", run.strict_exact,
                     "exit 3 also when a compared ray's hit, object or face differs from the "
                     "exact reference (see error.rays)");
-  run_cmd->footer(std::string(
-      "Writes into --out: results.csv (ray,hit,object,face,t,hits), stats.json (cycles, block\n"
-      "statistics, elaboration, resources, error report), and trace.vcd when tracing is on;\n"
-      "each file appears complete or not at all. Prints a summary.\n") + kExitCodes +
-      ", or a mismatch under --strict / --strict-exact.");
+  run_cmd->footer(
+      std::string(
+          "Writes into --out: results.csv (ray,hit,object,face,t,hits), stats.json (cycles, block\n"
+          "statistics, elaboration, resources, error report), and trace.vcd when tracing is on;\n"
+          "each file appears complete or not at all. Prints a summary.\n") +
+      kExitCodes + ", or a mismatch under --strict / --strict-exact.");
   run_cmd->add_flag("--no-prune", run.no_prune,
                     "build the full architecture, not only what the scene uses");
 
@@ -106,46 +107,52 @@ int sc_main(int argc, char* argv[]) {
   sweep_cmd->add_option("--merge", sweep.merge_dirs, "join the shard directories into --out");
   sweep_cmd->add_option("--emit-slurm", sweep.emit_slurm,
                         "write a Slurm job-array script running the shards, run nothing");
-  sweep_cmd->add_option("--slices", sweep.slices,
-                        "array tasks of --emit-slurm without --shard 0/N (default 4)")
+  sweep_cmd
+      ->add_option("--slices", sweep.slices,
+                   "array tasks of --emit-slurm without --shard 0/N (default 4)")
       ->check(CLI::Range(1, 100000));
 
-  sweep_cmd->footer(std::string(
-      "Writes into --out: sweep.csv (one row per point: its keys, cycles, resources, error),\n"
-      "points/<id>/ with each point's results.csv and stats.json, and with --emit-slurm a job\n"
-      "script. A rerun resumes: finished points are kept. See docs/sweeps.md.\n") + kExitCodes +
-      ", or a point that failed.");
+  sweep_cmd->footer(
+      std::string(
+          "Writes into --out: sweep.csv (one row per point: its keys, cycles, resources, error),\n"
+          "points/<id>/ with each point's results.csv and stats.json, and with --emit-slurm a job\n"
+          "script. A rerun resumes: finished points are kept. See docs/sweeps.md.\n") +
+      kExitCodes + ", or a point that failed.");
 
   raycross::SceneCommandOptions scene;
   CLI::App* scene_cmd =
       app.add_subcommand("scene", "write a scene's objects (e.g. a generated scene) as a table");
   scene_cmd->add_option("--scene", scene.scene_path, "scene YAML")->required();
   scene_cmd->add_option("--scene-set", scene.scene_overrides, "override a scene key: key=value");
-  scene_cmd->add_option("--out", scene.out_path,
-                        "object table (CSV); a scene YAML using it is written beside it")
+  scene_cmd
+      ->add_option("--out", scene.out_path,
+                   "object table (CSV); a scene YAML using it is written beside it")
       ->required();
 
-  scene_cmd->footer(std::string(
-      "Writes the object table --out (prototype,x,y,z,psi,theta,gamma) and beside it a scene\n"
-      "YAML of the same name that reads it; numbers in their shortest exact form.\n") +
+  scene_cmd->footer(
+      std::string(
+          "Writes the object table --out (prototype,x,y,z,psi,theta,gamma) and beside it a scene\n"
+          "YAML of the same name that reads it; numbers in their shortest exact form.\n") +
       kExitCodes + ".");
 
   raycross::StabilityOptions stability;
   stability.catalogue = data_path("scenes/stiff/cases.yaml");
-  CLI::App* stability_cmd = app.add_subcommand(
-      "stability", "run the stiff and extreme cases in every datapath format");
+  CLI::App* stability_cmd =
+      app.add_subcommand("stability", "run the stiff and extreme cases in every datapath format");
   stability_cmd->add_option("--catalogue", stability.catalogue,
                             "the cases (default: the shipped scenes/stiff/cases.yaml)");
   stability_cmd->add_option("--out", stability.out_csv, "also write the table as CSV");
-  stability_cmd->add_option("--config", stability.config,
-                            "also run the cases in this config's datapath (its stages and divider)");
+  stability_cmd->add_option(
+      "--config", stability.config,
+      "also run the cases in this config's datapath (its stages and divider)");
   stability_cmd->add_option("--set", stability.overrides,
                             "override a key of --config: key=value (repeatable)");
 
-  stability_cmd->footer(std::string(
-      "Prints one row per case and format (pass, fail (allowed) or FAIL, worst error over its\n"
-      "bound); --out also writes it as CSV.\n") + kExitCodes +
-      ", or a failure the catalogue does not allow.");
+  stability_cmd->footer(
+      std::string(
+          "Prints one row per case and format (pass, fail (allowed) or FAIL, worst error over its\n"
+          "bound); --out also writes it as CSV.\n") +
+      kExitCodes + ", or a failure the catalogue does not allow.");
 
   // CLI11 would call an unknown word "not expected" or ask for a subcommand: name the commands.
   if (argc > 1 && argv[1][0] != '-' &&
@@ -159,8 +166,7 @@ int sc_main(int argc, char* argv[]) {
 
   try {
     app.parse(argc, argv);
-    if (*sweep_cmd && !shard.empty() &&
-        !parse_shard(shard, sweep.shard_index, sweep.shard_count))
+    if (*sweep_cmd && !shard.empty() && !parse_shard(shard, sweep.shard_index, sweep.shard_count))
       throw CLI::ValidationError("--shard", "expected I/N with 0 <= I < N, got " + shard);
     if (*sweep_cmd && sweep.sweep_file.empty() && sweep.merge_dirs.empty())
       throw CLI::ValidationError("sweep", "give a sweep file, or --merge DIR...");
@@ -171,7 +177,8 @@ int sc_main(int argc, char* argv[]) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << e.what() << "\n" << "run 'raycross --help' for usage\n";
+    std::cerr << "error: " << e.what() << "\n"
+              << "run 'raycross --help' for usage\n";
     return 2;
   }
   // Each command answers bad input itself (exit 2); anything else escaping one is a defect of

@@ -1,5 +1,5 @@
-#include "util/atomic_file.h"
 #include "cli/run.h"
+#include "util/atomic_file.h"
 
 #include <chrono>
 #include <cmath>
@@ -15,15 +15,15 @@
 #include <nlohmann/json.hpp>
 
 #include "architecture/bottleneck.h"
-#include "reference/error_metrics.h"
-#include "reference/exact_reference.h"
-#include "engine/fast_engine.h"
-#include "util/input_error.h"
-#include "util/json_text.h"
-#include "reference/reference.h"
 #include "architecture/resources.h"
+#include "engine/fast_engine.h"
 #include "input/scene.h"
 #include "model/top.h"
+#include "reference/error_metrics.h"
+#include "reference/exact_reference.h"
+#include "reference/reference.h"
+#include "util/input_error.h"
+#include "util/json_text.h"
 
 namespace raycross {
 
@@ -37,7 +37,6 @@ std::string format_t(double t) {
   std::snprintf(buf, sizeof buf, "%.17g", t);
   return buf;
 }
-
 
 }  // namespace
 
@@ -56,14 +55,16 @@ std::string results_csv(const std::vector<NearestHit>& results) {
 namespace {
 
 bool same_result(const NearestHit& a, const NearestHit& b) {
-  if (a.hit != b.hit || a.object != b.object || a.face != b.face || a.hits != b.hits)
-    return false;
+  if (a.hit != b.hit || a.object != b.object || a.face != b.face || a.hits != b.hits) return false;
   return !a.hit || std::memcmp(&a.t, &b.t, sizeof a.t) == 0;
 }
 
 json hit_json(const NearestHit& h) {
-  return {{"hit", h.hit}, {"object", h.object}, {"face", h.face},
-          {"t", h.hit ? json(h.t) : json(nullptr)}, {"hits", h.hits}};
+  return {{"hit", h.hit},
+          {"object", h.object},
+          {"face", h.face},
+          {"t", h.hit ? json(h.t) : json(nullptr)},
+          {"hits", h.hits}};
 }
 
 struct Scoreboard {
@@ -79,8 +80,8 @@ Scoreboard check(const std::vector<NearestHit>& model, const std::vector<Nearest
     if (same_result(model[r], reference[r])) continue;
     ++sb.mismatches;
     if (sb.first.size() < 10)
-      sb.first.push_back({{"ray", r}, {"model", hit_json(model[r])},
-                          {"reference", hit_json(reference[r])}});
+      sb.first.push_back(
+          {{"ray", r}, {"model", hit_json(model[r])}, {"reference", hit_json(reference[r])}});
   }
   return sb;
 }
@@ -109,8 +110,9 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["kpr"] = config.kpr;
   j["lanes_built"] = plan.lanes;
   j["groups"] = m.groups;
-  j["cycles_per_ray"] =
-      scene.rays.empty() ? 0.0 : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
+  j["cycles_per_ray"] = scene.rays.empty()
+                            ? 0.0
+                            : static_cast<double>(cycles) / static_cast<double>(scene.rays.size());
 
   std::uint64_t rays_hit = 0, objects_crossed = 0, inside = 0;
   for (const NearestHit& h : out.results) {
@@ -137,25 +139,25 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   json per_proto = json::object();
   for (const Prototype& p : scene.prototypes) {
     const auto f = static_cast<std::uint32_t>(p.faces.size());
-    per_proto[p.name] = {{"faces", f},
-                         {"cr_latency", timing.cr_latency(f)},
-                         {"cr_interval", timing.cr_interval(f)}};
+    per_proto[p.name] = {
+        {"faces", f}, {"cr_latency", timing.cr_latency(f)}, {"cr_interval", timing.cr_interval(f)}};
   }
   t["prototypes"] = per_proto;
   j["block_timing"] = t;
 
   json blocks;
   const RomStats& rs = m.rom;
-  if (plan.rom) blocks["top.rom"] = {
-      {"reads", rs.reads},
-      {"port_cycles_used", rs.port_cycles_used},
-      {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
-                                   (static_cast<double>(cycles) *
-                                    (config.rom.ports ? config.rom.ports
-                                                      : timing.rom_reads_per_object * plan.lanes))
-                             : 0.0},
-      {"wait_cycles", rs.wait_cycles},
-      {"max_wait", rs.max_wait}};
+  if (plan.rom)
+    blocks["top.rom"] = {
+        {"reads", rs.reads},
+        {"port_cycles_used", rs.port_cycles_used},
+        {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
+                                     (static_cast<double>(cycles) *
+                                      (config.rom.ports ? config.rom.ports
+                                                        : timing.rom_reads_per_object * plan.lanes))
+                               : 0.0},
+        {"wait_cycles", rs.wait_cycles},
+        {"max_wait", rs.max_wait}};
   blocks["top.cross.distributor"] = m.distributor.to_json(cycles);
   blocks["top.cross.comparator"] = m.comparator.to_json(cycles);
 
@@ -230,23 +232,22 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   };
   json bound_list = json::array(), limiting_list = json::array();
   for (const ResourceBound& r : bounds)
-    bound_list.push_back({{"resource", r.resource}, {"block", r.block}, {"cycles", r.cycles},
+    bound_list.push_back({{"resource", r.resource},
+                          {"block", r.block},
+                          {"cycles", r.cycles},
                           {"utilisation", share(r.cycles)}});
   for (const ResourceBound& r : limits) limiting_list.push_back(r.resource);
-  j["bottleneck"] = {{"block", limit.resource},
-                     {"stats_key", limit.block},
-                     {"bound_cycles", limit.cycles},
-                     {"utilisation", share(limit.cycles)},
-                     {"limiting", limiting_list},
-                     {"bounds", bound_list}};
+  j["bottleneck"] = {{"block", limit.resource},      {"stats_key", limit.block},
+                     {"bound_cycles", limit.cycles}, {"utilisation", share(limit.cycles)},
+                     {"limiting", limiting_list},    {"bounds", bound_list}};
   const LaneImbalance imbalance = lane_imbalance(lane_work);
   j["lane_imbalance"] = {{"busiest_lane", imbalance.busiest_lane},
                          {"busiest_cycles", imbalance.busiest},
                          {"mean_cycles", imbalance.mean},
                          {"ratio", imbalance.ratio}};
   j["scene_seed"] = scene.generator_seed ? json(*scene.generator_seed) : json(nullptr);
-  j["scoreboard"] = {{"checked", sb.checked}, {"mismatches", sb.mismatches},
-                     {"first_mismatches", sb.first}};
+  j["scoreboard"] = {
+      {"checked", sb.checked}, {"mismatches", sb.mismatches}, {"first_mismatches", sb.first}};
   j["config"] = config_to_json(config);
   return j;
 }
@@ -284,17 +285,17 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
   // Cycles a block holds an object but waits for ROM grants are not busy (block_stats.h):
   // shown apart, for the blocks that wait at all.
   std::string waiting;
-  const std::pair<const char*, const char*> waiters[] = {
-      {"distributor", "top.cross.distributor"}, {"lane MTR2", "top.cross.lane_*.mtr2"},
-      {"TO", "top.cross.lane_*.to"}, {"CR", "top.cross.lane_*.cr"},
-      {"comparator", "top.cross.comparator"}};
+  const std::pair<const char*, const char*> waiters[] = {{"distributor", "top.cross.distributor"},
+                                                         {"lane MTR2", "top.cross.lane_*.mtr2"},
+                                                         {"TO", "top.cross.lane_*.to"},
+                                                         {"CR", "top.cross.lane_*.cr"},
+                                                         {"comparator", "top.cross.comparator"}};
   for (const auto& [name, key] : waiters) {
     if (!b.contains(key) || !b[key].contains("wait_rom") || b[key]["wait_rom"] == 0) continue;
     // The lane blocks are summed over the lanes built.
-    const double total = s["cycles"].get<double>() *
-                         (std::string(key).find('*') != std::string::npos
-                              ? s["lanes_built"].get<double>()
-                              : 1.0);
+    const double total =
+        s["cycles"].get<double>() *
+        (std::string(key).find('*') != std::string::npos ? s["lanes_built"].get<double>() : 1.0);
     const double share = b[key]["wait_rom"].get<double>() / total;
     waiting += std::string(waiting.empty() ? "" : ", ") + name + " " +
                (share < 0.0005 ? std::string("<0.1%") : pct(share));  // not shown as none
@@ -308,10 +309,14 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << " nJ per ray (full " << res["full"]["energy_per_ray_pj"].get<double>() / 1e3 << ")\n";
   {
     const json& area = res["built"]["area_by_block_um2"];
-    const std::pair<const char*, const char*> parts[] = {
-        {"ROM", "rom"}, {"MTR2", "mtr2"}, {"TO", "to"}, {"CR", "cr"},
-        {"distributor", "distributor"}, {"comparator", "comparator"}, {"FIFOs", "fifos"},
-        {"registers", "registers"}};
+    const std::pair<const char*, const char*> parts[] = {{"ROM", "rom"},
+                                                         {"MTR2", "mtr2"},
+                                                         {"TO", "to"},
+                                                         {"CR", "cr"},
+                                                         {"distributor", "distributor"},
+                                                         {"comparator", "comparator"},
+                                                         {"FIFOs", "fifos"},
+                                                         {"registers", "registers"}};
     out << "  area by block (mm^2):" << std::setprecision(3);
     const char* sep = " ";
     for (const auto& [name, key] : parts) {
@@ -325,13 +330,12 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
     const json& t = er["total"];
     out << "  error vs exact (" << er["rays_sampled"] << " of " << er["of_rays"] << " rays, "
         << (er["sampled"].get<bool>() ? "a sample, " : "")
-        << er["datapath_format"].get<std::string>()
-        << "): hits disagree " << t["hit_disagree"]["count"] << " (95% bound "
+        << er["datapath_format"].get<std::string>() << "): hits disagree "
+        << t["hit_disagree"]["count"] << " (95% bound "
         << pct(t["hit_disagree"]["upper95"].get<double>()) << "), objects "
         << t["object_disagree"]["count"] << ", faces " << t["face_disagree"]["count"]
         << ", t_rel_max " << std::scientific << std::setprecision(2)
-        << (t["t_rel_max"].is_number() ? t["t_rel_max"].get<double>() : 0.0) << std::fixed
-        << "\n";
+        << (t["t_rel_max"].is_number() ? t["t_rel_max"].get<double>() : 0.0) << std::fixed << "\n";
   }
   const json& bn = s["bottleneck"];
   std::string names, shares;
@@ -350,8 +354,8 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
       << std::setprecision(2) << li["ratio"].get<double>() << "x the mean lane\n";
   out << "  scoreboard: " << s["scoreboard"]["checked"] << " rays checked, "
       << s["scoreboard"]["mismatches"] << " mismatches against the reference model\n";
-  out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>()
-      << " s (simulation " << s["simulation_seconds"].get<double>() << ", reference "
+  out << "  wall " << std::setprecision(3) << s["wall_seconds"].get<double>() << " s (simulation "
+      << s["simulation_seconds"].get<double>() << ", reference "
       << s["reference_seconds"].get<double>() << ", error check "
       << s["error_seconds"].get<double>() << ")\n";
   out << "  wrote " << (dir / "results.csv").string() << ", " << (dir / "stats.json").string();
@@ -468,8 +472,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
       const std::uint64_t hits = count("hit_disagree"), objects = count("object_disagree"),
                           faces = count("face_disagree");
       if (hits + objects + faces > 0) {
-        err << "error: rays differ from the exact reference (--strict-exact): " << hits
-            << " hits, " << objects << " objects, " << faces << " faces\n";
+        err << "error: rays differ from the exact reference (--strict-exact): " << hits << " hits, "
+            << objects << " objects, " << faces << " faces\n";
         return 3;
       }
     }

@@ -17,18 +17,18 @@ struct RunOptions {
   std::string out_dir;
   std::vector<std::string> overrides;        // config "key=value"
   std::vector<std::string> scene_overrides;  // scene "key=value"
-  std::string vcd_path;                // --vcd FILE; empty: the config decides
-  bool strict = false;                 // a scoreboard mismatch fails the run
-  bool strict_exact = false;           // so does any hit, object or face that differs from the
-                                       // exact reference on the rays the error report compares
-  bool no_prune = false;               // build the full architecture (elaboration.prune: false)
+  std::string vcd_path;                      // --vcd FILE; empty: the config decides
+  bool strict = false;                       // a scoreboard mismatch fails the run
+  bool strict_exact = false;  // so does any hit, object or face that differs from the
+                              // exact reference on the rays the error report compares
+  bool no_prune = false;      // build the full architecture (elaboration.prune: false)
 };
 
 // results.csv of docs/format.md §3: header, then one row per ray; t with 17 significant digits.
 std::string results_csv(const std::vector<NearestHit>& results);
 
-// Exit status of docs/format.md §3: 0 done, 2 invalid input, 3 internal failure (including a scoreboard
-// mismatch under --strict).
+// Exit status of docs/format.md §3: 0 done, 2 invalid input, 3 internal failure (including a
+// scoreboard mismatch under --strict).
 int run_command(const RunOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace raycross

@@ -1,12 +1,12 @@
-#include "util/atomic_file.h"
 #include "cli/scene_command.h"
+#include "util/atomic_file.h"
 
 #include <filesystem>
 #include <fstream>
 #include <ostream>
 
-#include "util/input_error.h"
 #include "input/scene.h"
+#include "util/input_error.h"
 #include "util/yaml_input.h"
 
 namespace raycross {

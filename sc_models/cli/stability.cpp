@@ -8,13 +8,13 @@
 #include <ostream>
 #include <sstream>
 
-#include "util/atomic_file.h"
 #include "datapath/divider_core.h"
+#include "input/scene.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
-#include "util/input_error.h"
 #include "reference/reference.h"
-#include "input/scene.h"
+#include "util/atomic_file.h"
+#include "util/input_error.h"
 #include "util/yaml_input.h"
 
 namespace raycross {
@@ -50,7 +50,8 @@ std::vector<StabilityCase> load_stability_catalogue(const std::string& path) {
     if (const YAML::Node m = r.optional(n, at, "may_fail")) {
       r.require_sequence(m, YamlReader::child(at, "may_fail"));
       for (std::size_t k = 0; k < m.size(); ++k)
-        c.may_fail.push_back(r.choice(m[k], YamlReader::element(YamlReader::child(at, "may_fail"), k),
+        c.may_fail.push_back(r.choice(m[k],
+                                      YamlReader::element(YamlReader::child(at, "may_fail"), k),
                                       {"fp32", "fp16", "bf16", "fixed"}));
       const YAML::Node why = r.required(n, at, "why");  // an allowance needs its reason
       c.why = r.string(why, YamlReader::child(at, "why"));
@@ -97,9 +98,9 @@ std::string describe(std::size_t ray, const NearestHit& got, const ExactRayResul
 }  // namespace
 
 StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& format) {
-  return run_stability_case(c, StabilityDatapath{uniform_datapath(format),
-                                                 stability_format_name(format), unit(format),
-                                                 stability_format_name(format)});
+  return run_stability_case(
+      c, StabilityDatapath{uniform_datapath(format), stability_format_name(format), unit(format),
+                           stability_format_name(format)});
 }
 
 StabilityDatapath stability_datapath(const Config& config) {
@@ -121,7 +122,8 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
   const SinCosRom rom(c.rom ? *c.rom : RomConfig{});
   const std::vector<PoseSinCos> sincos = rom_lookups(scene, rom);
   const std::unique_ptr<ExactReference> exact =
-      c.rom ? std::make_unique<ExactReference>(scene, sincos) : std::make_unique<ExactReference>(scene);
+      c.rom ? std::make_unique<ExactReference>(scene, sincos)
+            : std::make_unique<ExactReference>(scene);
   const Datapath& a = d.datapath;
   const double u = d.unit;
 
@@ -141,11 +143,13 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
       } else if (got.object != want.object && !want.object_tie) {
         failure = describe(r, got, want, "another object");
       } else if (got.object == want.object) {
-        if (got.face != want.face && !want.entry_tie) failure = describe(r, got, want, "another face");
+        if (got.face != want.face && !want.entry_tie)
+          failure = describe(r, got, want, "another face");
         const double bound = 64.0 * u * (std::fabs(want.t) + 1.0);
         const double err = std::fabs((got.t - want.t) - want.t_lo);
         o.worst = std::max(o.worst, err / bound);
-        if (failure.empty() && !(err <= bound)) failure = describe(r, got, want, "t beyond the bound");
+        if (failure.empty() && !(err <= bound))
+          failure = describe(r, got, want, "t beyond the bound");
       }
     }
     if (!failure.empty()) {
@@ -162,8 +166,8 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
   std::vector<StabilityCase> cases;
   std::vector<StabilityDatapath> datapaths;
   for (const NumberFormat& f : stability_formats())
-    datapaths.push_back({uniform_datapath(f), stability_format_name(f), unit(f),
-                         stability_format_name(f)});
+    datapaths.push_back(
+        {uniform_datapath(f), stability_format_name(f), unit(f), stability_format_name(f)});
   try {
     std::vector<ConfigOverride> sets;
     for (const std::string& text : options.overrides) sets.push_back(parse_override(text));
@@ -183,8 +187,9 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
   }
   std::ostringstream csv;
   csv << "case,format,rays,failed_rays,result,worst_error_over_bound,allowed\n";
-  out << std::left << std::setw(22) << "case" << std::setw(7) << "format" << std::setw(6)
-      << "rays" << std::setw(16) << "result" << "error/bound\n";
+  out << std::left << std::setw(22) << "case" << std::setw(7) << "format" << std::setw(6) << "rays"
+      << std::setw(16) << "result"
+      << "error/bound\n";
   int unexpected = 0;
   for (const StabilityCase& c : cases) {
     for (const StabilityDatapath& d : datapaths) {
@@ -197,8 +202,7 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
           << o.rays << std::setw(16) << result << worst.str() << "\n";
       if (!o.pass && !o.allowed) out << "    " << o.first_failure << "\n";
       csv << c.name << "," << o.format << "," << o.rays << "," << o.failed_rays << ","
-          << (o.pass ? "pass" : "fail") << "," << worst.str() << "," << (o.allowed ? 1 : 0)
-          << "\n";
+          << (o.pass ? "pass" : "fail") << "," << worst.str() << "," << (o.allowed ? 1 : 0) << "\n";
     }
   }
   if (!options.out_csv.empty()) write_atomically(options.out_csv, csv.str());

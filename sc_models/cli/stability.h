@@ -9,9 +9,10 @@
 // fixed point, 2^-frac_bits): a few dozen roundings, the count on the way to t. A case passes
 // when every ray does. A case may name a table ROM (`rom`): the datapath then reads its sin/cos
 // there (interpolated ones give non-orthogonal matrices) and the reference is exact on those
-// values, so the case measures the arithmetic on that D. Each case lists the formats that may fail it and why (the error bound
-// that does not hold there); a failure in any other format is unexpected. `--config` adds the
-// configured datapath (per-stage formats, divider) as one more column.
+// values, so the case measures the arithmetic on that D. Each case lists the formats that may fail
+// it and why (the error bound that does not hold there); a failure in any other format is
+// unexpected. `--config` adds the configured datapath (per-stage formats, divider) as one more
+// column.
 #pragma once
 
 #include <iosfwd>
@@ -19,29 +20,29 @@
 #include <string>
 #include <vector>
 
+#include "datapath/number_format.h"
 #include "input/config.h"
 #include "input/configured_datapath.h"
-#include "datapath/number_format.h"
 
 namespace raycross {
 
 struct StabilityCase {
   std::string name;
-  std::string scene_file;                 // resolved path
+  std::string scene_file;  // resolved path
   // A table ROM for the datapath's sin/cos, and the exact reference on its values; none:
   // exact sin/cos for both.
   std::optional<RomConfig> rom;
-  std::string what;                       // one line: what the case exercises
-  std::vector<std::string> may_fail;      // format names allowed to fail
-  std::string why;                        // why those formats may fail
+  std::string what;                   // one line: what the case exercises
+  std::vector<std::string> may_fail;  // format names allowed to fail
+  std::string why;                    // why those formats may fail
 };
 
 struct StabilityOutcome {
   std::string case_name, format;
   std::size_t rays = 0, failed_rays = 0;
-  double worst = 0.0;   // largest |t - t_exact| / bound over rays both hit on the same object
+  double worst = 0.0;  // largest |t - t_exact| / bound over rays both hit on the same object
   bool pass = false;
-  bool allowed = false;  // a failure the case allows for this format
+  bool allowed = false;       // a failure the case allows for this format
   std::string first_failure;  // what went wrong on the first failing ray
 };
 
@@ -60,17 +61,17 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
 // where it allows that stage's format.
 struct StabilityDatapath {
   Datapath datapath;
-  std::string name;      // Config::format_name()
-  double unit;           // u of the least precise stage
-  std::string weakest;   // that stage's format kind, as may_fail names it
+  std::string name;     // Config::format_name()
+  double unit;          // u of the least precise stage
+  std::string weakest;  // that stage's format kind, as may_fail names it
 };
 StabilityDatapath stability_datapath(const Config& config);
 StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatapath& datapath);
 
 struct StabilityOptions {
-  std::string catalogue;  // scenes/stiff/cases.yaml
-  std::string out_csv;    // optional: the table as CSV
-  std::string config;     // optional: also run the cases in this config's datapath
+  std::string catalogue;               // scenes/stiff/cases.yaml
+  std::string out_csv;                 // optional: the table as CSV
+  std::string config;                  // optional: also run the cases in this config's datapath
   std::vector<std::string> overrides;  // --set "key=value", applied to `config`
 };
 

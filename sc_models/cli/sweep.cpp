@@ -1,5 +1,5 @@
-#include "util/atomic_file.h"
 #include "cli/sweep.h"
+#include "util/atomic_file.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -80,8 +80,8 @@ struct Point {
 };
 
 struct Sweep {
-  std::string file_abs;       // the sweep file (empty when merging from manifests only)
-  std::string file_hash;      // of its text
+  std::string file_abs;   // the sweep file (empty when merging from manifests only)
+  std::string file_hash;  // of its text
   std::string config_written, scene_written;
   std::string config_path, scene_path;  // absolute
   std::vector<Setting> fixed;           // set and scene_set, scene keys prefixed
@@ -113,7 +113,8 @@ json settings_json(const std::vector<Setting>& settings) {
 
 std::vector<Setting> settings_from_json(const json& a) {
   std::vector<Setting> out;
-  for (const json& kv : a) out.push_back({kv.at(0).get<std::string>(), kv.at(1).get<std::string>()});
+  for (const json& kv : a)
+    out.push_back({kv.at(0).get<std::string>(), kv.at(1).get<std::string>()});
   return out;
 }
 
@@ -137,8 +138,9 @@ class SweepReader {
     const std::string k = key_node.Scalar();
     const std::string where = YamlReader::child(path, k);
     bool ok = !k.empty() && k != "scene." && k.back() != '.';
-    for (char c : k) ok = ok && c != '=' && !std::isspace(static_cast<unsigned char>(c)) &&
-                          !std::iscntrl(static_cast<unsigned char>(c));
+    for (char c : k)
+      ok = ok && c != '=' && !std::isspace(static_cast<unsigned char>(c)) &&
+           !std::iscntrl(static_cast<unsigned char>(c));
     if (!ok) m_r.fail(key_node, where, path + ": '" + k + "' is not a key name (key.subkey...)");
     return k;
   }
@@ -149,8 +151,7 @@ class SweepReader {
       m_r.fail(node, path, path + " must be a single value (number, string or boolean)");
     const std::string& v = node.Scalar();
     for (char c : v)
-      if (c == '\n' || c == '\r')
-        m_r.fail(node, path, path + " must fit on one line");
+      if (c == '\n' || c == '\r') m_r.fail(node, path, path + " must fit on one line");
     return v;
   }
 
@@ -181,8 +182,8 @@ std::string file_path(const YamlReader& r, const YAML::Node& node, const char* k
   const fs::path resolved = fs::absolute(path_join(directory, written)).lexically_normal();
   std::error_code ec;
   if (!fs::is_regular_file(resolved, ec))
-    r.fail(node, key, std::string(key) + " file " + written + " not found (" + resolved.string() +
-                          ")");
+    r.fail(node, key,
+           std::string(key) + " file " + written + " not found (" + resolved.string() + ")");
   return resolved.string();
 }
 
@@ -195,7 +196,8 @@ Sweep load_sweep_text(const std::string& text, const std::string& file) {
   const YamlReader& r = reader.r();
   r.require_map(root, "", {"config", "scene", "set", "scene_set", "grid", "points"});
   const std::string directory = path_directory(file);
-  s.config_path = file_path(r, r.required(root, "", "config"), "config", directory, s.config_written);
+  s.config_path =
+      file_path(r, r.required(root, "", "config"), "config", directory, s.config_written);
   s.scene_path = file_path(r, r.required(root, "", "scene"), "scene", directory, s.scene_written);
 
   std::vector<int> fixed_lines;
@@ -218,8 +220,9 @@ Sweep load_sweep_text(const std::string& text, const std::string& file) {
     std::string c = canonical(settings);
     const auto [it, fresh] = seen.emplace(c, s.points.size());
     if (!fresh)
-      r.fail(node, path, path + " repeats point " + std::to_string(it->second) + " (" +
-                             setting_list(s.points[it->second].settings, " ") + ")");
+      r.fail(node, path,
+             path + " repeats point " + std::to_string(it->second) + " (" +
+                 setting_list(s.points[it->second].settings, " ") + ")");
     Point p;
     p.id = hash_hex(c);
     p.settings = std::move(settings);
@@ -265,7 +268,8 @@ Sweep load_sweep_text(const std::string& text, const std::string& file) {
     std::vector<std::size_t> digit(keys.size(), 0);
     for (std::size_t n = 0; n < total; ++n) {
       std::vector<Setting> settings;
-      for (std::size_t k = 0; k < keys.size(); ++k) settings.push_back({keys[k], values[k][digit[k]]});
+      for (std::size_t k = 0; k < keys.size(); ++k)
+        settings.push_back({keys[k], values[k][digit[k]]});
       add_point(std::move(settings), grid, "grid");
       for (std::size_t k = keys.size(); k-- > 0;) {
         if (++digit[k] < values[k].size()) break;
@@ -275,7 +279,8 @@ Sweep load_sweep_text(const std::string& text, const std::string& file) {
   }
 
   if (points) {
-    if (!points.IsSequence()) r.fail(points, "points", "points must be a list of {key: value} maps");
+    if (!points.IsSequence())
+      r.fail(points, "points", "points must be a list of {key: value} maps");
     if (points.size() == 0) r.fail(points, "points", "points is empty");
     if (s.points.size() + points.size() > kMaxPoints)
       r.fail(points, "points", "the sweep has more than " + std::to_string(kMaxPoints) + " points");
@@ -294,8 +299,9 @@ Sweep load_sweep_text(const std::string& text, const std::string& file) {
   std::unordered_map<std::string, std::size_t> ids;
   for (std::size_t i = 0; i < s.points.size(); ++i)
     if (!ids.emplace(s.points[i].id, i).second)
-      throw InputError(file, 0, "points " + std::to_string(ids[s.points[i].id]) + " and " +
-                                    std::to_string(i) + " have the same id " + s.points[i].id);
+      throw InputError(file, 0,
+                       "points " + std::to_string(ids[s.points[i].id]) + " and " +
+                           std::to_string(i) + " have the same id " + s.points[i].id);
   finish_definition(s);
   return s;
 }
@@ -317,7 +323,8 @@ json manifest_json(const Sweep& s, int shard_index, int shard_count) {
   m["fixed"] = settings_json(s.fixed);
   m["columns"] = s.columns;
   json points = json::array();
-  for (const Point& p : s.points) points.push_back({{"id", p.id}, {"set", settings_json(p.settings)}});
+  for (const Point& p : s.points)
+    points.push_back({{"id", p.id}, {"set", settings_json(p.settings)}});
   m["points"] = points;
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
   return m;
@@ -345,7 +352,6 @@ Sweep sweep_from_manifest(const json& m) {
   finish_definition(s);
   return s;
 }
-
 
 std::optional<json> read_json(const fs::path& path) {
   std::ifstream is(path, std::ios::binary);
@@ -526,8 +532,8 @@ std::string status_text(int status) {
 
 std::vector<std::string> point_args(const Sweep& s, const Point& p, const std::string& self,
                                     const fs::path& out) {
-  std::vector<std::string> args = {self,         "run",           "--config", s.config_path,
-                                   "--scene",    s.scene_path,    "--out",    out.string()};
+  std::vector<std::string> args = {self,      "run",        "--config", s.config_path,
+                                   "--scene", s.scene_path, "--out",    out.string()};
   const auto add = [&args](const Setting& st) {
     if (starts_with(st.key, kSceneScope)) {
       args.push_back("--scene-set");
@@ -666,10 +672,12 @@ class DirectoryLock {
   explicit DirectoryLock(const fs::path& dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec) throw InputError(dir.string(), 0, "cannot create the output directory: " + ec.message());
+    if (ec)
+      throw InputError(dir.string(), 0, "cannot create the output directory: " + ec.message());
     const fs::path path = dir / ".sweep.lock";
     m_fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (m_fd < 0) throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
+    if (m_fd < 0)
+      throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
     if (flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
       close(m_fd);
       throw InputError(dir.string(), 0, "another raycross sweep is running in this directory");
@@ -713,11 +721,12 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
   std::error_code ec;
   fs::create_directories(dir / "points", ec);
   if (ec) throw InputError(o.out_dir, 0, "cannot create the output directory: " + ec.message());
-  write_atomically(dir / "sweep.json", json_text(manifest_json(s, o.shard_index, o.shard_count), 2) + "\n");
+  write_atomically(dir / "sweep.json",
+                   json_text(manifest_json(s, o.shard_index, o.shard_count), 2) + "\n");
 
   const std::string self = resolve_self(o.self_binary);
-  const int jobs = o.jobs > 0 ? o.jobs
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   // This shard's points, in point order.
   std::vector<const Point*> mine;
@@ -829,13 +838,12 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
         if (!rows[c.slot] && stop_signal != 0) continue;  // stopped by us: neither done nor failed
         ++progress.completed;
         ++progress.done;
-        const std::string head =
-            "[" + std::to_string(progress.done) + "/" + std::to_string(progress.total) + "] " +
-            p.label + ": ";
+        const std::string head = "[" + std::to_string(progress.done) + "/" +
+                                 std::to_string(progress.total) + "] " + p.label + ": ";
         if (rows[c.slot]) {
           if (!progress.bar)
-            progress.line(head + "done in " + seconds_text(took) + " (ETA " +
-                          progress.eta_text() + ")");
+            progress.line(head + "done in " + seconds_text(took) + " (ETA " + progress.eta_text() +
+                          ")");
         } else {
           ++progress.failed;
           std::string why = ok ? "finished without stats.json" : status_text(status);
@@ -865,8 +873,8 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
         << strsignal(stop_signal) << ")";
   out << "\n";
   for (const auto& [p, why] : failures)
-    out << "  failed: " << p->label << ": " << why << " (log " << (point_dir(dir, *p) / "log.txt").string()
-        << ")\n";
+    out << "  failed: " << p->label << ": " << why << " (log "
+        << (point_dir(dir, *p) / "log.txt").string() << ")\n";
   out << "  wall " << (wall < 60 ? seconds_text(wall) : duration_text(wall)) << "\n";
   out << "  wrote " << csv.string() << " (" << finished << " of " << mine.size() << " points)\n";
   if (stop_signal != 0) return 128 + stop_signal;
@@ -943,8 +951,8 @@ int merge_sweep(const SweepOptions& o, const std::optional<Sweep>& from_file, st
   for (const auto& row : rows) finished += row ? 1 : 0;
   out << "raycross sweep --merge: " << sources.size() << " directories, " << s.points.size()
       << " points\n  copied " << copied << ", already present " << present << ", missing "
-      << (s.points.size() - finished) << "\n  wrote " << csv.string() << " (" << finished
-      << " of " << s.points.size() << " points)\n";
+      << (s.points.size() - finished) << "\n  wrote " << csv.string() << " (" << finished << " of "
+      << s.points.size() << " points)\n";
   if (finished == s.points.size()) return 0;
   err << "error: " << (s.points.size() - finished)
       << " points are not finished in any merged directory (a failed point or a missing shard);"
@@ -970,7 +978,8 @@ int emit_slurm(const SweepOptions& o, const Sweep& s, std::ostream& out) {
 
   const std::string cmd = shell_quote(self) + " sweep " + shell_quote(s.file_abs);
   std::string merge = cmd + " --out " + shell_quote(dir.string()) + " --merge";
-  for (int i = 0; i < n; ++i) merge += " " + shell_quote((dir / ("shard_" + std::to_string(i))).string());
+  for (int i = 0; i < n; ++i)
+    merge += " " + shell_quote((dir / ("shard_" + std::to_string(i))).string());
   std::string stem = fs::path(s.file_abs).stem().string();
   for (char& c : stem)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';

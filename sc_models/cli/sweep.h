@@ -10,15 +10,15 @@
 namespace raycross {
 
 struct SweepOptions {
-  std::string sweep_file;             // SWEEP.yaml
-  std::string out_dir;                // --out DIR
-  int jobs = 0;                       // --jobs N; 0: the number of cores
+  std::string sweep_file;                // SWEEP.yaml
+  std::string out_dir;                   // --out DIR
+  int jobs = 0;                          // --jobs N; 0: the number of cores
   int shard_index = 0, shard_count = 1;  // --shard I/N
   std::vector<std::string> merge_dirs;   // --merge DIR... : join shard outputs into out_dir
-  std::string emit_slurm;             // --emit-slurm FILE: write a job-array script, run nothing
-  int slices = 4;                     // --slices N: array size of --emit-slurm without --shard
-  std::string self_binary;            // the raycross executable to run points with
-  bool progress_bar = false;          // a terminal: progress bar with ETA; else plain lines
+  std::string emit_slurm;                // --emit-slurm FILE: write a job-array script, run nothing
+  int slices = 4;                        // --slices N: array size of --emit-slurm without --shard
+  std::string self_binary;               // the raycross executable to run points with
+  bool progress_bar = false;             // a terminal: progress bar with ETA; else plain lines
 };
 
 // Validates a sweep file's text as `raycross sweep` would before running anything (its config

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <limits>
 
-#include "datapath/number_format.h"
 #include "datapath/geometry.h"
+#include "datapath/number_format.h"
 #include "datapath/to_core.h"
 
 namespace raycross {

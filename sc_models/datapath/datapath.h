@@ -7,8 +7,8 @@
 
 #include <type_traits>
 
-#include "datapath/datapath_stage.h"
 #include "datapath/cr_core.h"
+#include "datapath/datapath_stage.h"
 #include "datapath/divider_core.h"
 #include "datapath/mtr2_core.h"
 #include "datapath/number_format.h"

@@ -35,7 +35,8 @@ double digit_recurrence(int bits, double x, double y) {
   const int shift = mx >= my ? bits - 1 : bits;
   const unsigned __int128 q =
       (static_cast<unsigned __int128>(mx) << shift) / static_cast<unsigned __int128>(my);
-  const double mag = std::ldexp(static_cast<double>(static_cast<std::uint64_t>(q)), ex - ey - shift);
+  const double mag =
+      std::ldexp(static_cast<double>(static_cast<std::uint64_t>(q)), ex - ey - shift);
   return std::signbit(x) != std::signbit(y) ? -mag : mag;
 }
 
@@ -52,7 +53,8 @@ void validate(const DividerConfig& c) {
 }
 
 DividerKind parse_divider_kind(const std::string& name) {
-  for (DividerKind k : {DividerKind::exact, DividerKind::newton_raphson, DividerKind::digit_recurrence})
+  for (DividerKind k :
+       {DividerKind::exact, DividerKind::newton_raphson, DividerKind::digit_recurrence})
     if (name == to_string(k)) return k;
   throw std::invalid_argument("unknown divider '" + name +
                               "' (expected exact, newton_raphson or digit_recurrence)");

@@ -31,8 +31,6 @@
 
 namespace raycross {
 
-
-
 // Cycles of one division: exact_div for the exact divider, the formulas above otherwise.
 std::uint64_t divider_latency(const DividerConfig& config, std::uint64_t mul, std::uint64_t add,
                               std::uint64_t exact_div);

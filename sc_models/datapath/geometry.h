@@ -51,8 +51,8 @@ struct Scene {
   std::string file;  // path the scene was read from, for messages
   std::vector<Prototype> prototypes;
   std::vector<Object> objects;
-  std::vector<Ray> rays;          // primary rays in scene order (expanded from the camera)
-  std::optional<Camera> camera;   // set when the rays came from a camera
+  std::vector<Ray> rays;         // primary rays in scene order (expanded from the camera)
+  std::optional<Camera> camera;  // set when the rays came from a camera
   std::optional<std::uint64_t> generator_seed;  // set when the objects were generated
 
   std::size_t max_faces() const {

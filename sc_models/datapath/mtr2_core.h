@@ -1,5 +1,5 @@
-// Kernel of block MTR2: the global-to-object rotation matrix D of docs/format.md §1 from the six ROM
-// outputs. Products of three factors are evaluated left to right ((a*b)*c), as the block's two
+// Kernel of block MTR2: the global-to-object rotation matrix D of docs/format.md §1 from the six
+// ROM outputs. Products of three factors are evaluated left to right ((a*b)*c), as the block's two
 // multiplier levels do; FMA contraction is disabled for the whole build.
 //
 // The kernel is generic over the datapath arithmetic (number_format.h): `a` rounds the ROM

@@ -30,7 +30,9 @@ BinaryLayout layout(FormatKind k) {
   throw std::logic_error("layout of a fixed format");
 }
 
-double binary_max(const BinaryLayout& l) { return std::ldexp(2.0 - std::ldexp(1.0, 1 - l.p), l.emax); }
+double binary_max(const BinaryLayout& l) {
+  return std::ldexp(2.0 - std::ldexp(1.0, 1 - l.p), l.emax);
+}
 
 // Rounds a double to p bits with exponent range [emin, emax], ties to even. The quantum of x's
 // binade (never below the subnormal quantum 2^(emin-p+1)) is a power of two, so scaling by it is

@@ -1,7 +1,7 @@
 #include "datapath/rom_core.h"
 
-#include <cmath>
 #include <sysc/datatypes/fx/fx.h>
+#include <cmath>
 
 namespace raycross {
 

@@ -149,7 +149,8 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
   const Cycles mtr2_latency = timing.mtr2_latency();
   const std::size_t mtr2_slots =
       static_cast<std::size_t>(timing.rom_latency + timing.rom_reads_per_object +
-                               timing.mtr2_compute()) + 1;
+                               timing.mtr2_compute()) +
+      1;
   const std::size_t to_slots = static_cast<std::size_t>(timing.to_latency()) + 1;
   Cycles cr_slots = 1;
   for (const Prototype& p : scene.prototypes) {
@@ -174,9 +175,9 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
   out.distributor.busy += dist_time;
   std::vector<Cycles> resolved_ring(std::max<std::uint64_t>(in_flight, 1), 0);
   // Comparator.
-  Cycles cmp_time = 0;                                    // sequential / tree collector
+  Cycles cmp_time = 0;  // sequential / tree collector
   const std::size_t tree_slots = static_cast<std::size_t>(timing.tree_latency()) + 1;
-  std::vector<Cycles> merge_reads(tree_slots, 0);          // when the merge took group q
+  std::vector<Cycles> merge_reads(tree_slots, 0);  // when the merge took group q
   Cycles merge_done = 0;
 
   const Cycles to_latency = timing.to_latency();
@@ -249,9 +250,9 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
           source = &lane.local_ray;
           available = t.wrote;
         }
-        const StageTimes::Pass r = lane.cr.pass(available, timing.cr_latency(faces),
-                                                timing.cr_interval(faces), lane.result.space(),
-                                                lane.m.cr);
+        const StageTimes::Pass r =
+            lane.cr.pass(available, timing.cr_latency(faces), timing.cr_interval(faces),
+                         lane.result.space(), lane.m.cr);
         source->read(r.read);
         lane.result.wrote(r.wrote);
 

@@ -104,16 +104,21 @@ PolyhedronShape builtin_shape(int faces) {
     throw std::invalid_argument("no built-in prototype with " + std::to_string(faces) + " faces");
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
   switch (faces) {
-    case 4:
-      return hull({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}});
+    case 4: return hull({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}});
     case 6:
-      return hull({{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                   {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}});
-    case 8:
-      return hull({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}});
+      return hull({{-1, -1, -1},
+                   {1, -1, -1},
+                   {1, 1, -1},
+                   {-1, 1, -1},
+                   {-1, -1, 1},
+                   {1, -1, 1},
+                   {1, 1, 1},
+                   {-1, 1, 1}});
+    case 8: return hull({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}});
     case 12: {
       std::vector<glm::dvec3> v;
-      for (int i = 0; i < 8; ++i) v.push_back({(i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0});
+      for (int i = 0; i < 8; ++i)
+        v.push_back({(i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0});
       for (double a : {-1.0, 1.0})
         for (double b : {-1.0, 1.0}) {
           v.push_back({0, a / phi, b * phi});
@@ -132,8 +137,7 @@ PolyhedronShape builtin_shape(int faces) {
         }
       return hull(v);
     }
-    default:
-      return prism(faces - 2);
+    default: return prism(faces - 2);
   }
 }
 

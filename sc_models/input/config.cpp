@@ -31,8 +31,8 @@ int read_int(const YamlReader& r, const YAML::Node& map, const std::string& path
   return n ? static_cast<int>(r.integer(n, YamlReader::child(path, key), lo, hi)) : fallback;
 }
 
-bool read_bool(const YamlReader& r, const YAML::Node& map, const std::string& path,
-               const char* key, bool fallback) {
+bool read_bool(const YamlReader& r, const YAML::Node& map, const std::string& path, const char* key,
+               bool fallback) {
   const YAML::Node n = r.optional(map, path, key);
   return n ? r.boolean(n, YamlReader::child(path, key)) : fallback;
 }
@@ -110,14 +110,15 @@ FormatChoice read_format(const YamlReader& r, const YAML::Node& n, const std::st
   // auto: the widest word for these fractional bits, narrowed by elaboration.
   if (c.int_bits_auto) fmt.int_bits = std::max(1, 53 - fmt.frac_bits);
   if (const YAML::Node m = r.optional(n, path, "rounding"))
-    fmt.rounding = parse_fixed_rounding(r.choice(m, YamlReader::child(path, "rounding"),
-                                                 {"nearest_even", "nearest", "truncate",
-                                                  "truncate_zero"}));
+    fmt.rounding =
+        parse_fixed_rounding(r.choice(m, YamlReader::child(path, "rounding"),
+                                      {"nearest_even", "nearest", "truncate", "truncate_zero"}));
   if (const YAML::Node m = r.optional(n, path, "overflow"))
     fmt.overflow = parse_fixed_overflow(
         r.choice(m, YamlReader::child(path, "overflow"), {"saturate", "wrap"}));
   if (fmt.int_bits + fmt.frac_bits > 53)
-    r.fail(n, path, path + ": int_bits + frac_bits must be at most 53 (a word is held in a double)");
+    r.fail(n, path,
+           path + ": int_bits + frac_bits must be at most 53 (a word is held in a double)");
   return c;
 }
 
@@ -137,7 +138,9 @@ UnitLatencies with_row(const LatencyConfig& l, const UnitLatencies& u, FormatKin
   }
   return out;
 }
-UnitLatencies with_row(const LatencyConfig& l, FormatKind kind) { return with_row(l, l.base, kind); }
+UnitLatencies with_row(const LatencyConfig& l, FormatKind kind) {
+  return with_row(l, l.base, kind);
+}
 
 }  // namespace
 
@@ -172,9 +175,9 @@ namespace {
 Config validate(const YamlReader& r, const YAML::Node& root, const std::string& file) {
   Config c;
   c.file = file;
-  r.require_map(root, "", {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr",
-                           "cross", "fifo", "trace", "sim", "elaboration", "capacity", "cost",
-                           "divider", "error"});
+  r.require_map(root, "",
+                {"kpr", "clock_period_ns", "arith", "latency", "rom", "mtr2", "to", "cr", "cross",
+                 "fifo", "trace", "sim", "elaboration", "capacity", "cost", "divider", "error"});
 
   c.kpr = read_int(r, root, "", "kpr", 1, kMaxLanes, c.kpr);
   if (const YAML::Node n = r.optional(root, "", "clock_period_ns")) {
@@ -192,8 +195,9 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
     }
   }
 
-  if (const YAML::Node n = section(r, root, "arith", {"format", "int_bits", "frac_bits",
-                                                     "rounding", "overflow", "stages"})) {
+  if (const YAML::Node n =
+          section(r, root, "arith",
+                  {"format", "int_bits", "frac_bits", "rounding", "overflow", "stages"})) {
     c.arith = read_format(r, n, "arith", c.arith);
     c.stages = {c.arith, c.arith, c.arith, c.arith};
     if (const YAML::Node st = r.optional(n, "arith", "stages")) {
@@ -235,9 +239,9 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   c.latency.base = c.latency;
   static_cast<UnitLatencies&>(c.latency) = with_row(c.latency, c.arith.format.kind);
 
-  if (const YAML::Node n = section(r, root, "divider", {"kind", "seed_bits", "iterations",
-                                                         "quotient_bits", "bits_per_cycle",
-                                                         "cross_multiply"})) {
+  if (const YAML::Node n = section(r, root, "divider",
+                                   {"kind", "seed_bits", "iterations", "quotient_bits",
+                                    "bits_per_cycle", "cross_multiply"})) {
     DividerConfig& d = c.divider;
     if (const YAML::Node k = r.optional(n, "divider", "kind"))
       d.kind = parse_divider_kind(
@@ -273,11 +277,11 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   }
 
   if (const YAML::Node n =
-          section(r, root, "rom", {"values", "entries", "word_frac_bits", "latency", "ports",
-                                   "interpolation"})) {
+          section(r, root, "rom",
+                  {"values", "entries", "word_frac_bits", "latency", "ports", "interpolation"})) {
     if (const YAML::Node v = r.optional(n, "rom", "values"))
       c.rom.values = r.choice(v, "rom.values", {"ideal", "table"}) == "ideal" ? RomValues::ideal
-                                                                             : RomValues::table;
+                                                                              : RomValues::table;
     c.rom.entries = read_int(r, n, "rom", "entries", 4, 1048576, c.rom.entries);
     c.rom.word_frac_bits = read_int(r, n, "rom", "word_frac_bits", 0, 52, c.rom.word_frac_bits);
     c.rom.latency = read_int(r, n, "rom", "latency", 1, kMaxCycles, c.rom.latency);
@@ -316,8 +320,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
   if (const YAML::Node n = section(r, root, "fifo", {"depth"}))
     c.fifo_depth = read_int(r, n, "fifo", "depth", 1, 1024, c.fifo_depth);
 
-  if (const YAML::Node n = section(r, root, "trace",
-                                   {"enabled", "file", "lanes", "start_cycle", "end_cycle"})) {
+  if (const YAML::Node n =
+          section(r, root, "trace", {"enabled", "file", "lanes", "start_cycle", "end_cycle"})) {
     c.trace.enabled = read_bool(r, n, "trace", "enabled", c.trace.enabled);
     if (const YAML::Node f = r.optional(n, "trace", "file")) {
       c.trace.file = r.string(f, "trace.file");
@@ -333,7 +337,8 @@ Config validate(const YamlReader& r, const YAML::Node& root, const std::string& 
         c.trace.lanes = r.int_list(l, "trace.lanes", 0, c.kpr - 1);
         c.trace.lanes_listed = true;
         if (c.trace.lanes.empty())
-          r.fail(l, "trace.lanes", "trace.lanes lists no lane: give a count N or at least one lane");
+          r.fail(l, "trace.lanes",
+                 "trace.lanes lists no lane: give a count N or at least one lane");
         for (std::size_t i = 0; i < c.trace.lanes.size(); ++i)
           if (std::count(c.trace.lanes.begin(), c.trace.lanes.begin() + i, c.trace.lanes[i]) > 0)
             r.fail(l[i], YamlReader::element("trace.lanes", i),
@@ -399,7 +404,6 @@ CostConfig cost_defaults() {
   return c;
 }
 
-
 Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides) {
   return load_config_text(read_text_file(path), path, overrides);
 }
@@ -417,11 +421,12 @@ Config load_config_text(const std::string& yaml_text, const std::string& file,
 
 namespace {
 nlohmann::json format_json(const FormatChoice& f) {
-  return {{"format", to_string(f.format.kind)},
-          {"int_bits", f.int_bits_auto ? nlohmann::json("auto") : nlohmann::json(f.format.int_bits)},
-          {"frac_bits", f.format.frac_bits},
-          {"rounding", to_string(f.format.rounding)},
-          {"overflow", to_string(f.format.overflow)}};
+  return {
+      {"format", to_string(f.format.kind)},
+      {"int_bits", f.int_bits_auto ? nlohmann::json("auto") : nlohmann::json(f.format.int_bits)},
+      {"frac_bits", f.format.frac_bits},
+      {"rounding", to_string(f.format.rounding)},
+      {"overflow", to_string(f.format.overflow)}};
 }
 }  // namespace
 
@@ -451,12 +456,10 @@ nlohmann::json config_to_json(const Config& c) {
                   {"div", c.latency.base.div},
                   {"cmp", c.latency.base.cmp},
                   {"by_format", by_format}};
-  j["divider"] = {{"kind", to_string(c.divider.kind)},
-                  {"seed_bits", c.divider.seed_bits},
-                  {"iterations", c.divider.iterations},
-                  {"quotient_bits", c.divider.quotient_bits},
-                  {"bits_per_cycle", c.divider.bits_per_cycle},
-                  {"cross_multiply", c.divider.cross_multiply}};
+  j["divider"] = {
+      {"kind", to_string(c.divider.kind)},          {"seed_bits", c.divider.seed_bits},
+      {"iterations", c.divider.iterations},         {"quotient_bits", c.divider.quotient_bits},
+      {"bits_per_cycle", c.divider.bits_per_cycle}, {"cross_multiply", c.divider.cross_multiply}};
   j["error"] = {{"rays", c.error.all_rays ? nlohmann::json("all") : nlohmann::json(c.error.rays)},
                 {"max_pairs", c.error.max_pairs}};
   j["rom"] = {{"values", rom_values_name(c.rom.values)},
@@ -488,8 +491,10 @@ nlohmann::json config_to_json(const Config& c) {
   };
   nlohmann::json formats = nlohmann::json::object();
   for (const auto& [name, f] : c.cost.formats)
-    formats[name] = {{"mul", cost_json(f.mul)}, {"add", cost_json(f.add)},
-                     {"div", cost_json(f.div)}, {"cmp", cost_json(f.cmp)}};
+    formats[name] = {{"mul", cost_json(f.mul)},
+                     {"add", cost_json(f.add)},
+                     {"div", cost_json(f.div)},
+                     {"cmp", cost_json(f.cmp)}};
   j["cost"] = {{"formats", formats},
                {"register_bit", cost_json(c.cost.register_bit)},
                {"memory_bit", cost_json(c.cost.memory_bit)}};

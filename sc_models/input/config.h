@@ -14,10 +14,10 @@
 
 #include "datapath/datapath_stage.h"
 #include "datapath/divider_config.h"
-#include "util/input_error.h"
-#include "util/key_override.h"
 #include "datapath/number_format.h"
 #include "datapath/rom_config.h"
+#include "util/input_error.h"
+#include "util/key_override.h"
 
 namespace raycross {
 
@@ -28,10 +28,10 @@ enum class ComparatorKind { sequential, tree };  // one result per compare, or a
 enum class SimEngine { automatic, threads, fast };
 
 struct UnitLatencies {
-  int mul = 3;  // M1: one multiplier
-  int add = 1;  // A1: one adder
-  int div = 12; // the exact divider of t = -dev/div (the other dividers' follow from divider.*)
-  int cmp = 1;  // one comparator
+  int mul = 3;   // M1: one multiplier
+  int add = 1;   // A1: one adder
+  int div = 12;  // the exact divider of t = -dev/div (the other dividers' follow from divider.*)
+  int cmp = 1;   // one comparator
 };
 
 // The inherited fields are the unit latencies of arith.format (its by_format row applied).
@@ -53,9 +53,9 @@ struct FormatChoice {
 
 // The error report against the exact reference (error_metrics.h) on a sample of the rays.
 struct ErrorConfig {
-  int rays = 256;                       // rays compared, evenly spaced over the scene's; 0: off
-  bool all_rays = false;                // `rays: all`: every ray, whatever max_pairs says
-  std::uint64_t max_pairs = 20000;      // at most this many ray-object pairs (fewer rays)
+  int rays = 256;                   // rays compared, evenly spaced over the scene's; 0: off
+  bool all_rays = false;            // `rays: all`: every ray, whatever max_pairs says
+  std::uint64_t max_pairs = 20000;  // at most this many ray-object pairs (fewer rays)
 };
 
 struct StageConfig {
@@ -67,20 +67,20 @@ struct CrConfig {
 };
 
 struct CrossConfig {
-  int d1_latency = 16;          // division automaton D1: cycles to compute K_gr, once per run
-  int distribution_width = 1;   // objects the distributor dispatches per cycle
-  int group_overhead = 0;       // cycles the distributor spends starting each group
-  int groups_in_flight = 0;     // groups dispatched but not yet resolved; 0: FIFOs alone limit
+  int d1_latency = 16;         // division automaton D1: cycles to compute K_gr, once per run
+  int distribution_width = 1;  // objects the distributor dispatches per cycle
+  int group_overhead = 0;      // cycles the distributor spends starting each group
+  int groups_in_flight = 0;    // groups dispatched but not yet resolved; 0: FIFOs alone limit
   ComparatorKind comparator = ComparatorKind::sequential;
 };
 
 struct TraceConfig {
   bool enabled = false;
-  std::string file = "trace.vcd";  // relative to the run's --out directory
+  std::string file = "trace.vcd";                     // relative to the run's --out directory
   std::vector<int> lanes = {0, 1, 2, 3, 4, 5, 6, 7};  // lanes traced (those that exist)
-  bool lanes_listed = false;       // given as a list: each lane was asked for by name
-  std::uint64_t start_cycle = 0;   // first cycle recorded
-  std::uint64_t end_cycle = 0;     // last cycle recorded; 0: until the end
+  bool lanes_listed = false;      // given as a list: each lane was asked for by name
+  std::uint64_t start_cycle = 0;  // first cycle recorded
+  std::uint64_t end_cycle = 0;    // last cycle recorded; 0: until the end
 };
 
 // What the full architecture is sized for (what --no-prune builds): counters and face storage.
@@ -105,8 +105,8 @@ struct FormatCost {
 // defaults (cost_defaults() in config.cpp) are cited in configs/default.yaml.
 struct CostConfig {
   std::vector<std::pair<std::string, FormatCost>> formats;  // by format name (fp64, ..., fixed)
-  OperatorCost register_bit;  // one flip-flop; energy per bit written
-  OperatorCost memory_bit;    // one SRAM/ROM cell; energy per bit read or written
+  OperatorCost register_bit;                                // one flip-flop; energy per bit written
+  OperatorCost memory_bit;  // one SRAM/ROM cell; energy per bit read or written
   const FormatCost* find(const std::string& format) const {
     for (const auto& [name, cost] : formats)
       if (name == format) return &cost;
@@ -118,17 +118,17 @@ struct CostConfig {
 CostConfig cost_defaults();
 
 struct Config {
-  std::string file;             // where it came from, for messages
-  int kpr = 8;                  // parallel lanes (TO + CR blocks), 1..4096
-  double clock_period_ns = 1.0; // scales the VCD time axis and the absolute figures, never cycles
-  InputLocation clock_period_at; // where it was given: the trace checks it against the scene
+  std::string file;               // where it came from, for messages
+  int kpr = 8;                    // parallel lanes (TO + CR blocks), 1..4096
+  double clock_period_ns = 1.0;   // scales the VCD time axis and the absolute figures, never cycles
+  InputLocation clock_period_at;  // where it was given: the trace checks it against the scene
   SimEngine sim_engine = SimEngine::automatic;
   // arith.*: every stage's format unless arith.stages gives it its own. fixed with int_bits
   // `auto`: the full architecture has the widest word (53 bits) and elaboration derives the
   // integer bits from the scene's value range (elaboration.h).
   FormatChoice arith;
   std::array<FormatChoice, kStageCount> stages;  // resolved: arith's or the stage's own
-  DividerConfig divider;              // the divider model of CR (divider_core.h)
+  DividerConfig divider;                         // the divider model of CR (divider_core.h)
   ErrorConfig error;
   LatencyConfig latency;
   RomConfig rom;
@@ -136,9 +136,9 @@ struct Config {
   StageConfig to;
   CrConfig cr;
   CrossConfig cross;
-  int fifo_depth = 2;           // every FIFO between blocks
+  int fifo_depth = 2;  // every FIFO between blocks
   TraceConfig trace;
-  bool prune = true;            // build only what the scene uses (elaboration.h)
+  bool prune = true;  // build only what the scene uses (elaboration.h)
   CapacityConfig capacity;
   CostConfig cost = cost_defaults();
 

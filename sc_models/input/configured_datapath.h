@@ -2,8 +2,8 @@
 // arith.stages), with the configured divider.
 #pragma once
 
-#include "input/config.h"
 #include "datapath/datapath.h"
+#include "input/config.h"
 
 namespace raycross {
 

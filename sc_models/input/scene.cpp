@@ -22,17 +22,16 @@ namespace raycross {
 
 namespace {
 
-// Geometry tolerances of docs/format.md §2, relative to the prototype's size (bounding-box diagonal).
-constexpr double kPlaneTolerance = 1e-9;     // planarity and convexity
-constexpr double kNormalAgreement = 1e-6;    // explicit normal vs the loop's Newell normal
-constexpr double kDegenerateArea = 1e-12;    // Newell vector (twice the area) vs size^2
+// Geometry tolerances of docs/format.md §2, relative to the prototype's size (bounding-box
+// diagonal).
+constexpr double kPlaneTolerance = 1e-9;   // planarity and convexity
+constexpr double kNormalAgreement = 1e-6;  // explicit normal vs the loop's Newell normal
+constexpr double kDegenerateArea = 1e-12;  // Newell vector (twice the area) vs size^2
 constexpr double kPi = 3.14159265358979323846;
 
 const char* const kObjectTableHeader = "prototype,x,y,z,psi,theta,gamma";
 
 using PrototypeIndex = std::unordered_map<std::string, std::uint32_t>;
-
-
 
 // The shortest text that reads back as the same double (0.1, not 0.10000000000000001).
 std::string fmt(double v) {
@@ -56,7 +55,8 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
                           const YAML::Node& body);
 
 std::string range_reason(double value) {
-  return "coordinate " + fmt(value) + " is outside the supported range [-1e9, 1e9] (the range "
+  return "coordinate " + fmt(value) +
+         " is outside the supported range [-1e9, 1e9] (the range "
          "where the model's double arithmetic stays exact enough; see docs/format.md)";
 }
 
@@ -124,7 +124,7 @@ glm::dvec3 newell(const std::vector<glm::dvec3>& vertices, const std::vector<int
 }
 
 struct FaceInput {
-  YAML::Node node;                  // for the line of messages about this face
+  YAML::Node node;  // for the line of messages about this face
   std::vector<int> loop;
   std::optional<glm::dvec3> normal;  // explicit normal, as written
   YAML::Node normal_node;
@@ -149,12 +149,14 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
   const std::string fpath = YamlReader::child(path, "faces");
   r.require_sequence(faces, fpath);
   if (faces.size() < 4)
-    r.fail(faces, fpath, who + " has " + std::to_string(faces.size()) +
-                             " faces; a closed polyhedron needs at least 4");
+    r.fail(faces, fpath,
+           who + " has " + std::to_string(faces.size()) +
+               " faces; a closed polyhedron needs at least 4");
 
   if (vertex_count < 4)
-    r.fail(vertices, vpath, who + " has " + std::to_string(vertex_count) +
-                                " vertices; a polyhedron needs at least 4");
+    r.fail(
+        vertices, vpath,
+        who + " has " + std::to_string(vertex_count) + " vertices; a polyhedron needs at least 4");
 
   std::vector<FaceInput> inputs;
   for (std::size_t f = 0; f < faces.size(); ++f) {
@@ -179,18 +181,19 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
     r.require_sequence(loop, loop_path);
     const std::string face_who = who + " face " + std::to_string(f);
     if (loop.size() < 3)
-      r.fail(loop, loop_path, face_who + " has " + std::to_string(loop.size()) +
-                                  " vertices; a face needs at least 3");
+      r.fail(
+          loop, loop_path,
+          face_who + " has " + std::to_string(loop.size()) + " vertices; a face needs at least 3");
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      const std::int64_t index = r.integer(loop[i], YamlReader::element(loop_path, i),
-                                           INT32_MIN, INT32_MAX);
+      const std::int64_t index =
+          r.integer(loop[i], YamlReader::element(loop_path, i), INT32_MIN, INT32_MAX);
       if (index < 0 || index >= vertex_count)
-        r.fail(loop[i], loop_path, face_who + ": vertex index " + std::to_string(index) +
-                                       " out of range (" + who + " has " +
-                                       std::to_string(vertex_count) + " vertices)");
+        r.fail(loop[i], loop_path,
+               face_who + ": vertex index " + std::to_string(index) + " out of range (" + who +
+                   " has " + std::to_string(vertex_count) + " vertices)");
       if (std::find(in.loop.begin(), in.loop.end(), static_cast<int>(index)) != in.loop.end())
-        r.fail(loop[i], loop_path, face_who + ": vertex " + std::to_string(index) +
-                                       " repeated in the loop");
+        r.fail(loop[i], loop_path,
+               face_who + ": vertex " + std::to_string(index) + " repeated in the loop");
       in.loop.push_back(static_cast<int>(index));
     }
     inputs.push_back(std::move(in));
@@ -203,8 +206,9 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
   }
   const double size = std::sqrt(dot3(hi - lo, hi - lo));
   if (!(size >= kMinPrototypeSize))
-    r.fail(vertices, vpath, who + " is " + fmt(size) +
-                                " across, below the supported size of 1e-9 (see docs/format.md)");
+    r.fail(vertices, vpath,
+           who + " is " + fmt(size) +
+               " across, below the supported size of 1e-9 (see docs/format.md)");
   const double tol = kPlaneTolerance * size;
 
   // Per face: Newell normal (geometry checks use it, whatever normal the file gives), plane.
@@ -224,9 +228,9 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
     for (int index : in.loop) {
       const double dist = dot3(n, proto.vertices[index] - p0);
       if (std::abs(dist) > tol)
-        r.fail(in.node, "", face_who + " is not planar: vertex " + std::to_string(index) +
-                                " is " + fmt(std::abs(dist)) + " from the plane (tolerance " +
-                                fmt(tol) + ")");
+        r.fail(in.node, "",
+               face_who + " is not planar: vertex " + std::to_string(index) + " is " +
+                   fmt(std::abs(dist)) + " from the plane (tolerance " + fmt(tol) + ")");
     }
 
     Face face;
@@ -259,9 +263,10 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
       front = front || dist > tol;
     }
     if (front && !behind)
-      r.fail(inputs[f].node, "", who + " face " + std::to_string(f) +
-                                     ": normal points inwards (the loop must be counter-clockwise "
-                                     "seen from outside)");
+      r.fail(inputs[f].node, "",
+             who + " face " + std::to_string(f) +
+                 ": normal points inwards (the loop must be counter-clockwise "
+                 "seen from outside)");
   }
 
   // Closed and consistently oriented: each directed edge once, and its reverse in another face.
@@ -274,8 +279,8 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
       if (!inserted)
         r.fail(inputs[f].node, "",
                who + ": edge " + std::to_string(e.first) + "-" + std::to_string(e.second) +
-                   " appears in faces " + std::to_string(it->second) + " and " +
-                   std::to_string(f) + " in the same direction (faces are not consistently "
+                   " appears in faces " + std::to_string(it->second) + " and " + std::to_string(f) +
+                   " in the same direction (faces are not consistently "
                    "oriented, or more than two faces share the edge)");
     }
   }
@@ -286,8 +291,8 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
       if (edges.find({b, a}) == edges.end())
         r.fail(inputs[f].node, "",
                who + " is not closed: edge " + std::to_string(a) + "-" + std::to_string(b) +
-                   " of face " + std::to_string(f) + " has no matching edge " +
-                   std::to_string(b) + "-" + std::to_string(a) + " in another face");
+                   " of face " + std::to_string(f) + " has no matching edge " + std::to_string(b) +
+                   "-" + std::to_string(a) + " in another face");
     }
   }
 
@@ -296,17 +301,18 @@ Prototype parse_prototype(const YamlReader& r, const std::string& name, const YA
   for (std::size_t f = 0; f < inputs.size(); ++f)
     volume6 += dot3(newell_raw[f], proto.faces[f].p0 - lo);
   if (!(volume6 > kDegenerateArea * size * size * size))
-    r.fail(key, "", who + (volume6 < 0.0 ? ": normals point inwards (negative volume)"
-                                         : " has zero volume"));
+    r.fail(
+        key, "",
+        who + (volume6 < 0.0 ? ": normals point inwards (negative volume)" : " has zero volume"));
 
   for (std::size_t f = 0; f < inputs.size(); ++f) {
     const glm::dvec3& p0 = proto.faces[f].p0;
     for (std::size_t v = 0; v < proto.vertices.size(); ++v) {
       const double dist = dot3(newell_unit[f], proto.vertices[v] - p0);
       if (dist > tol)
-        r.fail(inputs[f].node, "", who + " is not convex: vertex " + std::to_string(v) +
-                                       " lies " + fmt(dist) + " in front of face " +
-                                       std::to_string(f) + " (tolerance " + fmt(tol) + ")");
+        r.fail(inputs[f].node, "",
+               who + " is not convex: vertex " + std::to_string(v) + " lies " + fmt(dist) +
+                   " in front of face " + std::to_string(f) + " (tolerance " + fmt(tol) + ")");
     }
   }
   return proto;
@@ -332,8 +338,8 @@ std::string_view trim(const char* first, const char* last) {
 
 // The whole table is in memory; fields are cut with memchr and numbers read with from_chars,
 // so millions of rows load in about a second.
-void load_object_table(const std::string& path, const std::string& text,
-                       PrototypeCatalog& catalog, std::vector<Object>& out) {
+void load_object_table(const std::string& path, const std::string& text, PrototypeCatalog& catalog,
+                       std::vector<Object>& out) {
   static const char* const kColumns[] = {"prototype", "x", "y", "z", "psi", "theta", "gamma"};
   const char* p = text.data();
   const char* const end = p + text.size();
@@ -346,8 +352,9 @@ void load_object_table(const std::string& path, const std::string& text,
 
   const char* eol = line_end(p);
   if (trim(p, eol) != kObjectTableHeader)
-    throw InputError(path, 1, std::string("header must be exactly '") + kObjectTableHeader +
-                                  "', not '" + std::string(trim(p, eol)) + "'");
+    throw InputError(path, 1,
+                     std::string("header must be exactly '") + kObjectTableHeader + "', not '" +
+                         std::string(trim(p, eol)) + "'");
   p = eol == end ? end : eol + 1;
 
   const std::size_t estimate = static_cast<std::size_t>(std::count(p, end, '\n')) + 1;
@@ -377,8 +384,9 @@ void load_object_table(const std::string& path, const std::string& text,
       field = field_end + 1;
     }
     if (count != 7)
-      throw InputError(path, line, "expected 7 fields (" + std::string(kObjectTableHeader) +
-                                       "), found " + std::to_string(count));
+      throw InputError(path, line,
+                       "expected 7 fields (" + std::string(kObjectTableHeader) + "), found " +
+                           std::to_string(count));
 
     Object object;
     if (fields[0] == last_name && !last_name.empty()) {
@@ -395,16 +403,18 @@ void load_object_table(const std::string& path, const std::string& text,
     for (int c = 0; c < 6; ++c) {
       const std::string_view s = fields[c + 1];
       if (!parse_double_text(s.data(), s.data() + s.size(), values[c]))
-        throw InputError(path, line, std::string("column ") + kColumns[c + 1] + ": '" +
-                                         std::string(s) + "' is not a number");
+        throw InputError(path, line,
+                         std::string("column ") + kColumns[c + 1] + ": '" + std::string(s) +
+                             "' is not a number");
       if (!std::isfinite(values[c]))
-        throw InputError(path, line, std::string("column ") + kColumns[c + 1] + ": '" +
-                                         std::string(s) + "' is not finite");
+        throw InputError(
+            path, line,
+            std::string("column ") + kColumns[c + 1] + ": '" + std::string(s) + "' is not finite");
     }
     for (int c = 0; c < 3; ++c)
       if (!(std::fabs(values[c]) <= kMaxCoordinate))
-        throw InputError(path, line, std::string("column ") + kColumns[c + 1] + ": " +
-                                         range_reason(values[c]));
+        throw InputError(path, line,
+                         std::string("column ") + kColumns[c + 1] + ": " + range_reason(values[c]));
     object.position = {values[0], values[1], values[2]};
     object.angles_deg = {values[3], values[4], values[5]};
     out.push_back(object);
@@ -416,13 +426,11 @@ void load_object_table(const std::string& path, const std::string& text,
 
 // Uniform double in [0, 1) from the top 53 bits: the same on every machine (the standard fixes
 // mt19937_64's output, but not uniform_real_distribution's).
-double unit_uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double unit_uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // A box {min: [x, y, z], max: [x, y, z]} with min <= max.
-void read_box(const YamlReader& r, const YAML::Node& node, const std::string& path,
-              glm::dvec3& lo, glm::dvec3& hi) {
+void read_box(const YamlReader& r, const YAML::Node& node, const std::string& path, glm::dvec3& lo,
+              glm::dvec3& hi) {
   r.require_map(node, path, {"min", "max"});
   lo = read_coordinates(r, r.required(node, path, "min"), YamlReader::child(path, "min"));
   hi = read_coordinates(r, r.required(node, path, "max"), YamlReader::child(path, "max"));
@@ -436,8 +444,8 @@ void generate_objects(const YamlReader& r, const YAML::Node& g, PrototypeCatalog
   r.require_map(g, path, {"count", "seed", "prototype", "faces", "position", "angles"});
   const std::int64_t count =
       r.integer(r.required(g, path, "count"), YamlReader::child(path, "count"), 1, 100000000);
-  const std::int64_t seed = r.integer(r.required(g, path, "seed"), YamlReader::child(path, "seed"),
-                                      0, INT64_MAX);
+  const std::int64_t seed =
+      r.integer(r.required(g, path, "seed"), YamlReader::child(path, "seed"), 0, INT64_MAX);
   const YAML::Node proto_node = r.optional(g, path, "prototype");
   const YAML::Node faces_node = r.optional(g, path, "faces");
   if (proto_node && faces_node)
@@ -531,15 +539,16 @@ void parse_rays(const YamlReader& r, const YAML::Node& node, Scene& scene) {
     const YAML::Node ray_node = node[i];
     r.require_map(ray_node, path, {"origin", "direction"});
     Ray ray;
-    ray.origin =
-        read_coordinates(r, r.required(ray_node, path, "origin"), YamlReader::child(path, "origin"));
+    ray.origin = read_coordinates(r, r.required(ray_node, path, "origin"),
+                                  YamlReader::child(path, "origin"));
     const YAML::Node dir = r.required(ray_node, path, "direction");
     ray.direction = read_coordinates(r, dir, YamlReader::child(path, "direction"));
     if (ray.direction == glm::dvec3(0.0)) r.fail(dir, path, path + ".direction is zero");
     const double length = std::sqrt(dot3(ray.direction, ray.direction));
     if (!(length >= kMinDirectionLength))
-      r.fail(dir, path, path + ".direction has length " + fmt(length) +
-                            ", below the supported 1e-9 (see docs/format.md)");
+      r.fail(dir, path,
+             path + ".direction has length " + fmt(length) +
+                 ", below the supported 1e-9 (see docs/format.md)");
     scene.rays.push_back(ray);
   }
 }
@@ -558,10 +567,10 @@ void parse_camera(const YamlReader& r, const YAML::Node& node, Scene& scene) {
     r.fail(fov, "camera.fov_deg",
            "camera.fov_deg must be between 0 and 180 (exclusive), not " + fmt(cam.fov_deg));
   constexpr std::int64_t kMaxPixels = 1 << 16;
-  cam.width = static_cast<int>(r.integer(r.required(node, "camera", "width"), "camera.width", 1,
-                                         kMaxPixels));
-  cam.height = static_cast<int>(r.integer(r.required(node, "camera", "height"), "camera.height",
-                                          1, kMaxPixels));
+  cam.width = static_cast<int>(
+      r.integer(r.required(node, "camera", "width"), "camera.width", 1, kMaxPixels));
+  cam.height = static_cast<int>(
+      r.integer(r.required(node, "camera", "height"), "camera.height", 1, kMaxPixels));
   // Each side alone may be long, but the image is one ray per pixel held in memory at once.
   constexpr std::int64_t kMaxRays = std::int64_t{1} << 24;
   if (std::int64_t{cam.width} * cam.height > kMaxRays)
@@ -619,13 +628,13 @@ Scene load_scene_text(const std::string& yaml_text, const std::string& file,
   scene.file = file;
   PrototypeCatalog catalog(scene, r);
   // Built-in prototypes make the prototypes section optional.
-  if (const YAML::Node protos = r.optional(root, "", "prototypes")) parse_prototypes(r, protos, catalog);
+  if (const YAML::Node protos = r.optional(root, "", "prototypes"))
+    parse_prototypes(r, protos, catalog);
   parse_objects(r, r.required(root, "", "objects"), catalog, path_directory(file), scene);
 
   const YAML::Node rays = r.optional(root, "", "rays");
   const YAML::Node camera = r.optional(root, "", "camera");
-  if (rays && camera)
-    r.fail(camera, "camera", "a scene has either rays or camera, not both");
+  if (rays && camera) r.fail(camera, "camera", "a scene has either rays or camera, not both");
   if (rays) {
     parse_rays(r, rays, scene);
   } else if (camera) {

@@ -20,8 +20,8 @@ namespace raycross {
 // smallest ~1e-27), and an object 1 unit across keeps a resolution of ~1e-7 of its size at the
 // farthest position. The loader refuses values outside it; reduced number formats have narrower
 // ranges of their own, which the error report and the stability catalogue measure.
-constexpr double kMaxCoordinate = 1e9;     // |x|, |y|, |z| of vertices, positions, origins, ...
-constexpr double kMinPrototypeSize = 1e-9; // bounding-box diagonal of a prototype
+constexpr double kMaxCoordinate = 1e9;      // |x|, |y|, |z| of vertices, positions, origins, ...
+constexpr double kMinPrototypeSize = 1e-9;  // bounding-box diagonal of a prototype
 constexpr double kMinDirectionLength = 1e-9;
 
 // Primary rays of a camera: ray k is pixel (k mod width, k div width), row 0 at the top; each

@@ -9,15 +9,12 @@ std::unique_ptr<sc_core::sc_semaphore> make_group_slots(const Config& config) {
 }
 }  // namespace
 
-Cross::Cross(sc_core::sc_module_name name, const ModelContext& ctx, Rom* rom,
-             RayOutcomes& outcomes)
+Cross::Cross(sc_core::sc_module_name name, const ModelContext& ctx, Rom* rom, RayOutcomes& outcomes)
     : sc_core::sc_module(name),
       group_slots(make_group_slots(ctx.config)),
       distributor("distributor", ctx, group_slots.get()),
       lanes("lane", static_cast<std::size_t>(ctx.plan.lanes),
-            [&](const char* lane_name, std::size_t i) {
-              return new Lane(lane_name, i, ctx, rom);
-            }),
+            [&](const char* lane_name, std::size_t i) { return new Lane(lane_name, i, ctx, rom); }),
       comparator("comparator", ctx, group_slots.get(), outcomes),
       m_ctx(ctx) {
   for (std::size_t i = 0; i < lanes.size(); ++i) {

@@ -2,8 +2,7 @@
 
 namespace raycross {
 
-Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelContext& ctx,
-           Rom* rom)
+Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelContext& ctx, Rom* rom)
     : sc_core::sc_module(name),
       job_fifo("job_fifo", ctx.config.fifo_depth),
       result_fifo("result_fifo", ctx.config.fifo_depth),

@@ -8,9 +8,9 @@
 
 #include "model/blocks/cr.h"
 #include "model/blocks/mtr2.h"
+#include "model/blocks/to.h"
 #include "model/resource_reporter.h"
 #include "model/stat_fifo.h"
-#include "model/blocks/to.h"
 
 namespace raycross {
 
@@ -21,11 +21,11 @@ class Lane : public sc_core::sc_module, public ResourceReporter {
   StatFifo<ObjectJob> job_fifo;
   std::unique_ptr<Mtr2> mtr2;
   std::unique_ptr<StatFifo<MatrixJob>> matrix_fifo;
-  std::unique_ptr<To> to;                  // after MTR2
+  std::unique_ptr<To> to;                   // after MTR2
   std::unique_ptr<ToConstant> to_constant;  // MTR2 elided: the scene's constant D
   std::unique_ptr<StatFifo<LocalRayJob>> local_ray_fifo;
-  std::unique_ptr<Cr> cr;                  // after TO
-  std::unique_ptr<CrDirect> cr_direct;      // TO elided
+  std::unique_ptr<Cr> cr;               // after TO
+  std::unique_ptr<CrDirect> cr_direct;  // TO elided
   StatFifo<ObjectResult> result_fifo;
 
   const std::size_t index;

@@ -10,13 +10,13 @@
 
 #include <systemc>
 
+#include "architecture/elaboration.h"
+#include "architecture/timing.h"
 #include "input/config.h"
 #include "input/configured_datapath.h"
-#include "architecture/elaboration.h"
-#include "reference/reference.h"
 #include "input/scene.h"
-#include "architecture/timing.h"
 #include "model/tracing.h"
+#include "reference/reference.h"
 
 namespace raycross {
 
@@ -44,7 +44,7 @@ struct ModelContext {
   BlockTiming timing;
   sc_core::sc_time period;  // one cycle of kernel time
   Tracer* tracer = nullptr;
-  std::vector<bool> traced_lanes;   // per lane: is it in the VCD
+  std::vector<bool> traced_lanes;  // per lane: is it in the VCD
 
   Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.

@@ -24,8 +24,8 @@ InputLocation period_origin(const Config& config) {
 }  // namespace
 
 std::uint64_t trace_period_ps(const Config& config) {
-  const long double ps = std::round(static_cast<long double>(config.clock_period_ns) * 1000.0L /
-                                    2.0L) * 2.0L;
+  const long double ps =
+      std::round(static_cast<long double>(config.clock_period_ns) * 1000.0L / 2.0L) * 2.0L;
   // 2^63 ps: a larger period leaves no room for even one cycle and a half-period edge.
   if (!(ps < 9223372036854775808.0L)) {
     std::ostringstream msg;
@@ -86,8 +86,8 @@ Cycles run_cycle_bound(const ModelContext& ctx) {
   Cycles per_ray = 0;
   for (const Object& o : s.objects) {
     const auto faces = static_cast<std::uint32_t>(s.prototypes[o.prototype].faces.size());
-    per_ray = add(per_ray, add(per_object_fixed,
-                               add(add(t.cr_latency(faces), t.cr_interval(faces)), 1)));
+    per_ray =
+        add(per_ray, add(per_object_fixed, add(add(t.cr_latency(faces), t.cr_interval(faces)), 1)));
   }
   const Cycles groups = group_count(s.objects.size(), static_cast<std::uint64_t>(c.kpr));
   const Cycles per_group = static_cast<Cycles>(c.cross.group_overhead) + 1 + t.tree_latency() + 2;
@@ -118,8 +118,7 @@ Tracer* make_tracer(const TopOptions& options, const ModelContext& ctx, const st
     throw InputError(period_origin(config), msg.str());
   }
   holder = std::make_unique<Tracer>(options.vcd_path, period, simulation_period(),
-                                    config.trace.start_cycle, config.trace.end_cycle,
-                                    top + ".clk");
+                                    config.trace.start_cycle, config.trace.end_cycle, top + ".clk");
   return holder.get();
 }
 
@@ -155,8 +154,7 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
   for (int lane : wanted)
     (static_cast<std::uint64_t>(lane) < m_ctx.plan.lanes ? m_lanes_traced : m_lanes_not_built)
         .push_back(lane);
-  if (wanted.empty())
-    m_trace_warnings.push_back("trace.lanes is empty: no lane is traced");
+  if (wanted.empty()) m_trace_warnings.push_back("trace.lanes is empty: no lane is traced");
   // A count ("the first N lanes", the default 8) traces those of them that exist; a lane
   // asked for by name that is not built gets a warning.
   if (!m_lanes_not_built.empty() && config.trace.lanes_listed) {
@@ -234,8 +232,9 @@ nlohmann::json Top::trace_report() const {
 }
 
 std::vector<std::string> Top::take_trace_warnings() {
-  std::vector<std::string> out(m_trace_warnings.begin() + static_cast<std::ptrdiff_t>(m_warnings_taken),
-                               m_trace_warnings.end());
+  std::vector<std::string> out(
+      m_trace_warnings.begin() + static_cast<std::ptrdiff_t>(m_warnings_taken),
+      m_trace_warnings.end());
   m_warnings_taken = m_trace_warnings.size();
   return out;
 }

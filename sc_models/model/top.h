@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <systemc>
 
+#include "model/blocks/rom.h"
 #include "model/cross.h"
 #include "model/measurements.h"
-#include "model/blocks/rom.h"
 
 namespace raycross {
 

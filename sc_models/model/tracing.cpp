@@ -70,8 +70,8 @@ Tracer::Tracer(const std::string& path, std::uint64_t period_ps, sc_core::sc_tim
     throw InputError(path, 0, "is not a regular file: the trace would replace it");
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::exists(folder, ec))
-    throw InputError(path, 0, "cannot write the trace: folder " + folder.string() +
-                                  " does not exist");
+    throw InputError(path, 0,
+                     "cannot write the trace: folder " + folder.string() + " does not exist");
   if (!fs::is_directory(folder, ec))
     throw InputError(path, 0, "cannot write the trace: " + folder.string() + " is not a folder");
   m_file = std::fopen(m_tmp.c_str(), "wb");
@@ -110,9 +110,9 @@ void Tracer::write_header() {
   if (m_header_written) return;
   m_header_written = true;
   m_buffer += "$version raycross " RAYCROSS_VERSION " $end\n";
-  m_buffer += "$comment one cycle is " + std::to_string(m_period) + " ps (clock_period_ns); window: cycles " +
-              std::to_string(m_start) + " to " + (m_end ? std::to_string(m_end) : "the end") +
-              " $end\n";
+  m_buffer += "$comment one cycle is " + std::to_string(m_period) +
+              " ps (clock_period_ns); window: cycles " + std::to_string(m_start) + " to " +
+              (m_end ? std::to_string(m_end) : "the end") + " $end\n";
   m_buffer += "$timescale 1 ps $end\n";
 
   // The scope tree of the dotted names, each scope's variables then its sub-scopes, in the
@@ -275,8 +275,7 @@ void Tracer::finish(std::uint64_t run_end) {
   write_header();
   if (m_dumped) {
     // The VCD ends with the window, or with the run if that ends first.
-    const std::uint64_t stop =
-        m_last_window_cycle < run_end ? m_last_window_cycle + 1 : run_end;
+    const std::uint64_t stop = m_last_window_cycle < run_end ? m_last_window_cycle + 1 : run_end;
     clock_cycles(m_next_clock, stop);
     stamp(stop * m_period);
   } else {

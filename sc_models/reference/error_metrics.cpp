@@ -55,15 +55,15 @@ void add_rotation_sample(RotationMetrics& m, const RotationMatrix& d, const Pose
   for (int a = 0; a < 3; ++a) {
     m.sincos_error = std::max({m.sincos_error, std::fabs(words[a].sin - exact[a].sin),
                                std::fabs(words[a].cos - exact[a].cos)});
-    const double diff = std::remainder(std::atan2(words[a].sin, words[a].cos) -
-                                           std::atan2(exact[a].sin, exact[a].cos),
-                                       2.0 * M_PI);
+    const double diff = std::remainder(
+        std::atan2(words[a].sin, words[a].cos) - std::atan2(exact[a].sin, exact[a].cos),
+        2.0 * M_PI);
     m.angle_error_rad = std::max(m.angle_error_rad, std::fabs(diff));
   }
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
-      m.orthogonality = std::max(
-          m.orthogonality, std::fabs(glm::dot(d.row[r], d.row[c]) - (r == c ? 1.0 : 0.0)));
+      m.orthogonality =
+          std::max(m.orthogonality, std::fabs(glm::dot(d.row[r], d.row[c]) - (r == c ? 1.0 : 0.0)));
       m.matrix_error = std::max(m.matrix_error, std::fabs(d.row[r][c] - truth.row[r][c]));
     }
   ++m.objects;
@@ -103,9 +103,10 @@ void ErrorMetrics::add(const NearestHit& model, const ExactRayResult& exact) {
   const double err = std::fabs((model.t - exact.t) - exact.t_lo);
   const double rel = exact.t != 0.0 ? err / std::fabs(exact.t)
                                     : (err == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
-  const double ulps = std::isnan(err) ? std::numeric_limits<double>::infinity()
-                                      : err / ulp(m_format, exact.t);
-  m_t_rel_max = std::max(m_t_rel_max, std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel);
+  const double ulps =
+      std::isnan(err) ? std::numeric_limits<double>::infinity() : err / ulp(m_format, exact.t);
+  m_t_rel_max =
+      std::max(m_t_rel_max, std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel);
   m_t_rel_sq_sum += std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel * rel;
   m_t_ulps_max = std::max(m_t_ulps_max, ulps);
   m_t_ulps.push_back(ulps);
@@ -204,7 +205,7 @@ nlohmann::json error_report(const Config& config, const Scene& scene,
     j["rotation"] = rotation_metrics(d.matrix, scene, lookups, config.error.max_pairs).to_json();
   }
   if (sample.rays == 0) {
-    j["skipped"] = !on        ? "error.rays is 0"
+    j["skipped"] = !on         ? "error.rays is 0"
                    : rays == 0 ? "the scene has no rays"
                                : "rays x objects exceeds error.max_pairs for one ray";
     return j;

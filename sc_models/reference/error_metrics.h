@@ -33,9 +33,9 @@
 #include <nlohmann/json.hpp>
 
 #include "datapath/comparator_core.h"
+#include "datapath/number_format.h"
 #include "input/configured_datapath.h"
 #include "reference/exact_reference.h"
-#include "datapath/number_format.h"
 
 namespace raycross {
 
@@ -60,11 +60,11 @@ NearestHit trace_in_datapath(const S& s, const Scene& scene, const std::vector<P
 // the matrix D that MTR2 computes in the datapath's matrix stage from the ROM's words against
 // the rotation of the objects' exact angles (sincos_degrees, correct to double).
 struct RotationMetrics {
-  std::uint64_t objects = 0;      // objects measured
-  double orthogonality = 0.0;     // max |D D^T - I| entry: 0 for a rotation
-  double matrix_error = 0.0;      // max |D - D_exact| entry
-  double sincos_error = 0.0;      // max |ROM sin or cos - exact|
-  double angle_error_rad = 0.0;   // max |atan2(ROM sin, ROM cos) - angle|, wrapped to [0, pi]
+  std::uint64_t objects = 0;     // objects measured
+  double orthogonality = 0.0;    // max |D D^T - I| entry: 0 for a rotation
+  double matrix_error = 0.0;     // max |D - D_exact| entry
+  double sincos_error = 0.0;     // max |ROM sin or cos - exact|
+  double angle_error_rad = 0.0;  // max |atan2(ROM sin, ROM cos) - angle|, wrapped to [0, pi]
   nlohmann::json to_json() const;
 };
 

@@ -83,7 +83,9 @@ Dy abs(Dy a) {
 
 int sign(const Dy& a) { return a.m.sign(); }
 
-Dy dot(const Dy x[3], const Dy y[3]) { return add(add(mul(x[0], y[0]), mul(x[1], y[1])), mul(x[2], y[2])); }
+Dy dot(const Dy x[3], const Dy y[3]) {
+  return add(add(mul(x[0], y[0]), mul(x[1], y[1])), mul(x[2], y[2]));
+}
 
 // The double nearest n / d (d != 0), ties to even: 64+ quotient bits, the remainder folded into
 // a sticky bit below the rounding position, and one hardware conversion.
@@ -163,7 +165,7 @@ struct ObjectData {
 
 struct FaceData {
   Dy n[3];
-  Dy d;      // -(n . p0), exact
+  Dy d;  // -(n . p0), exact
   Dy abs_d;
 };
 
@@ -275,8 +277,8 @@ struct ExactReference::Impl {
     if (has_out) r.t_out = ratio_to_double(t_out.num, t_out.den);
     const bool interval = !has_in || !has_out || compare(t_in, t_out) < 0;
     const bool ahead = has_in && sign(t_in.num) >= 0;
-    const double scale = std::max({has_in ? std::fabs(r.t_in) : 0.0,
-                                   has_out ? std::fabs(r.t_out) : 0.0, 1.0});
+    const double scale =
+        std::max({has_in ? std::fabs(r.t_in) : 0.0, has_out ? std::fabs(r.t_out) : 0.0, 1.0});
     double g_interval = kInf, g_origin = kInf;
     if (has_in && has_out) {
       const Dy gap = sub(mul(t_out.num, t_in.den), mul(t_in.num, t_out.den));
@@ -323,7 +325,9 @@ ExactReference::ExactReference(const Scene& scene, const std::vector<PoseSinCos>
     : m_impl(std::make_unique<Impl>(scene)) {
   m_impl->objects.reserve(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    auto exact = [](const SinCos& sc) { return ExactSinCos{from_double(sc.sin), from_double(sc.cos)}; };
+    auto exact = [](const SinCos& sc) {
+      return ExactSinCos{from_double(sc.sin), from_double(sc.cos)};
+    };
     const PoseSinCos& p = sincos.at(i);
     m_impl->objects.push_back(
         make_object(scene.objects[i], exact(p.psi), exact(p.theta), exact(p.gamma)));

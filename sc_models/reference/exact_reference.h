@@ -1,5 +1,5 @@
-// Exact reference of docs/format.md §1: the same algorithm as reference.h's double model (MTR2's matrix,
-// TO's transform, CR's faces, the comparator's nearest object), evaluated in exact rational
+// Exact reference of docs/format.md §1: the same algorithm as reference.h's double model (MTR2's
+// matrix, TO's transform, CR's faces, the comparator's nearest object), evaluated in exact rational
 // arithmetic. Every scene double is a dyadic rational and so is every sin/cos value fed in, so
 // the matrix, o, v, dev and div are exact dyadic numbers (big integer times a power of two) and
 // every t = -dev/div is an exact fraction; t's are ordered by exact cross-multiplication. Exact

@@ -9,8 +9,8 @@ std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
   std::vector<PoseSinCos> out;
   out.reserve(scene.objects.size());
   for (const Object& obj : scene.objects) {
-    out.push_back({rom.read(obj.angles_deg.x), rom.read(obj.angles_deg.y),
-                   rom.read(obj.angles_deg.z)});
+    out.push_back(
+        {rom.read(obj.angles_deg.x), rom.read(obj.angles_deg.y), rom.read(obj.angles_deg.z)});
   }
   return out;
 }

@@ -1,6 +1,6 @@
-// The golden reference model: docs/format.md §1 computed directly, without a simulation kernel, from the
-// same block kernels the SystemC modules call (ROM, MTR2, TO, CR, comparator). The model and
-// the reference differ only where the modelled datapath differs, so in fp64 any mismatch is a
+// The golden reference model: docs/format.md §1 computed directly, without a simulation kernel,
+// from the same block kernels the SystemC modules call (ROM, MTR2, TO, CR, comparator). The model
+// and the reference differ only where the modelled datapath differs, so in fp64 any mismatch is a
 // modelling bug (a lost, duplicated or misrouted transaction), which the scoreboard reports.
 #pragma once
 

@@ -102,8 +102,8 @@ class InputScreen : public YAML::EventHandler {
     // "?": untagged plain node; "!": quoted scalar (or the non-specific tag, which means the same).
     if (tag.empty() || tag == "?" || tag == "!") return;
     const std::string core = "tag:yaml.org,2002:";
-    const std::string written = tag.compare(0, core.size(), core) == 0
-                                    ? "!!" + tag.substr(core.size()) : tag;
+    const std::string written =
+        tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
     throw InputError(m_file, mark.line + 1,
                      "YAML tags (" + written + ") are not accepted: a value's type is its key's");
   }
@@ -117,8 +117,11 @@ void require_utf8(const std::string& text, const std::string& file) {
   int line = 1;
   for (std::size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3
-                                     : (c >> 3) == 0x1E ? 4 : 0;
+    std::size_t length = c < 0x80           ? 1
+                         : (c >> 5) == 0x6  ? 2
+                         : (c >> 4) == 0xE  ? 3
+                         : (c >> 3) == 0x1E ? 4
+                                            : 0;
     bool valid = length > 0 && i + length <= text.size();
     for (std::size_t k = 1; valid && k < length; ++k)
       valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
@@ -283,8 +286,7 @@ YAML::Node YamlReader::optional(const YAML::Node& map, const std::string& path,
   if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (!it->first.IsScalar() || it->first.Scalar() != key) continue;
-    if (it->second.IsNull())
-      fail(it->first, child(path, key), child(path, key) + " has no value");
+    if (it->second.IsNull()) fail(it->first, child(path, key), child(path, key) + " has no value");
     return it->second;
   }
   return YAML::Node(YAML::NodeType::Undefined);
@@ -293,8 +295,8 @@ YAML::Node YamlReader::optional(const YAML::Node& map, const std::string& path,
 YAML::Node YamlReader::required(const YAML::Node& map, const std::string& path,
                                 const char* key) const {
   YAML::Node value = optional(map, path, key);
-  if (!value) fail(map, path, (path.empty() ? std::string() : path + ": ") + "missing key '" +
-                                  key + "'");
+  if (!value)
+    fail(map, path, (path.empty() ? std::string() : path + ": ") + "missing key '" + key + "'");
   return value;
 }
 
@@ -306,23 +308,26 @@ double YamlReader::finite_double(const YAML::Node& node, const std::string& path
   if (!parsed) {
     if (node.IsScalar() && names_non_finite(node.Scalar()))
       fail(node, path, path + " must be finite, not " + node.Scalar());
-    fail(node, path, path + " must be a number" +
-                         (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+    fail(node, path,
+         path + " must be a number" +
+             (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
   }
   if (!std::isfinite(value)) fail(node, path, path + " must be finite, not " + node.Scalar());
   return value;
 }
 
-std::int64_t YamlReader::integer(const YAML::Node& node, const std::string& path,
-                                 std::int64_t lo, std::int64_t hi) const {
+std::int64_t YamlReader::integer(const YAML::Node& node, const std::string& path, std::int64_t lo,
+                                 std::int64_t hi) const {
   std::int64_t value = 0;
   if (!plain_scalar(node) ||
       !parse_int_text(node.Scalar().data(), node.Scalar().data() + node.Scalar().size(), value))
-    fail(node, path, path + " must be an integer" +
-                         (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+    fail(node, path,
+         path + " must be an integer" +
+             (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
   if (value < lo || value > hi)
-    fail(node, path, path + " must be between " + std::to_string(lo) + " and " +
-                         std::to_string(hi) + ", not " + std::to_string(value));
+    fail(node, path,
+         path + " must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", not " +
+             std::to_string(value));
   return value;
 }
 
@@ -332,8 +337,9 @@ bool YamlReader::boolean(const YAML::Node& node, const std::string& path) const 
     if (s == "true" || s == "True" || s == "TRUE") return true;
     if (s == "false" || s == "False" || s == "FALSE") return false;
   }
-  fail(node, path, path + " must be true or false" +
-                       (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
+  fail(node, path,
+       path + " must be true or false" +
+           (node.IsScalar() ? ", not '" + node.Scalar() + "'" : std::string()));
 }
 
 std::string YamlReader::string(const YAML::Node& node, const std::string& path) const {
@@ -348,8 +354,9 @@ std::string YamlReader::choice(const YAML::Node& node, const std::string& path,
     if (node.IsScalar() && node.Scalar() == c) return c;
     list += (list.empty() ? "" : ", ") + std::string(c);
   }
-  fail(node, path, path + " must be one of: " + list +
-                       (node.IsScalar() ? " (not '" + node.Scalar() + "')" : std::string()));
+  fail(node, path,
+       path + " must be one of: " + list +
+           (node.IsScalar() ? " (not '" + node.Scalar() + "')" : std::string()));
 }
 
 glm::dvec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {
@@ -400,8 +407,8 @@ void apply_override(YAML::Node root, const KeyOverride& ov, const std::string& l
   // A document that is a list or a single word has no keys to set (yaml-cpp would throw
   // BadSubscript on the first lookup).
   if (!root.IsMap() && !root.IsNull())
-    throw InputError(label, 0, "the file's top level is not a map of keys, so " + ov.key +
-                                   " cannot be set");
+    throw InputError(label, 0,
+                     "the file's top level is not a map of keys, so " + ov.key + " cannot be set");
 
   YAML::Node current = root;
   std::string prefix;

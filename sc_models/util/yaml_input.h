@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include <glm/vec3.hpp>
 #include <yaml-cpp/yaml.h>
+#include <glm/vec3.hpp>
 
 #include "util/input_error.h"
 #include "util/key_override.h"
@@ -77,8 +77,7 @@ class YamlReader {
   std::string choice(const YAML::Node& node, const std::string& path,
                      std::initializer_list<const char*> choices) const;
   glm::dvec3 vec3(const YAML::Node& node, const std::string& path) const;
-  std::vector<int> int_list(const YAML::Node& node, const std::string& path, int lo,
-                            int hi) const;
+  std::vector<int> int_list(const YAML::Node& node, const std::string& path, int lo, int hi) const;
 
   // "path.key" (or "key" at the top level) and "path[i]".
   static std::string child(const std::string& path, const std::string& key);

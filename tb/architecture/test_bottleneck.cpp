@@ -13,9 +13,10 @@ std::vector<std::string> names(const std::vector<ResourceBound>& bounds) {
 }
 
 TEST(LimitingSet, EveryBoundWithinOnePercentOfTheLargestLargestFirst) {
-  const std::vector<ResourceBound> bounds = {
-      {"lane CR", "cr", 989}, {"distributor", "d", 990}, {"comparator", "c", 1000},
-      {"ROM ports", "rom", 990}};
+  const std::vector<ResourceBound> bounds = {{"lane CR", "cr", 989},
+                                             {"distributor", "d", 990},
+                                             {"comparator", "c", 1000},
+                                             {"ROM ports", "rom", 990}};
   // 990 is exactly 1% below 1000; 989 is beyond. Equal bounds keep their order.
   EXPECT_EQ(names(limiting_set(bounds)),
             (std::vector<std::string>{"comparator", "distributor", "ROM ports"}));

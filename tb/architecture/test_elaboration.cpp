@@ -7,12 +7,12 @@
 #include <functional>
 #include <typeinfo>
 
+#include "architecture/resources.h"
 #include "common/bench.h"
 #include "common/cli_util.h"
 #include "engine/fast_engine.h"
-#include "util/input_error.h"
-#include "architecture/resources.h"
 #include "model/top.h"
+#include "util/input_error.h"
 
 namespace raycross {
 namespace {
@@ -43,9 +43,8 @@ Scene posed_row(std::size_t count, const std::function<glm::dvec3(std::size_t)>&
 }
 
 Scene distinct_poses(std::size_t count) {
-  return posed_row(count, [](std::size_t i) {
-    return glm::dvec3(7.0 * static_cast<double>(i + 1), 3.0, 5.0);
-  });
+  return posed_row(
+      count, [](std::size_t i) { return glm::dvec3(7.0 * static_cast<double>(i + 1), 3.0, 5.0); });
 }
 
 // Objects at the origin with zero angles, seen by rays from -z.
@@ -147,7 +146,8 @@ TEST(ElaborationRules, ATableRomKeepsOnlyTheNodesTheSceneReads) {
   EXPECT_EQ(p.rom_entries, 5u);
   EXPECT_TRUE(has_rule(p, "rom.entries"));
   c.rom.entries = 4;  // every node read (0, 90, 180, 270 cover the angles' rounding)
-  Scene all = posed_row(4, [](std::size_t i) { return glm::dvec3(90.0 * static_cast<double>(i), 0, 0); });
+  Scene all =
+      posed_row(4, [](std::size_t i) { return glm::dvec3(90.0 * static_cast<double>(i), 0, 0); });
   all.objects[0].angles_deg.y = 1.0;  // two poses keep the ROM
   EXPECT_FALSE(has_rule(plan_of(c, all), "rom.entries"));
   // The ideal ROM has no nodes to drop.
@@ -173,7 +173,7 @@ TEST(ElaborationRules, AutoIntegerBitsFollowTheScenesValueRange) {
   Config c = pruned(tb::timing_config());
   c.rom.ports = 0;
   c.set_format(NumberFormat::fixed(33, 20), true);  // the widest word for 20 fractional bits
-  const Scene near = distinct_poses(3);    // coordinates up to 30: a few integer bits
+  const Scene near = distinct_poses(3);             // coordinates up to 30: a few integer bits
   const ElaborationPlan p = plan_of(c, near);
   EXPECT_TRUE(has_rule(p, "arith.int_bits"));
   // One format throughout: one word for every stage.
@@ -189,7 +189,8 @@ TEST(ElaborationRules, AutoIntegerBitsFollowTheScenesValueRange) {
   EXPECT_EQ(fc.config.format(Stage::plane).int_bits, 33);
   const Measurements a = run_fast_engine(pc), b = run_fast_engine(fc);
   for (std::size_t r = 0; r < near.rays.size(); ++r)
-    EXPECT_TRUE(std::memcmp(&a.outcomes.results[r].t, &b.outcomes.results[r].t, sizeof(double)) == 0 &&
+    EXPECT_TRUE(std::memcmp(&a.outcomes.results[r].t, &b.outcomes.results[r].t, sizeof(double)) ==
+                    0 &&
                 a.outcomes.results[r].face == b.outcomes.results[r].face);
   EXPECT_LT(architecture_resources(pc.config, pc.plan).register_bits,
             architecture_resources(fc.config, fc.plan).register_bits);
@@ -243,8 +244,11 @@ bool same_bits(const NearestHit& a, const NearestHit& b) {
 // other: the ROMs here are private (rom.ports = 0), which the closed forms assume anyway.
 struct SideBySide {
   SideBySide(const Config& c, const Scene& s)
-      : pruned_config(private_rom(pruned(c))), full_config(private_rom(no_prune(c))), scene(s),
-        built("built", pruned_config, scene), full("full", full_config, scene) {
+      : pruned_config(private_rom(pruned(c))),
+        full_config(private_rom(no_prune(c))),
+        scene(s),
+        built("built", pruned_config, scene),
+        full("full", full_config, scene) {
     sc_core::sc_start();
   }
   static Config no_prune(Config c) {
@@ -420,7 +424,8 @@ TEST(ElaborationReport, CountsMatchTheElaboratedHierarchy) {
   c.kpr = 6;
   c.cross.comparator = ComparatorKind::tree;
   // Four architectures in one elaboration: each rule's removal shows in the hierarchy.
-  const Scene rotated = distinct_poses(4), translated = cube_row_scene(8), identity = identity_scene(3);
+  const Scene rotated = distinct_poses(4), translated = cube_row_scene(8),
+              identity = identity_scene(3);
   const Config fc = SideBySide::no_prune(c), pc = pruned(c);  // Top keeps a reference
   Top full("full", fc, rotated);
   Top few_lanes("few_lanes", pc, rotated);
@@ -484,7 +489,7 @@ Config fp16_to_fp32_cr() {
 }
 
 Scene fp16_exact_rays() {
-  Scene s = identity_scene(3);  // directions +z
+  Scene s = identity_scene(3);                          // directions +z
   for (Ray& r : s.rays) r.origin = {0.5, 0.25, -20.0};  // fp16 values
   return s;
 }
@@ -567,8 +572,12 @@ TEST(ElaborationCli, NoPruneGivesTheSameResultsAndReportsBothArchitectures) {
   tb::TempDir tmp;
   for (const char* scene : {"scenes/mixed50.yaml", "scenes/checks/axis_cube.yaml"}) {
     SCOPED_TRACE(scene);
-    const std::vector<std::string> base = {"run", "--config", tb::source_path("configs/default.yaml"),
-                                           "--scene", tb::source_path(scene), "--out"};
+    const std::vector<std::string> base = {"run",
+                                           "--config",
+                                           tb::source_path("configs/default.yaml"),
+                                           "--scene",
+                                           tb::source_path(scene),
+                                           "--out"};
     std::vector<std::string> a = base, b = base;
     a.push_back((tmp / "pruned").string());
     b.push_back((tmp / "full").string());
@@ -619,8 +628,7 @@ TEST(PipelineCost, PipelinedCrHoldsAStageRegisterSetPerCycleAndAFullyPipelinedDi
   const std::uint64_t per_lane = 7 * (2 * 64 + 12) + (12 - 1) * 3 * 55;
   EXPECT_EQ(per_lane, 2795u);
   EXPECT_EQ(register_bits(pipe) - register_bits(seq), 8 * per_lane);
-  EXPECT_DOUBLE_EQ(block_area(pipe, "registers") - block_area(seq, "registers"),
-                   8 * 2795 * 4.522);
+  EXPECT_DOUBLE_EQ(block_area(pipe, "registers") - block_area(seq, "registers"), 8 * 2795 * 4.522);
   // Its divider starts one division per cycle: all 55 radix-2 stages, against 5 iterated
   // (ceil(55 / (12 - 1))).
   EXPECT_DOUBLE_EQ(block_area(pipe, "cr") - block_area(seq, "cr"), 8 * (55 - 5) * 235.46875);
@@ -650,7 +658,7 @@ TEST(PipelineCost, PipelinedMtr2AndToHoldOneOutputSetPerCycleOfTheirLatency) {
 TEST(PipelineCost, AnIterativeDividersAreaFollowsItsLatency) {
   // Latency L leaves L - 1 cycles for 55 quotient bits: ceil(55 / (L - 1)) stages.
   const std::pair<int, std::uint64_t> cases[] = {{12, 5}, {6, 11}, {2, 55},
-                                                 {1, 55},  {56, 1}, {100, 1}};
+                                                 {1, 55}, {56, 1}, {100, 1}};
   for (const auto& [latency, stages] : cases) {
     SCOPED_TRACE(latency);
     const Config c = default_with({"latency.by_format.fp64.div=" + std::to_string(latency)});
@@ -670,9 +678,9 @@ TEST(PipelineCost, AnIterativeDividersAreaFollowsItsLatency) {
   const Config dr = default_with({"divider.kind=digit_recurrence", "divider.bits_per_cycle=4"});
   EXPECT_EQ(divider_shape(dr).stages, 4u);
   EXPECT_EQ(divider_shape(dr).register_bits(), 2u * 55 + 24);
-  EXPECT_DOUBLE_EQ(stage_cost(default_with({"latency.by_format.fp64.div=6"}), Stage::divider)
-                       .div.energy_pj,
-                   stage_cost(default_with({}), Stage::divider).div.energy_pj);
+  EXPECT_DOUBLE_EQ(
+      stage_cost(default_with({"latency.by_format.fp64.div=6"}), Stage::divider).div.energy_pj,
+      stage_cost(default_with({}), Stage::divider).div.energy_pj);
 }
 
 TEST(PipelineCost, AFullyPipelinedDividersRegistersFollowItsLatency) {
@@ -710,8 +718,8 @@ TEST(AreaByBlock, BlocksSumToTheAreaAndRegistersAndFifosAreTheirBits) {
     names.push_back(name);
     sum += um2;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"rom", "mtr2", "to", "cr", "distributor",
-                                             "comparator", "fifos", "registers"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"rom", "mtr2", "to", "cr", "distributor", "comparator",
+                                             "fifos", "registers"}));
   EXPECT_NEAR(sum, area_um2(c, total), 1e-9 * sum);
   EXPECT_DOUBLE_EQ(block_area(c, "registers"), static_cast<double>(total.register_bits) * 4.522);
   EXPECT_DOUBLE_EQ(block_area(c, "fifos"), static_cast<double>(total.fifo_bits) * 4.522);

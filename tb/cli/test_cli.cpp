@@ -15,9 +15,9 @@ namespace {
 
 using nlohmann::json;
 using tb::Outcome;
-using tb::TempDir;
 using tb::run_raycross;
 using tb::source_path;
+using tb::TempDir;
 
 const std::string kCubeScene = R"(prototypes:
   cube:
@@ -47,15 +47,14 @@ std::vector<std::string> run_args(const std::string& config, const std::string& 
 TEST(Cli, RunWritesResultsAndStats) {
   TempDir tmp;
   tb::write_file(tmp / "scene.yaml", kCubeScene);
-  const Outcome o = run_raycross(
-      run_args(source_path("configs/default.yaml"), (tmp / "scene.yaml").string(),
-               (tmp / "out").string()),
-      tmp);
+  const Outcome o = run_raycross(run_args(source_path("configs/default.yaml"),
+                                          (tmp / "scene.yaml").string(), (tmp / "out").string()),
+                                 tmp);
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(tb::slurp(tmp / "out/results.csv"),
             "ray,hit,object,face,t,hits\n"
-            "0,1,0,1,9,2\n"   // enters cube 0 through -z (face 1) at t = 9; both cubes crossed
-            "1,0,-1,-1,,0\n"  // passes beside both
+            "0,1,0,1,9,2\n"     // enters cube 0 through -z (face 1) at t = 9; both cubes crossed
+            "1,0,-1,-1,,0\n"    // passes beside both
             "2,0,-1,-1,,0\n");  // starts inside cube 0: not a hit
   const json s = json::parse(tb::slurp(tmp / "out/stats.json"));
   EXPECT_EQ(s["rays"], 3);
@@ -67,8 +66,9 @@ TEST(Cli, RunWritesResultsAndStats) {
   EXPECT_EQ(s["scoreboard"]["checked"], 3);
   EXPECT_EQ(s["scoreboard"]["mismatches"], 0);
   EXPECT_EQ(s["config"]["kpr"], 8);
-  for (const char* block : {"top.cross.distributor", "top.cross.comparator",
-                            "top.cross.lane_*.mtr2", "top.cross.lane_*.to", "top.cross.lane_*.cr"}) {
+  for (const char* block :
+       {"top.cross.distributor", "top.cross.comparator", "top.cross.lane_*.mtr2",
+        "top.cross.lane_*.to", "top.cross.lane_*.cr"}) {
     ASSERT_TRUE(s["blocks"].contains(block)) << block;
     const json& b = s["blocks"][block];
     EXPECT_EQ(b["busy"].get<long>() + b["stall_in"].get<long>() + b["stall_out"].get<long>(),
@@ -128,7 +128,8 @@ TEST(Cli, InvalidConfigNamesFileAndLine) {
   };
   for (const auto& [text, line] : cases) {
     tb::write_file(cfg, text);
-    const Outcome o = run_raycross(run_args(cfg, (tmp / "scene.yaml").string(), (tmp / "out").string()), tmp);
+    const Outcome o =
+        run_raycross(run_args(cfg, (tmp / "scene.yaml").string(), (tmp / "out").string()), tmp);
     expect_rejected(o, tmp, "error: " + cfg + ":" + std::to_string(line) + ":");
   }
 }
@@ -139,7 +140,8 @@ TEST(Cli, InvalidSceneNamesFileAndLine) {
   std::string text = kCubeScene;
   text.replace(text.find("direction: [1, 0, 0]"), 20, "direction: [0, 0, 0]");
   tb::write_file(scene, text);
-  const Outcome o = run_raycross(run_args(source_path("configs/default.yaml"), scene, (tmp / "out").string()), tmp);
+  const Outcome o = run_raycross(
+      run_args(source_path("configs/default.yaml"), scene, (tmp / "out").string()), tmp);
   expect_rejected(o, tmp, "error: " + scene + ":18:");
 }
 
@@ -147,10 +149,12 @@ TEST(Cli, MissingFilesAreInvalidInput) {
   TempDir tmp;
   tb::write_file(tmp / "scene.yaml", kCubeScene);
   expect_rejected(run_raycross(run_args((tmp / "nope.yaml").string(), (tmp / "scene.yaml").string(),
-                                        (tmp / "out").string()), tmp),
+                                        (tmp / "out").string()),
+                               tmp),
                   tmp, "error: " + (tmp / "nope.yaml").string());
-  expect_rejected(run_raycross(run_args(source_path("configs/default.yaml"), (tmp / "nope.yaml").string(),
-                                        (tmp / "out").string()), tmp),
+  expect_rejected(run_raycross(run_args(source_path("configs/default.yaml"),
+                                        (tmp / "nope.yaml").string(), (tmp / "out").string()),
+                               tmp),
                   tmp, "error: " + (tmp / "nope.yaml").string());
 }
 
@@ -335,12 +339,12 @@ TEST(CliFigures, OneResourceAtTheLimitIsNamedAlone) {
 TEST(CliFigures, ResourcesTiedAtTheLimitAreAllNamed) {
   TempDir tmp;
   Outcome o;
-  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
-                                        source_path("scenes/paper/fig7.yaml"),
-                                        (tmp / "out").string()),
-                               {"--set", "kpr=256", "--scene-set", "objects.generate.count=2560",
-                                "--scene-set", "objects.generate.faces=4"}),
-                          tmp, &o);
+  const json s =
+      run_json(with(run_args(source_path("configs/default.yaml"),
+                             source_path("scenes/paper/fig7.yaml"), (tmp / "out").string()),
+                    {"--set", "kpr=256", "--scene-set", "objects.generate.count=2560",
+                     "--scene-set", "objects.generate.faces=4"}),
+               tmp, &o);
   const json& bn = s["bottleneck"];
   EXPECT_EQ(bn["limiting"], json::array({"distributor", "comparator", "ROM ports"}));
   EXPECT_EQ(bn["block"], "distributor");
@@ -389,13 +393,12 @@ TEST(CliFigures, LaneImbalanceIsTheBusiestLaneAgainstTheMean) {
 TEST(CliFigures, WaitingForRomGrantsIsNotBusy) {
   TempDir tmp;
   Outcome o;
-  const json s = run_json(with(run_args(source_path("configs/default.yaml"),
-                                        source_path("scenes/paper/fig7.yaml"),
-                                        (tmp / "out").string()),
-                               {"--set", "kpr=256", "--set", "rom.ports=1", "--scene-set",
-                                "objects.generate.count=2560", "--scene-set",
-                                "objects.generate.faces=4"}),
-                          tmp, &o);
+  const json s =
+      run_json(with(run_args(source_path("configs/default.yaml"),
+                             source_path("scenes/paper/fig7.yaml"), (tmp / "out").string()),
+                    {"--set", "kpr=256", "--set", "rom.ports=1", "--scene-set",
+                     "objects.generate.count=2560", "--scene-set", "objects.generate.faces=4"}),
+               tmp, &o);
   const json& mtr2 = s["blocks"]["top.cross.lane_*.mtr2"];
   ASSERT_TRUE(mtr2.contains("wait_rom")) << mtr2.dump();
   EXPECT_EQ(mtr2["busy"], 2560 * 8);

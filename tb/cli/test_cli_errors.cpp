@@ -128,12 +128,12 @@ TEST(CommandLine, StabilityRunsFromAnyFolder) {
 TEST(CommandLine, SceneTablesUseTheShortestExactNumbers) {
   // 0.1 was written 0.10000000000000001.
   TempDir tmp;
-  tb::write_file(tmp / "s.yaml", kCube + "objects:\n  - {prototype: cube, position: [0.1, 0, 10], "
-                                         "angles: [0.3, 0, 0]}\n"
-                                         "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
-  const Outcome o =
-      run_raycross({"scene", "--scene", (tmp / "s.yaml").string(), "--out", (tmp / "t.csv").string()},
-                   tmp);
+  tb::write_file(tmp / "s.yaml", kCube +
+                                     "objects:\n  - {prototype: cube, position: [0.1, 0, 10], "
+                                     "angles: [0.3, 0, 0]}\n"
+                                     "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
+  const Outcome o = run_raycross(
+      {"scene", "--scene", (tmp / "s.yaml").string(), "--out", (tmp / "t.csv").string()}, tmp);
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(tb::slurp(tmp / "t.csv"), "prototype,x,y,z,psi,theta,gamma\ncube,0.1,0,10,0.3,0,0\n");
 }
@@ -141,9 +141,14 @@ TEST(CommandLine, SceneTablesUseTheShortestExactNumbers) {
 TEST(CommandLine, StrictExactFailsARunThatDisagreesWithTheExactReference) {
   // Objects far beyond a format's range ran with exit 0; only the summary said so.
   TempDir tmp;
-  const std::vector<std::string> base = {"run", "--config", source_path("configs/default.yaml"),
-                                         "--scene", source_path("scenes/stiff/far_face_on.yaml"),
-                                         "--out", (tmp / "o").string(), "--strict-exact"};
+  const std::vector<std::string> base = {"run",
+                                         "--config",
+                                         source_path("configs/default.yaml"),
+                                         "--scene",
+                                         source_path("scenes/stiff/far_face_on.yaml"),
+                                         "--out",
+                                         (tmp / "o").string(),
+                                         "--strict-exact"};
   const Outcome exact = run_raycross(base, tmp);
   EXPECT_EQ(exact.status, 0) << exact.err;
   std::vector<std::string> fp16 = base;

@@ -11,9 +11,9 @@
 #include <map>
 #include <sstream>
 
+#include "architecture/timing.h"
 #include "common/cli_util.h"
 #include "input/config.h"
-#include "architecture/timing.h"
 
 namespace raycross {
 namespace {
@@ -45,10 +45,9 @@ class PaperReproduction : public ::testing::Test {
     YAML::Emitter emitter;
     emitter << sweep;
     tb::write_file(*s_tmp / "fig7.yaml", emitter.c_str());
-    s_outcome = new tb::Outcome(tb::run_raycross(
-        {"sweep", (*s_tmp / "fig7.yaml").string(), "--out", (*s_tmp / "out").string(), "--jobs",
-         "2"},
-        *s_tmp));
+    s_outcome = new tb::Outcome(tb::run_raycross({"sweep", (*s_tmp / "fig7.yaml").string(), "--out",
+                                                  (*s_tmp / "out").string(), "--jobs", "2"},
+                                                 *s_tmp));
     s_curves = new Curves;
     std::istringstream csv(tb::slurp(*s_tmp / "out" / "sweep.csv"));
     std::string line;

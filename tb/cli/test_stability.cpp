@@ -5,13 +5,13 @@
 
 #include <cmath>
 
+#include "cli/stability.h"
 #include "common/cli_util.h"
+#include "input/scene.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
-#include "util/input_error.h"
 #include "reference/reference.h"
-#include "input/scene.h"
-#include "cli/stability.h"
+#include "util/input_error.h"
 
 namespace raycross {
 namespace {
@@ -48,11 +48,12 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, StiffCase, ::testing::Range<std::size_t>(0, 
 
 TEST(StiffCatalogue, CoversTheListedCases) {
   ASSERT_EQ(catalogue().size(), 20u);
-  for (const char* name : {"axis_div0", "in_face_plane", "along_edge", "through_vertex",
-                           "grazing_edge", "origin_on_face", "origin_inside", "behind",
-                           "negative_zero", "nearly_parallel", "far_face_on", "far_oblique",
-                           "thin_slabs", "gimbal_lock", "angle_wrap", "shared_face", "equal_t",
-                           "log_coordinates", "fixed_overflow", "interpolated_rom"}) {
+  for (const char* name :
+       {"axis_div0",     "in_face_plane",   "along_edge",     "through_vertex",
+        "grazing_edge",  "origin_on_face",  "origin_inside",  "behind",
+        "negative_zero", "nearly_parallel", "far_face_on",    "far_oblique",
+        "thin_slabs",    "gimbal_lock",     "angle_wrap",     "shared_face",
+        "equal_t",       "log_coordinates", "fixed_overflow", "interpolated_rom"}) {
     bool found = false;
     for (const StabilityCase& c : catalogue()) found = found || c.name == name;
     EXPECT_TRUE(found) << name;
@@ -172,10 +173,10 @@ TEST(StiffRejections, ZeroDirectionsNaNAndInfinityAreRejectedAtLoad) {
 
 TEST(StabilityCommand, PrintsTheTableAndPassesOnTheShippedCatalogue) {
   tb::TempDir tmp;
-  const tb::Outcome o = tb::run_raycross(
-      {"stability", "--catalogue", source_path("scenes/stiff/cases.yaml"), "--out",
-       (tmp / "stability.csv").string()},
-      tmp);
+  const tb::Outcome o =
+      tb::run_raycross({"stability", "--catalogue", source_path("scenes/stiff/cases.yaml"), "--out",
+                        (tmp / "stability.csv").string()},
+                       tmp);
   EXPECT_EQ(o.status, 0) << o.out << o.err;
   EXPECT_NE(o.out.find("20 cases x 5 formats: 0 unexpected failures"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("thin_slabs            fp32   4     fail (allowed)"), std::string::npos)
@@ -237,10 +238,10 @@ TEST(StabilityCommand, RunsTheConfiguredDatapathToo) {
   const tb::Outcome lone = tb::run_raycross({"stability", "--set", "arith.format=fp16"}, tmp);
   EXPECT_EQ(lone.status, 2);
   EXPECT_NE(lone.err.find("--set needs --config"), std::string::npos) << lone.err;
-  const tb::Outcome bad = tb::run_raycross(
-      {"stability", "--config", source_path("configs/default.yaml"), "--set",
-       "arith.stages.cr.format=fp16"},
-      tmp);
+  const tb::Outcome bad =
+      tb::run_raycross({"stability", "--config", source_path("configs/default.yaml"), "--set",
+                        "arith.stages.cr.format=fp16"},
+                       tmp);
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
   EXPECT_TRUE(bad.out.empty()) << bad.out;
@@ -260,8 +261,7 @@ TEST(StabilityCommand, AnUnexplainedFailureExitsThree) {
 
 TEST(StabilityCommand, ABadCatalogueIsAnInputError) {
   tb::TempDir tmp;
-  tb::write_file(tmp / "cases.yaml",
-                 "cases:\n  - {name: a, scene: missing.yaml, what: x}\n");
+  tb::write_file(tmp / "cases.yaml", "cases:\n  - {name: a, scene: missing.yaml, what: x}\n");
   const tb::Outcome o =
       tb::run_raycross({"stability", "--catalogue", (tmp / "cases.yaml").string()}, tmp);
   EXPECT_EQ(o.status, 2);

@@ -22,8 +22,8 @@
 
 #include "common/cli_util.h"
 #include "input/config.h"
-#include "util/input_error.h"
 #include "input/scene.h"
+#include "util/input_error.h"
 
 namespace raycross {
 namespace {
@@ -37,13 +37,35 @@ using tb::TempDir;
 
 using Row = std::vector<std::string>;
 
-const std::vector<std::string> kStatColumns = {
-    "cycles", "cycles_per_ray", "rays",     "objects", "kpr",  "bottleneck",
-    "bottleneck_utilisation",   "wall_seconds", "config_hash", "version", "seed",
-    "lanes_built", "area_um2", "energy_per_ray_pj", "full_area_um2", "full_energy_per_ray_pj",
-    "error_rays", "hit_disagree_rate", "object_disagree_rate", "face_disagree_rate", "t_rel_max",
-    "t_rel_rms", "datapath_hit_disagree_rate", "datapath_t_rel_max", "time_per_ray_ns",
-    "rays_per_second", "power_w", "bottleneck_limiting", "lane_imbalance"};
+const std::vector<std::string> kStatColumns = {"cycles",
+                                               "cycles_per_ray",
+                                               "rays",
+                                               "objects",
+                                               "kpr",
+                                               "bottleneck",
+                                               "bottleneck_utilisation",
+                                               "wall_seconds",
+                                               "config_hash",
+                                               "version",
+                                               "seed",
+                                               "lanes_built",
+                                               "area_um2",
+                                               "energy_per_ray_pj",
+                                               "full_area_um2",
+                                               "full_energy_per_ray_pj",
+                                               "error_rays",
+                                               "hit_disagree_rate",
+                                               "object_disagree_rate",
+                                               "face_disagree_rate",
+                                               "t_rel_max",
+                                               "t_rel_rms",
+                                               "datapath_hit_disagree_rate",
+                                               "datapath_t_rel_max",
+                                               "time_per_ray_ns",
+                                               "rays_per_second",
+                                               "power_w",
+                                               "bottleneck_limiting",
+                                               "lane_imbalance"};
 
 std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -103,8 +125,8 @@ fs::path write_sweep(const TempDir& tmp, const std::string& body,
                      const std::string& scene = source_path("scenes/cube.yaml"),
                      const std::string& name = "sweep.yaml") {
   const fs::path path = tmp / name;
-  tb::write_file(path, "config: " + source_path("configs/default.yaml") + "\nscene: " + scene +
-                           "\n" + body);
+  tb::write_file(
+      path, "config: " + source_path("configs/default.yaml") + "\nscene: " + scene + "\n" + body);
   return path;
 }
 
@@ -192,7 +214,7 @@ TEST(Sweep, GridIsACartesianProductAndTheCsvCarriesEachPointsStatistics) {
   const Row& h = rows[0];
   // Last key fastest, values in the order written.
   const std::vector<std::pair<std::string, std::string>> order = {
-      {"1", "sequential"}, {"1", "pipelined"}, {"2", "sequential"},
+      {"1", "sequential"}, {"1", "pipelined"},  {"2", "sequential"},
       {"2", "pipelined"},  {"4", "sequential"}, {"4", "pipelined"}};
   std::set<std::string> ids;
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -340,8 +362,8 @@ TEST(Sweep, ADifferentSweepIsRefusedInTheSameDirectory) {
   const fs::path out = tmp / "out";
   ASSERT_EQ(run_raycross(sweep_args(write_sweep(tmp, "grid: {kpr: [1, 2]}\n"), out), tmp).status,
             0);
-  const fs::path other = write_sweep(tmp, "grid: {kpr: [1, 3]}\n", source_path("scenes/cube.yaml"),
-                                     "other.yaml");
+  const fs::path other =
+      write_sweep(tmp, "grid: {kpr: [1, 3]}\n", source_path("scenes/cube.yaml"), "other.yaml");
   const Outcome o = run_raycross(sweep_args(other, out), tmp);
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.err.rfind("error: " + (out / "sweep.json").string() + ": ", 0), 0u) << o.err;
@@ -433,9 +455,10 @@ TEST(Sweep, SigintStopsTheSweepAndItsPoints) {
 
 TEST(Sweep, ShardsMergeIntoTheSingleMachineSweep) {
   TempDir tmp;
-  const fs::path sweep = write_sweep(tmp,
-                                     "grid:\n  kpr: [1, 2, 3]\n  cr.timing: [sequential, pipelined]\n"
-                                     "points:\n  - {fifo.depth: 3}\n");
+  const fs::path sweep =
+      write_sweep(tmp,
+                  "grid:\n  kpr: [1, 2, 3]\n  cr.timing: [sequential, pipelined]\n"
+                  "points:\n  - {fifo.depth: 3}\n");
   const fs::path all = tmp / "all";
   ASSERT_EQ(run_raycross(sweep_args(sweep, all), tmp).status, 0);
 
@@ -457,10 +480,10 @@ TEST(Sweep, ShardsMergeIntoTheSingleMachineSweep) {
   }
 
   const fs::path merged = tmp / "merged";
-  const Outcome m = run_raycross({"sweep", "--merge", (tmp / "shard_0").string(),
-                                  (tmp / "shard_1").string(), (tmp / "shard_2").string(), "--out",
-                                  merged.string()},
-                                 tmp);
+  const Outcome m =
+      run_raycross({"sweep", "--merge", (tmp / "shard_0").string(), (tmp / "shard_1").string(),
+                    (tmp / "shard_2").string(), "--out", merged.string()},
+                   tmp);
   ASSERT_EQ(m.status, 0) << m.err << m.out;
   EXPECT_EQ(without_wall(read_csv(merged / "sweep.csv")), without_wall(single));
   EXPECT_EQ(finished_points(merged).size(), 7u);
@@ -470,17 +493,17 @@ TEST(Sweep, ShardsMergeIntoTheSingleMachineSweep) {
   EXPECT_NE(resume.out.find("run 0, skipped 7"), std::string::npos) << resume.out;
 
   // A missing shard leaves points unfinished: reported, exit 3.
-  const Outcome partial = run_raycross({"sweep", sweep.string(), "--merge",
-                                        (tmp / "shard_0").string(), (tmp / "shard_2").string(),
-                                        "--out", (tmp / "partial").string()},
-                                       tmp);
+  const Outcome partial =
+      run_raycross({"sweep", sweep.string(), "--merge", (tmp / "shard_0").string(),
+                    (tmp / "shard_2").string(), "--out", (tmp / "partial").string()},
+                   tmp);
   EXPECT_EQ(partial.status, 3);
   EXPECT_NE(partial.err.find("2 points are not finished"), std::string::npos) << partial.err;
   EXPECT_EQ(read_csv(tmp / "partial/sweep.csv").size(), 6u);  // shard 1 held points 1 and 4
 
   // Shards of another sweep do not merge.
-  const fs::path other = write_sweep(tmp, "grid: {kpr: [5]}\n", source_path("scenes/cube.yaml"),
-                                     "other.yaml");
+  const fs::path other =
+      write_sweep(tmp, "grid: {kpr: [5]}\n", source_path("scenes/cube.yaml"), "other.yaml");
   ASSERT_EQ(run_raycross(sweep_args(other, tmp / "other"), tmp).status, 0);
   const Outcome bad = run_raycross({"sweep", "--merge", (tmp / "shard_0").string(),
                                     (tmp / "other").string(), "--out", (tmp / "bad").string()},
@@ -502,7 +525,8 @@ TEST(Sweep, EmitSlurmWritesAJobArrayScriptAndRunsNothing) {
   EXPECT_EQ(text.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_NE(text.find("\n#SBATCH --array=0-2\n"), std::string::npos) << text;
   EXPECT_NE(text.find("\nexec " + self + " sweep " + fs::absolute(sweep).string() + " --out " +
-                      out.string() + "/shard_${SLURM_ARRAY_TASK_ID} --shard "
+                      out.string() +
+                      "/shard_${SLURM_ARRAY_TASK_ID} --shard "
                       "${SLURM_ARRAY_TASK_ID}/3 --jobs ${SLURM_CPUS_PER_TASK:-1}\n"),
             std::string::npos)
       << text;
@@ -520,17 +544,17 @@ TEST(Sweep, EmitSlurmWritesAJobArrayScriptAndRunsNothing) {
   // Without --shard: --slices N, 4 by default.
   ASSERT_EQ(run_raycross(sweep_args(sweep, out, {"--emit-slurm", script.string()}), tmp).status, 0);
   EXPECT_NE(tb::slurp(script).find("#SBATCH --array=0-3\n"), std::string::npos);
-  ASSERT_EQ(run_raycross(sweep_args(sweep, out, {"--emit-slurm", script.string(), "--slices", "2"}),
-                         tmp)
-                .status,
-            0);
+  ASSERT_EQ(
+      run_raycross(sweep_args(sweep, out, {"--emit-slurm", script.string(), "--slices", "2"}), tmp)
+          .status,
+      0);
   EXPECT_NE(tb::slurp(script).find("#SBATCH --array=0-1\n"), std::string::npos);
   EXPECT_NE(tb::slurp(script).find("--shard ${SLURM_ARRAY_TASK_ID}/2 "), std::string::npos);
   // The array covers all shards: --shard must name shard 0.
-  EXPECT_EQ(run_raycross(sweep_args(sweep, out, {"--shard", "1/3", "--emit-slurm", script.string()}),
-                         tmp)
-                .status,
-            2);
+  EXPECT_EQ(
+      run_raycross(sweep_args(sweep, out, {"--shard", "1/3", "--emit-slurm", script.string()}), tmp)
+          .status,
+      2);
 }
 
 struct BadSweep {
@@ -628,8 +652,8 @@ TEST(Sweep, OnATerminalProgressIsOneRedrawnLine) {
   TempDir tmp;
   const fs::path sweep = write_sweep(tmp, "grid: {kpr: [1, 2, 3]}\n");
   // script(1) gives the command a terminal; the typescript records what it drew.
-  std::string cmd = tb::quote(RAYCROSS_BINARY) + " sweep " + tb::quote(sweep.string()) +
-                    " --out " + tb::quote((tmp / "out").string()) + " --jobs 1";
+  std::string cmd = tb::quote(RAYCROSS_BINARY) + " sweep " + tb::quote(sweep.string()) + " --out " +
+                    tb::quote((tmp / "out").string()) + " --jobs 1";
   const std::string full = "script -qec " + tb::quote(cmd) + " " +
                            tb::quote((tmp / "typescript").string()) + " >/dev/null </dev/null";
   ASSERT_EQ(std::system(full.c_str()), 0);
@@ -661,9 +685,9 @@ TEST(ShippedSweeps, EveryPointLoads) {
     for (const char* section : {"set", "scene_set"})
       if (sweep[section])
         for (const auto& kv : sweep[section])
-          fixed.emplace_back((std::string(section) == "scene_set" ? "scene." : "") +
-                                 kv.first.as<std::string>(),
-                             kv.second.as<std::string>());
+          fixed.emplace_back(
+              (std::string(section) == "scene_set" ? "scene." : "") + kv.first.as<std::string>(),
+              kv.second.as<std::string>());
     std::vector<Settings> points = {{}};
     if (sweep["grid"])
       for (const auto& kv : sweep["grid"]) {
@@ -680,7 +704,8 @@ TEST(ShippedSweeps, EveryPointLoads) {
     if (sweep["points"])
       for (const auto& point : sweep["points"]) {
         Settings p;
-        for (const auto& kv : point) p.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+        for (const auto& kv : point)
+          p.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
         points.push_back(p);
       }
     ASSERT_FALSE(points.empty());
@@ -695,7 +720,8 @@ TEST(ShippedSweeps, EveryPointLoads) {
       for (auto [key, value] : all) {
         if (key.rfind("scene.", 0) == 0) {
           key = key.substr(6);
-          if (key == "objects.generate.count") value = std::to_string(std::min(std::stoll(value), 100ll));
+          if (key == "objects.generate.count")
+            value = std::to_string(std::min(std::stoll(value), 100ll));
           scene_sets.push_back({key, value});
         } else {
           config_sets.push_back({key, value});

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/cli_util.h"
 #include "architecture/bottleneck.h"
-#include "reference/reference.h"
 #include "cli/run.h"
+#include "common/cli_util.h"
 #include "model/top.h"
+#include "reference/reference.h"
 
 namespace raycross {
 namespace {
@@ -100,9 +100,9 @@ namespace raycross {
 namespace {
 
 TEST(SystemScale, FourThousandLanesElaborateAndAgreeWithTheReference) {
-  Config config = load_config(tb::source_path("configs/default.yaml"),
-                              {{"kpr", "4096"}, {"cr.timing", "pipelined"},
-                               {"elaboration.prune", "false"}});
+  Config config =
+      load_config(tb::source_path("configs/default.yaml"),
+                  {{"kpr", "4096"}, {"cr.timing", "pipelined"}, {"elaboration.prune", "false"}});
   const Scene scene = load_scene(tb::source_path("scenes/mixed50.yaml"));
   Top top("top", config, scene);
   ASSERT_EQ(top.cross.lanes.size(), 4096u);

@@ -12,8 +12,8 @@
 #include <systemc>
 
 #include "input/config.h"
-#include "model/model_context.h"
 #include "input/scene.h"
+#include "model/model_context.h"
 
 namespace raycross::tb {
 
@@ -23,7 +23,8 @@ inline Prototype box_prototype(const std::string& name, double hx, double hy, do
   p.name = name;
   for (int i = 0; i < 8; ++i)
     p.vertices.push_back({(i & 1) ? hx : -hx, (i & 2) ? hy : -hy, (i & 4) ? hz : -hz});
-  const glm::dvec3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const glm::dvec3 normals[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                 {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   const double half[6] = {hx, hx, hy, hy, hz, hz};
   for (int f = 0; f < 6; ++f) {
     Face face;
@@ -102,7 +103,10 @@ class Source : public sc_core::sc_module {
 
   Source(sc_core::sc_module_name name, const ModelContext& ctx, std::vector<T> items,
          Pacer pacer = Pacer(0, 0))
-      : sc_core::sc_module(name), out("out"), m_ctx(ctx), m_items(std::move(items)),
+      : sc_core::sc_module(name),
+        out("out"),
+        m_ctx(ctx),
+        m_items(std::move(items)),
         m_pacer(pacer) {
     SC_HAS_PROCESS(Source);
     SC_THREAD(thread);

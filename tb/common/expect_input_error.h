@@ -24,11 +24,11 @@ std::optional<InputError> input_error_of(Load&& load) {
 }  // namespace raycross::tb
 
 // `error` is a std::optional<InputError>; `what` names the input in the failure message.
-#define EXPECT_INPUT_ERROR(error, what, expected_file, expected_line, fragment)        \
-  do {                                                                                 \
-    const std::optional<::raycross::InputError>& e_ = (error);                         \
-    ASSERT_TRUE(e_.has_value()) << "accepted:\n" << (what);                            \
-    EXPECT_EQ(e_->file(), (expected_file));                                            \
-    EXPECT_EQ(e_->line(), (expected_line)) << e_->message();                           \
-    EXPECT_NE(e_->reason().find(fragment), std::string::npos) << e_->message();        \
+#define EXPECT_INPUT_ERROR(error, what, expected_file, expected_line, fragment) \
+  do {                                                                          \
+    const std::optional<::raycross::InputError>& e_ = (error);                  \
+    ASSERT_TRUE(e_.has_value()) << "accepted:\n" << (what);                     \
+    EXPECT_EQ(e_->file(), (expected_file));                                     \
+    EXPECT_EQ(e_->line(), (expected_line)) << e_->message();                    \
+    EXPECT_NE(e_->reason().find(fragment), std::string::npos) << e_->message(); \
   } while (0)

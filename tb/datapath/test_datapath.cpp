@@ -18,8 +18,13 @@ using tb::source_path;
 
 json run_stats(const std::vector<std::string>& extra, const std::string& scene,
                const tb::TempDir& tmp) {
-  std::vector<std::string> args = {"run", "--config", source_path("configs/default.yaml"),
-                                   "--scene", source_path(scene), "--out", (tmp / "out").string(),
+  std::vector<std::string> args = {"run",
+                                   "--config",
+                                   source_path("configs/default.yaml"),
+                                   "--scene",
+                                   source_path(scene),
+                                   "--out",
+                                   (tmp / "out").string(),
                                    "--strict"};
   args.insert(args.end(), extra.begin(), extra.end());
   const tb::Outcome o = tb::run_raycross(args, tmp);
@@ -55,10 +60,10 @@ INSTANTIATE_TEST_SUITE_P(Formats, ReducedFormat,
                          ::testing::Values("fp32", "fp16", "bf16", "fixed"));
 
 TEST(Fp64Datapath, AgreesWithTheExactReferenceOnEveryShippedScene) {
-  for (const char* scene : {"scenes/cube.yaml", "scenes/faces8.yaml", "scenes/faces36.yaml",
-                            "scenes/mixed50.yaml", "scenes/checks/axis_cube.yaml",
-                            "scenes/checks/nearest.yaml", "scenes/checks/rotated_box.yaml",
-                            "scenes/checks/ties.yaml"}) {
+  for (const char* scene :
+       {"scenes/cube.yaml", "scenes/faces8.yaml", "scenes/faces36.yaml", "scenes/mixed50.yaml",
+        "scenes/checks/axis_cube.yaml", "scenes/checks/nearest.yaml",
+        "scenes/checks/rotated_box.yaml", "scenes/checks/ties.yaml"}) {
     SCOPED_TRACE(scene);
     tb::TempDir tmp;
     const json e = run_stats({}, scene, tmp)["error"]["total"];
@@ -73,8 +78,8 @@ TEST(Fp64Datapath, AgreesWithTheExactReferenceOnEveryShippedScene) {
 TEST(ErrorReport, SamplesWithinThePairBudgetOrSkips) {
   tb::TempDir tmp;
   // mixed50: 50 objects, so 1000 pairs allow 20 rays.
-  EXPECT_EQ(run_stats({"--set", "error.max_pairs=1000"}, "scenes/mixed50.yaml", tmp)["error"]
-                     ["rays_sampled"],
+  EXPECT_EQ(run_stats({"--set", "error.max_pairs=1000"}, "scenes/mixed50.yaml",
+                      tmp)["error"]["rays_sampled"],
             20);
   const json off = run_stats({"--set", "error.rays=0"}, "scenes/mixed50.yaml", tmp)["error"];
   EXPECT_EQ(off["rays_sampled"], 0);
@@ -86,7 +91,8 @@ TEST(ErrorReport, SamplesWithinThePairBudgetOrSkips) {
 // the closed form of kpr = 1 with a sequential CR (docs/timing.md) holds with them.
 // Each stage's units are its format's: M/A of MTR2 the matrix stage's, of TO the transform's,
 // of the face sums the plane's, DIV and the compares the divider's.
-Cycles kpr1_closed_form(const BlockTiming& t, const Config& c, std::uint64_t objects, Cycles faces) {
+Cycles kpr1_closed_form(const BlockTiming& t, const Config& c, std::uint64_t objects,
+                        Cycles faces) {
   const StageCycles &m = t.matrix, &o = t.transform, &p = t.plane, &q = t.divider;
   const Cycles face = p.mul + 2 * p.add + p.add + q.div + q.cmp;
   return static_cast<Cycles>(c.cross.d1_latency) + t.rom_latency + 2 * m.mul + m.add +
@@ -121,8 +127,8 @@ TEST(DatapathTiming, LatenciesFollowTheFormatAndTheDivider) {
 TEST(DatapathTiming, EachStageTakesItsFormatsLatencies) {
   Config c = tb::timing_config();
   c.rom.ports = 0;
-  c.latency.by_format = {{"bf16", 1, 1, 4, 1}, {"fp32", 2, 1, 8, 1}, {"fp16", 4, 3, 5, 1},
-                         {"fp64", 3, 2, 11, 2}};
+  c.latency.by_format = {
+      {"bf16", 1, 1, 4, 1}, {"fp32", 2, 1, 8, 1}, {"fp16", 4, 3, 5, 1}, {"fp64", 3, 2, 11, 2}};
   c.stages[index(Stage::matrix)].format = NumberFormat::bf16();
   c.stages[index(Stage::transform)].format = NumberFormat::fp32();
   c.stages[index(Stage::plane)].format = NumberFormat::fp16();
@@ -197,7 +203,8 @@ TEST(DatapathLoad, TheActiveFormatsLatencyRowApplies) {
   const Config fixed = load_config_text(
       "arith: {format: fixed, int_bits: 12, frac_bits: 20, rounding: truncate, overflow: wrap}\n",
       "c.yaml");
-  EXPECT_EQ(fixed.format(Stage::divider), NumberFormat::fixed(12, 20, FixedRounding::truncate, FixedOverflow::wrap));
+  EXPECT_EQ(fixed.format(Stage::divider),
+            NumberFormat::fixed(12, 20, FixedRounding::truncate, FixedOverflow::wrap));
   // int_bits: auto: the widest word, narrowed by elaboration; it prints and reloads as auto.
   const Config autob =
       load_config_text("arith: {format: fixed, int_bits: auto, frac_bits: 20}\n", "c.yaml");

@@ -96,9 +96,9 @@ TEST(Divider, DigitRecurrenceTruncatesToItsQuotientBits) {
   // Truncation: never above the exact magnitude, exact when the quotient has few bits.
   EXPECT_EQ(divide(serial(8), d, 3.0, 2.0), 1.5);
   EXPECT_EQ(divide(serial(8), d, -1.0, 4.0), -0.25);
-  EXPECT_EQ(divide(serial(4), d, 1.0, 3.0), 0.3125);   // 0.0101|0101... -> 0.0101 (4 bits)
-  EXPECT_EQ(divide(serial(4), d, -1.0, 3.0), -0.3125); // towards zero
-  EXPECT_EQ(divide(serial(4), d, 2.0, 3.0), 0.625);    // 0.1010|10...
+  EXPECT_EQ(divide(serial(4), d, 1.0, 3.0), 0.3125);    // 0.0101|0101... -> 0.0101 (4 bits)
+  EXPECT_EQ(divide(serial(4), d, -1.0, 3.0), -0.3125);  // towards zero
+  EXPECT_EQ(divide(serial(4), d, 2.0, 3.0), 0.625);     // 0.1010|10...
   EXPECT_EQ(divide(serial(53), d, 1.0, 3.0), 0x1.5555555555555p-2);  // truncated, not rounded
   EXPECT_EQ(divide(serial(53), d, 1.0, 5.0), 0x1.9999999999999p-3);  // nearest is ...a
   // 24 bits into fp32: the truncated quotient is already a float.
@@ -133,13 +133,12 @@ TEST(Divider, ProductDifferenceSignIsExact) {
   EXPECT_EQ(product_difference_sign(0.0, 5.0, -1e-300, 1e-300), 1);
   EXPECT_EQ(product_difference_sign(1e300, 1e300, 1e-300, 1e-300), 1);  // no overflow
   EXPECT_EQ(product_difference_sign(-1e300, 1e300, 1e-300, 1e-300), -1);
-  EXPECT_EQ(product_difference_sign(2.0, 3.0, 1.5, 4.0), 0);            // exponents differ
+  EXPECT_EQ(product_difference_sign(2.0, 3.0, 1.5, 4.0), 0);  // exponents differ
   EXPECT_EQ(product_difference_sign(2.0, 3.0, 1.5, std::nextafter(4.0, 5.0)), -1);
-  EXPECT_TRUE(fraction_greater(1.0, -3.0, -1.0, 2.0));  // -1/3 > -1/2
-  EXPECT_FALSE(fraction_greater(1.0, -3.0, -1.0, 3.0)); // -1/3 == -1/3
+  EXPECT_TRUE(fraction_greater(1.0, -3.0, -1.0, 2.0));                 // -1/3 > -1/2
+  EXPECT_FALSE(fraction_greater(1.0, -3.0, -1.0, 3.0));                // -1/3 == -1/3
   EXPECT_TRUE(fraction_greater(1.0, 3.0, 0x1.5555555555555p-2, 1.0));  // 1/3 > fl(1/3)
 }
-
 
 void expect_same(const CrResult& a, const CrResult& b) {
   ASSERT_EQ(a.cross, b.cross);
@@ -170,15 +169,15 @@ TEST(CrossMultiply, SameAsCrTestInFp64OnRandomRays) {
 TEST(CrossMultiply, SameAsCrTestOnTheStiffCubeCases) {
   const Prototype cube = tb::box_prototype("cube", 1, 1, 1);
   const glm::dvec3 cases[][2] = {
-      {{-5, 0, 0}, {1, 0, 0}},  {{-5, 2, 0}, {1, 0, 0}},  {{-5, 1, 0}, {1, 0, 0}},
-      {{-5, 0, -1}, {1, 0, 0}}, {{-5, 1, 1}, {1, 0, 0}},  {{-5, -5, -5}, {1, 1, 1}},
-      {{-3, -1, 0}, {1, 1, 0}}, {{-1, 0, 0}, {1, 0, 0}},  {{0, 0, 0}, {1, 0, 0}},
+      {{-5, 0, 0}, {1, 0, 0}},  {{-5, 2, 0}, {1, 0, 0}},    {{-5, 1, 0}, {1, 0, 0}},
+      {{-5, 0, -1}, {1, 0, 0}}, {{-5, 1, 1}, {1, 0, 0}},    {{-5, -5, -5}, {1, 1, 1}},
+      {{-3, -1, 0}, {1, 1, 0}}, {{-1, 0, 0}, {1, 0, 0}},    {{0, 0, 0}, {1, 0, 0}},
       {{5, 0, 0}, {1, 0, 0}},   {{-5, 0, 0}, {1, -0.0, 0}}, {{-5, 0.5, 0}, {1, 1e-30, 0}},
       {{-1e7, 0, 0}, {1, 0, 0}}};
   for (const auto& c : cases) {
     const LocalRay ray{c[0], c[1]};
-    for (const NumberFormat& f : {NumberFormat::fp64(), NumberFormat::fp32(),
-                                  NumberFormat::fp16(), NumberFormat::fixed(20, 16)}) {
+    for (const NumberFormat& f : {NumberFormat::fp64(), NumberFormat::fp32(), NumberFormat::fp16(),
+                                  NumberFormat::fixed(20, 16)}) {
       SCOPED_TRACE(f.name());
       const Arith a(f);
       expect_same(cr_test_cross_multiply(a, cube, ray), cr_test(a, cube, ray));
@@ -204,7 +203,7 @@ Prototype tie_prototype(bool entering_tie) {
     p.faces.push_back(face({-1, 0, 0}, {1, 0, 0}));  // dev = 1, div = -3
     p.faces.push_back(face({1, 0, 0}, {10, 0, 0}));
   } else {
-    p.faces.push_back(face({1, 0, 0}, {1, 0, 0}));    // exit at 1/3
+    p.faces.push_back(face({1, 0, 0}, {1, 0, 0}));  // exit at 1/3
   }
   p.faces.push_back(face({0, 1, 0}, {0, 10, 0}));
   return p;

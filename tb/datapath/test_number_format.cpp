@@ -87,10 +87,10 @@ TEST(NumberFormat, Fp16KnownValues) {
   EXPECT_EQ(min_subnormal(h), std::ldexp(1.0, -24));
   EXPECT_EQ(min_normal(h), std::ldexp(1.0, -14));
   EXPECT_EQ(round_to(h, std::ldexp(1.0, -24)), std::ldexp(1.0, -24));
-  EXPECT_EQ(round_to(h, std::ldexp(1.0, -25)), 0.0);                    // tie to even: 0
+  EXPECT_EQ(round_to(h, std::ldexp(1.0, -25)), 0.0);  // tie to even: 0
   EXPECT_EQ(round_to(h, std::ldexp(1.0, -25) * 1.0001), std::ldexp(1.0, -24));
   EXPECT_EQ(round_to(h, std::ldexp(3.0, -25)), std::ldexp(2.0, -24));  // 1.5 quanta: even
-  EXPECT_TRUE(std::signbit(round_to(h, -std::ldexp(1.0, -26))));        // underflow keeps -0
+  EXPECT_TRUE(std::signbit(round_to(h, -std::ldexp(1.0, -26))));       // underflow keeps -0
   EXPECT_EQ(round_to(h, 1.0 + std::ldexp(1.0, -11)), 1.0);
   EXPECT_EQ(round_to(h, 1.0 + std::ldexp(3.0, -11)), 1.0 + std::ldexp(1.0, -9));
   EXPECT_EQ(round_to(h, 0.1), 0.0999755859375);
@@ -190,8 +190,8 @@ TEST(NumberFormat, FixedSaturateAndWrap) {
       NumberFormat::fixed(4, 4, FixedRounding::nearest_even, FixedOverflow::wrap);
   EXPECT_EQ(round_to(sat, 100.0), 7.9375);
   EXPECT_EQ(round_to(sat, -100.0), -8.0);
-  EXPECT_EQ(round_to(wrap, 100.0), 4.0);   // 100 - 6 * 16
-  EXPECT_EQ(round_to(wrap, 9.0), -7.0);    // 9 - 16
+  EXPECT_EQ(round_to(wrap, 100.0), 4.0);  // 100 - 6 * 16
+  EXPECT_EQ(round_to(wrap, 9.0), -7.0);   // 9 - 16
   EXPECT_EQ(round_to(wrap, -8.0), -8.0);
   EXPECT_EQ(max_finite(sat), 7.9375);
   EXPECT_EQ(Arith(sat).neg(-8.0), 7.9375);  // -min overflows
@@ -212,8 +212,8 @@ TEST(NumberFormat, FixedRoundingModes) {
   EXPECT_EQ(q(FixedRounding::nearest, 3 * half), 2 * lsb);
   EXPECT_EQ(q(FixedRounding::truncate, 3 * half), lsb);
   EXPECT_EQ(q(FixedRounding::nearest_even, -half), 0.0);
-  EXPECT_EQ(q(FixedRounding::nearest, -half), 0.0);        // ties towards +infinity
-  EXPECT_EQ(q(FixedRounding::truncate, -half), -lsb);      // two's complement: towards -inf
+  EXPECT_EQ(q(FixedRounding::nearest, -half), 0.0);    // ties towards +infinity
+  EXPECT_EQ(q(FixedRounding::truncate, -half), -lsb);  // two's complement: towards -inf
   EXPECT_EQ(q(FixedRounding::truncate_zero, -half), 0.0);
   EXPECT_EQ(q(FixedRounding::nearest_even, 0.3), 0.3125);  // 4.8 LSB
   EXPECT_EQ(unit_roundoff(NumberFormat::fixed(4, 4)), half);
@@ -246,16 +246,15 @@ TEST(NumberFormat, FixedDivisionIsExactlyRounded) {
     for (int i = 0; i < 20000; ++i) {
       const std::int64_t x = word(rng) >> (i % 12), y = word(rng) >> (i % 17);
       if (y == 0) continue;
-      const std::int64_t q = std::clamp<std::int64_t>(round_quotient(x * 256, y, mode),
-                                                      -(1 << 19), (1 << 19) - 1);
+      const std::int64_t q =
+          std::clamp<std::int64_t>(round_quotient(x * 256, y, mode), -(1 << 19), (1 << 19) - 1);
       ASSERT_EQ(a.div(std::ldexp(x, -8), std::ldexp(y, -8)), std::ldexp(q, -8))
           << to_string(mode) << " " << x << "/" << y;
     }
   }
   const Arith q48(NumberFormat::fixed(4, 8));
   EXPECT_EQ(q48.div(1.0, 3.0), 85.0 / 256);
-  EXPECT_EQ(Arith(NumberFormat::fixed(4, 8, FixedRounding::truncate)).div(-1.0, 3.0),
-            -86.0 / 256);
+  EXPECT_EQ(Arith(NumberFormat::fixed(4, 8, FixedRounding::truncate)).div(-1.0, 3.0), -86.0 / 256);
   EXPECT_EQ(q48.div(1.0, 0.0), max_finite(NumberFormat::fixed(4, 8)));
   // Wrapping keeps the low bits of the exact quotient: 7 / (1/256) = 1792 = 112 * 16 + 0.
   EXPECT_EQ(Arith(NumberFormat::fixed(4, 8, FixedRounding::nearest_even, FixedOverflow::wrap))
@@ -265,8 +264,8 @@ TEST(NumberFormat, FixedDivisionIsExactlyRounded) {
 
 TEST(NumberFormat, FixedProductsRoundTheExactProduct) {
   const Arith a(NumberFormat::fixed(8, 8));
-  EXPECT_EQ(a.mul(1.5, 1.0 / 256), 2.0 / 256);                // 1.5 LSB: to even
-  EXPECT_EQ(a.mul(2.5, 1.0 / 256), 2.0 / 256);                // 2.5 LSB: to even
+  EXPECT_EQ(a.mul(1.5, 1.0 / 256), 2.0 / 256);  // 1.5 LSB: to even
+  EXPECT_EQ(a.mul(2.5, 1.0 / 256), 2.0 / 256);  // 2.5 LSB: to even
   EXPECT_EQ(a.add(0.5, 1.0 / 256), 0.5 + 1.0 / 256);
   // A 40-bit word: the 80-bit product is not a double, sc_fxval keeps it exact.
   const Arith w(NumberFormat::fixed(20, 20));
@@ -380,7 +379,6 @@ void expect_same_bits(const glm::dvec3& a, const glm::dvec3& b) {
   ASSERT_EQ(bits(a.z), bits(b.z));
 }
 
-
 TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> angle(-720.0, 720.0), pos(-20.0, 20.0), dir(-1.0, 1.0);
@@ -425,7 +423,8 @@ const Prototype kCube = tb::box_prototype("cube", 1, 1, 1);  // +x -x +y -y +z -
 CrResult local_test(const NumberFormat& f, glm::dvec3 o, glm::dvec3 v,
                     const Prototype& proto = kCube) {
   const Arith a(f);
-  const RotationMatrix d = mtr2_matrix(a, {sincos_degrees(0), sincos_degrees(0), sincos_degrees(0)});
+  const RotationMatrix d =
+      mtr2_matrix(a, {sincos_degrees(0), sincos_degrees(0), sincos_degrees(0)});
   return cr_test(a, proto, to_transform(a, d, o, v, {0, 0, 0}));
 }
 

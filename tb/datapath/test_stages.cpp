@@ -7,13 +7,13 @@
 #include <cstring>
 #include <random>
 
+#include "architecture/resources.h"
 #include "common/bench.h"
 #include "common/cli_util.h"
 #include "input/configured_datapath.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
-#include "architecture/resources.h"
 
 namespace raycross {
 namespace {
@@ -122,10 +122,19 @@ TEST(StageErrors, EachReducedStageShowsItsOwnError) {
 // ---- the SystemC model in a mixed datapath ----------------------------------------------------
 
 tb::Outcome run(const std::vector<std::string>& extra, const tb::TempDir& tmp, const char* out) {
-  std::vector<std::string> args = {"run", "--config", tb::source_path("configs/default.yaml"),
-                                   "--scene", tb::source_path("scenes/mixed50.yaml"),
-                                   "--scene-set", "camera.width=16", "--scene-set",
-                                   "camera.height=12", "--set", "rom.ports=0", "--out", (tmp / out).string(),
+  std::vector<std::string> args = {"run",
+                                   "--config",
+                                   tb::source_path("configs/default.yaml"),
+                                   "--scene",
+                                   tb::source_path("scenes/mixed50.yaml"),
+                                   "--scene-set",
+                                   "camera.width=16",
+                                   "--scene-set",
+                                   "camera.height=12",
+                                   "--set",
+                                   "rom.ports=0",
+                                   "--out",
+                                   (tmp / out).string(),
                                    "--strict"};
   args.insert(args.end(), extra.begin(), extra.end());
   return tb::run_raycross(args, tmp);
@@ -156,7 +165,7 @@ TEST(StageModel, MatchesItsGoldenModelInBothEngines) {
   EXPECT_EQ(built["stage_word_bits"]["plane"], 16);
   EXPECT_EQ(built["stage_word_bits"]["divider"], 32);
   EXPECT_EQ(built["word_bits"], 64);
-  EXPECT_EQ(s["block_timing"]["units"]["plane"]["mul"], 1);  // default.yaml's fp16 row
+  EXPECT_EQ(s["block_timing"]["units"]["plane"]["mul"], 1);    // default.yaml's fp16 row
   EXPECT_EQ(s["block_timing"]["units"]["divider"]["div"], 8);  // and fp32's
   EXPECT_EQ(s["block_timing"]["units"]["matrix"]["mul"], 3);
 }
@@ -179,13 +188,11 @@ TEST(StageResources, OperatorsBelongToTheirStagesAndCostAtTheirFormats) {
   half.stages[index(Stage::plane)].format = NumberFormat::fp16();
   const ResourceCount rh = architecture_resources(half, full);
   EXPECT_EQ(rh.operators, r.operators);
-  EXPECT_EQ(r.face_memory_bits - rh.face_memory_bits,
-            4ull * full.face_slots * 4 * (64 - 16));
+  EXPECT_EQ(r.face_memory_bits - rh.face_memory_bits, 4ull * full.face_slots * 4 * (64 - 16));
   const FormatCost f64 = stage_cost(c, Stage::plane), f16 = stage_cost(half, Stage::plane);
-  const double expected = 4 * (9 * (f64.mul.area_um2 - f16.mul.area_um2) +
-                               7 * (f64.add.area_um2 - f16.add.area_um2)) +
-                          static_cast<double>(r.face_memory_bits - rh.face_memory_bits) *
-                              c.cost.memory_bit.area_um2;
+  const double expected =
+      4 * (9 * (f64.mul.area_um2 - f16.mul.area_um2) + 7 * (f64.add.area_um2 - f16.add.area_um2)) +
+      static_cast<double>(r.face_memory_bits - rh.face_memory_bits) * c.cost.memory_bit.area_um2;
   EXPECT_NEAR(area_um2(c, r) - area_um2(half, rh), expected, 1e-6 * expected);
   EXPECT_EQ(stage_cost(half, Stage::matrix).mul.area_um2, f64.mul.area_um2);
 }

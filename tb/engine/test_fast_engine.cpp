@@ -38,7 +38,8 @@ Scene random_scene(std::mt19937& rng) {
   auto pick = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
   Scene s;
   s.file = "random";
-  for (int faces : {6, 7, 9, 14}) s.prototypes.push_back(tb::padded_box(static_cast<std::size_t>(faces)));
+  for (int faces : {6, 7, 9, 14})
+    s.prototypes.push_back(tb::padded_box(static_cast<std::size_t>(faces)));
   const int objects = pick(1, 40);
   // Scenes that let elaboration drop blocks: one pose for all (no ROM, no MTR2), and
   // identity poses (no TO either).
@@ -55,8 +56,8 @@ Scene random_scene(std::mt19937& rng) {
   }
   const int rays = pick(1, 4);
   for (int r = 0; r < rays; ++r)
-    s.rays.push_back({{0.1 * r, 0.05 * r, at_origin ? -20.0 : 0.0},
-                      {0.02 * pick(-2, 2), 0.01 * r, 1}});
+    s.rays.push_back(
+        {{0.1 * r, 0.05 * r, at_origin ? -20.0 : 0.0}, {0.02 * pick(-2, 2), 0.01 * r, 1}});
   return s;
 }
 
@@ -114,10 +115,12 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
     expect_same_stats(fast.lanes[j].to, threads.lanes[j].to, lane + " to");
     expect_same_stats(fast.lanes[j].cr, threads.lanes[j].cr, lane + " cr");
     EXPECT_EQ(fast.lanes[j].job_fifo_high_water, threads.lanes[j].job_fifo_high_water) << lane;
-    EXPECT_EQ(fast.lanes[j].matrix_fifo_high_water, threads.lanes[j].matrix_fifo_high_water) << lane;
+    EXPECT_EQ(fast.lanes[j].matrix_fifo_high_water, threads.lanes[j].matrix_fifo_high_water)
+        << lane;
     EXPECT_EQ(fast.lanes[j].local_ray_fifo_high_water, threads.lanes[j].local_ray_fifo_high_water)
         << lane;
-    EXPECT_EQ(fast.lanes[j].result_fifo_high_water, threads.lanes[j].result_fifo_high_water) << lane;
+    EXPECT_EQ(fast.lanes[j].result_fifo_high_water, threads.lanes[j].result_fifo_high_water)
+        << lane;
   }
 }
 

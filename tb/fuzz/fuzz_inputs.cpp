@@ -17,12 +17,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "input/config.h"
 #include "architecture/elaboration.h"
+#include "cli/sweep.h"
+#include "input/config.h"
+#include "input/scene.h"
 #include "util/input_error.h"
 #include "util/key_override.h"
-#include "input/scene.h"
-#include "cli/sweep.h"
 #include "util/yaml_input.h"
 
 // libsystemc.so refers to sc_main; the loaders never start SystemC.
@@ -82,8 +82,8 @@ void remove_workspace() {
 
 void make_workspace() {
   const char* tmp = std::getenv("TMPDIR");
-  std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") +
-                        "/raycross-fuzz-XXXXXX";
+  std::string pattern =
+      std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/raycross-fuzz-XXXXXX";
   if (mkdtemp(pattern.data()) == nullptr) {
     std::perror("fuzz_inputs: mkdtemp");
     std::abort();
@@ -312,9 +312,9 @@ int load_set_input(const Input& in) {
   const bool with_scene = scene_text || table || !scene_sets.empty();
   if (with_scene && !scene_in_bounds(scene, table ? *table : std::string(), scene_sets)) return -1;
 
-  const raycross::Config config = raycross::load_config_text(
-      config_text ? *config_text : std::string(), (g_ws.root / "configs" / "config.yaml").string(),
-      config_sets);
+  const raycross::Config config =
+      raycross::load_config_text(config_text ? *config_text : std::string(),
+                                 (g_ws.root / "configs" / "config.yaml").string(), config_sets);
   record_config(config);
   if (!with_scene) return 0;
   place_table(table);
@@ -347,13 +347,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // report still has the stack of the throw.
   int result = -1;  // no loader named: not worth keeping in the corpus
   try {
-    if (in.loader == "scene") result = load_scene_input(in);
-    else if (in.loader == "table") result = load_table_input(in);
-    else if (in.loader == "config") result = load_config_input(in);
-    else if (in.loader == "set") result = load_set_input(in);
-    else if (in.loader == "sweep") result = load_sweep_input(in);
-    if (g_verbose) std::fprintf(stderr, "%s: %s\n", in.loader.c_str(),
-                                result == 0 ? "loaded" : "skipped (no loader, or out of bounds)");
+    if (in.loader == "scene")
+      result = load_scene_input(in);
+    else if (in.loader == "table")
+      result = load_table_input(in);
+    else if (in.loader == "config")
+      result = load_config_input(in);
+    else if (in.loader == "set")
+      result = load_set_input(in);
+    else if (in.loader == "sweep")
+      result = load_sweep_input(in);
+    if (g_verbose)
+      std::fprintf(stderr, "%s: %s\n", in.loader.c_str(),
+                   result == 0 ? "loaded" : "skipped (no loader, or out of bounds)");
   } catch (const raycross::InputError& e) {
     if (g_verbose) std::fprintf(stderr, "%s: %s\n", in.loader.c_str(), e.message().c_str());
     return 0;

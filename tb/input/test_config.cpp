@@ -2,8 +2,8 @@
 // `--set` overrides (and how their errors are named), and the JSON form written to stats.json.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <unistd.h>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -12,8 +12,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "input/config.h"
 #include "common/expect_input_error.h"
+#include "input/config.h"
 #include "util/input_error.h"
 
 namespace fs = std::filesystem;
@@ -158,9 +158,9 @@ TEST(ConfigLoad, RangeLimitsAreInclusive) {
   EXPECT_EQ(load_config_text("rom: {word_frac_bits: 52}", "c").rom.word_frac_bits, 52);
   EXPECT_EQ(load_config_text("rom: {ports: 4096}", "c").rom.ports, 4096);
   EXPECT_EQ(load_config_text("rom: {ports: 0}", "c").rom.ports, 0);  // a private ROM per lane
-  EXPECT_EQ(load_config_text("cross: {group_overhead: 0, groups_in_flight: 0}", "c")
-                .cross.group_overhead,
-            0);
+  EXPECT_EQ(
+      load_config_text("cross: {group_overhead: 0, groups_in_flight: 0}", "c").cross.group_overhead,
+      0);
   EXPECT_EQ(load_config_text("clock_period_ns: 1e-3", "c").clock_period_ns, 1e-3);
   EXPECT_EQ(load_config_text("trace: {start_cycle: 5, end_cycle: 5}", "c").trace.end_cycle, 5u);
   EXPECT_EQ(load_config_text("trace: {start_cycle: 5, end_cycle: 0}", "c").trace.end_cycle, 0u);
@@ -173,7 +173,8 @@ TEST(ConfigLoad, LanesAsACountMeanTheFirstNLanes) {
   EXPECT_EQ(load_config_text("trace: {lanes: [7]}", "c").trace.lanes, (std::vector<int>{7}));
   // An empty list would trace no lane silently.
   EXPECT_CONFIG_ERROR("trace:\n  lanes: []\n", 2, "lists no lane");
-  EXPECT_EQ(load_config_text("kpr: 2", "c").trace.lanes, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(load_config_text("kpr: 2", "c").trace.lanes,
+            (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
 }
 
 TEST(ConfigLoad, ListedLanesMustExist) {
@@ -330,10 +331,10 @@ TEST(ConfigOverrides, ParseOverride) {
 }
 
 TEST(ConfigOverrides, ScalarsNestedKeysAndLists) {
-  const Config c = load_config_text(kFullConfig, "c.yaml",
-                                    sets({"kpr=128", "rom.values=ideal", "trace.lanes=[1, 2]",
-                                          "cross.comparator=sequential", "mtr2.pipelined=false",
-                                          "clock_period_ns=0.5"}));
+  const Config c = load_config_text(
+      kFullConfig, "c.yaml",
+      sets({"kpr=128", "rom.values=ideal", "trace.lanes=[1, 2]", "cross.comparator=sequential",
+            "mtr2.pipelined=false", "clock_period_ns=0.5"}));
   EXPECT_EQ(c.kpr, 128);
   EXPECT_EQ(c.rom.values, RomValues::ideal);
   EXPECT_EQ(c.rom.entries, 1024);  // the rest of the section stays
@@ -394,8 +395,7 @@ TEST(ConfigOverrides, ErrorsInTheFileStillNameTheFile) {
   EXPECT_EQ(e->line(), 3);
   EXPECT_NE(e->reason().find("rom.ports"), std::string::npos);
   // an override fixes the file's bad value
-  EXPECT_EQ(load_config_text("rom:\n  ports: -2\n", "c.yaml", sets({"rom.ports=2"})).rom.ports,
-            2);
+  EXPECT_EQ(load_config_text("rom:\n  ports: -2\n", "c.yaml", sets({"rom.ports=2"})).rom.ports, 2);
 }
 
 // ---- JSON ------------------------------------------------------------------------------------
@@ -406,7 +406,10 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
   EXPECT_EQ(j.at("kpr"), 64);
   EXPECT_EQ(j.at("clock_period_ns"), 2.5);
   EXPECT_EQ(j.at("arith").at("format"), "fp64");
-  EXPECT_EQ(j.at("latency"), (nlohmann::json{{"mul", 4}, {"add", 2}, {"div", 20}, {"cmp", 3},
+  EXPECT_EQ(j.at("latency"), (nlohmann::json{{"mul", 4},
+                                             {"add", 2},
+                                             {"div", 20},
+                                             {"cmp", 3},
                                              {"by_format", nlohmann::json::object()}}));
   EXPECT_EQ(j.at("rom"), (nlohmann::json{{"values", "table"},
                                          {"entries", 1024},
@@ -490,9 +493,10 @@ TEST(ConfigStages, EachStageInheritsArithKeyByKey) {
   EXPECT_EQ(c.format(Stage::divider),
             NumberFormat::fixed(12, 16, FixedRounding::nearest_even, FixedOverflow::wrap));
   EXPECT_FALSE(c.uniform_format());
-  EXPECT_EQ(c.format_name(),
-            "matrix=fixed(12.20,nearest_even,saturate),transform=fixed(12.20,nearest_even,saturate),"
-            "plane=fp16,divider=fixed(12.16,nearest_even,wrap)");
+  EXPECT_EQ(
+      c.format_name(),
+      "matrix=fixed(12.20,nearest_even,saturate),transform=fixed(12.20,nearest_even,saturate),"
+      "plane=fp16,divider=fixed(12.16,nearest_even,wrap)");
   // Without stages, or with stages that repeat arith, one format throughout.
   EXPECT_TRUE(load_config_text("arith: {format: fp32}\n", "c").uniform_format());
   const Config same =
@@ -509,9 +513,9 @@ TEST(ConfigStages, EachStageInheritsArithKeyByKey) {
 }
 
 TEST(ConfigStages, SetOverridesReachOneStage) {
-  const Config c = load_config_text("arith: {format: fp64}\n", "c.yaml",
-                                    sets({"arith.stages.divider.format=fp32",
-                                          "arith.format=bf16"}));
+  const Config c =
+      load_config_text("arith: {format: fp64}\n", "c.yaml",
+                       sets({"arith.stages.divider.format=fp32", "arith.format=bf16"}));
   EXPECT_EQ(c.format(Stage::matrix), NumberFormat::bf16());
   EXPECT_EQ(c.format(Stage::divider), NumberFormat::fp32());
 }
@@ -522,8 +526,9 @@ TEST(ConfigStages, RejectedWithTheirLine) {
                       "arith.stages.plane.format must be one of");
   EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: {width: 3}\n", 3, "width");
   EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: fp16\n", 3, "arith.stages.plane");
-  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    divider: {format: fixed, int_bits: 40, frac_bits: 20}\n",
-                      3, "int_bits + frac_bits must be at most 53");
+  EXPECT_CONFIG_ERROR(
+      "arith:\n  stages:\n    divider: {format: fixed, int_bits: 40, frac_bits: 20}\n", 3,
+      "int_bits + frac_bits must be at most 53");
   EXPECT_CONFIG_ERROR(
       "arith: {stages: {divider: {format: fixed, int_bits: 2}}}\ndivider: {kind: newton_raphson}\n",
       2, "needs the divider stage's int_bits >= 3");

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "common/cli_util.h"
-#include "input/config.h"
-#include "common/expect_input_error.h"
-#include "input/scene.h"
 #include "cli/sweep.h"
+#include "common/cli_util.h"
+#include "common/expect_input_error.h"
+#include "input/config.h"
+#include "input/scene.h"
 #include "util/yaml_input.h"
 
 namespace raycross {
@@ -84,8 +84,9 @@ TEST(YamlLimits, ASecondDocumentIsRefused) {
 
 TEST(YamlLimits, LoneCarriageReturnsEndLines) {
   // Was "the scene is empty": the whole file read as one line.
-  std::string text = kCube + "objects:\n  - {prototype: cube, position: [0, 0, 10]}\n"
-                             "rays:\n  - {origin: [0, 0, 0], direction: [0, 0, 1]}\n";
+  std::string text = kCube +
+                     "objects:\n  - {prototype: cube, position: [0, 0, 10]}\n"
+                     "rays:\n  - {origin: [0, 0, 0], direction: [0, 0, 1]}\n";
   for (char& c : text)
     if (c == '\n') c = '\r';
   const Scene scene = load_scene_text(text, "s.yaml");
@@ -97,17 +98,16 @@ TEST(YamlLimits, LoneCarriageReturnsEndLines) {
 
 TEST(YamlLimits, ScenesAndConfigsRefuseAliasesAndTags) {
   EXPECT_INPUT_ERROR(scene_error("a: &a [*a]\n"), "scene", "s.yaml", 1, "aliases");
-  EXPECT_INPUT_ERROR(
-      tb::input_error_of([&] { load_config_text("kpr: &a [*a]\n", "c.yaml"); }), "config",
-      "c.yaml", 1, "aliases");
-  EXPECT_INPUT_ERROR(
-      tb::input_error_of([&] { load_config_text("kpr: 8\n", "c.yaml",
-                                                {parse_override("kpr=!!str 4")}); }),
-      "--set", "--set kpr=!!str 4", 0, "tags");
-  EXPECT_INPUT_ERROR(
-      tb::input_error_of([&] { load_config_text("kpr: 8\n", "c.yaml",
-                                                {parse_override("kpr=&a [*a]")}); }),
-      "--set", "--set kpr=&a [*a]", 0, "aliases");
+  EXPECT_INPUT_ERROR(tb::input_error_of([&] { load_config_text("kpr: &a [*a]\n", "c.yaml"); }),
+                     "config", "c.yaml", 1, "aliases");
+  EXPECT_INPUT_ERROR(tb::input_error_of([&] {
+                       load_config_text("kpr: 8\n", "c.yaml", {parse_override("kpr=!!str 4")});
+                     }),
+                     "--set", "--set kpr=!!str 4", 0, "tags");
+  EXPECT_INPUT_ERROR(tb::input_error_of([&] {
+                       load_config_text("kpr: 8\n", "c.yaml", {parse_override("kpr=&a [*a]")});
+                     }),
+                     "--set", "--set kpr=&a [*a]", 0, "aliases");
 }
 
 TEST(YamlLimits, TextMustBeUtf8) {
@@ -123,8 +123,8 @@ TEST(YamlLimits, KeysCannotBeSetInADocumentThatIsNotAMap) {
   // Once an uncaught YAML::BadSubscript (exit 1).
   for (const char* key : {"rays", "objects.generate.count"}) {
     EXPECT_INPUT_ERROR(
-        scene_error("objects\n", {parse_override(std::string(key) + "=[]", "--scene-set")}),
-        key, std::string("--scene-set ") + key + "=[]", 0, "top level is not a map");
+        scene_error("objects\n", {parse_override(std::string(key) + "=[]", "--scene-set")}), key,
+        std::string("--scene-set ") + key + "=[]", 0, "top level is not a map");
     EXPECT_INPUT_ERROR(scene_error("[1, 2]\n", {parse_override(std::string(key) + "=1")}), key,
                        std::string("--scene-set ") + key + "=1", 0, "top level is not a map");
   }
@@ -169,8 +169,8 @@ std::string one_object_scene(const std::string& position, const std::string& ori
 
 TEST(CoordinateRange, FarObjectsAndOriginsAreRefusedWithTheRange) {
   // Objects at 1e20 and origins at 1e300 ran and answered wrong hits.
-  EXPECT_INPUT_ERROR(scene_error(one_object_scene("[0, 0, 1e20]", "[0, 0, 0]")), "1e20",
-                     "s.yaml", 13, "coordinate 1e+20 is outside the supported range");
+  EXPECT_INPUT_ERROR(scene_error(one_object_scene("[0, 0, 1e20]", "[0, 0, 0]")), "1e20", "s.yaml",
+                     13, "coordinate 1e+20 is outside the supported range");
   EXPECT_INPUT_ERROR(scene_error(one_object_scene("[0, 0, 10]", "[1e300, 0, 0]")), "1e300",
                      "s.yaml", 15, "coordinate 1e+300 is outside the supported range");
   // The limit itself is inside.
@@ -202,13 +202,15 @@ TEST(CoordinateRange, TinyDirectionsAreRefused) {
 
 TEST(CoordinateRange, ObjectTablesAndGeneratorsAreHeldToTheSameRange) {
   TempDir tmp;
-  tb::write_file(tmp / "t.csv", "prototype,x,y,z,psi,theta,gamma\ncube,0,0,10,0,0,0\n"
-                                "cube,0,5e12,10,0,0,0\n");
-  tb::write_file(tmp / "s.yaml", kCube + "objects: {file: t.csv}\n"
-                                         "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
-  EXPECT_INPUT_ERROR(
-      tb::input_error_of([&] { load_scene((tmp / "s.yaml").string()); }), "table",
-      (tmp / "t.csv").string(), 3, "column y: coordinate 5e+12 is outside the supported range");
+  tb::write_file(tmp / "t.csv",
+                 "prototype,x,y,z,psi,theta,gamma\ncube,0,0,10,0,0,0\n"
+                 "cube,0,5e12,10,0,0,0\n");
+  tb::write_file(tmp / "s.yaml", kCube +
+                                     "objects: {file: t.csv}\n"
+                                     "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
+  EXPECT_INPUT_ERROR(tb::input_error_of([&] { load_scene((tmp / "s.yaml").string()); }), "table",
+                     (tmp / "t.csv").string(), 3,
+                     "column y: coordinate 5e+12 is outside the supported range");
   const std::string generated =
       "objects: {generate: {count: 10, seed: 1, faces: 6, position: {min: [0,0,0], max: "
       "[1,1,1e10]}}}\nrays: [{origin: [0,0,0], direction: [0,0,1]}]\n";
@@ -227,15 +229,18 @@ TEST(SceneLimits, CameraImagesAreBoundedByTheirPixelCount) {
 
 TEST(SceneLimits, ObjectTablesWithLoneCarriageReturnsLoad) {
   TempDir tmp;
-  tb::write_file(tmp / "t.csv", "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\r"
-                                "cube,0,0,20,90,0,0\r");
-  tb::write_file(tmp / "s.yaml", kCube + "objects: {file: t.csv}\n"
-                                         "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
+  tb::write_file(tmp / "t.csv",
+                 "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\r"
+                 "cube,0,0,20,90,0,0\r");
+  tb::write_file(tmp / "s.yaml", kCube +
+                                     "objects: {file: t.csv}\n"
+                                     "rays: [{origin: [0,0,0], direction: [0,0,1]}]\n");
   const Scene scene = load_scene((tmp / "s.yaml").string());
   ASSERT_EQ(scene.objects.size(), 2u);
   EXPECT_EQ(scene.objects[1].angles_deg.x, 90.0);
   // Rows are still counted: row 3 is reported as line 3.
-  tb::write_file(tmp / "t.csv", "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\rcub,0,0,1,0,0,0\r");
+  tb::write_file(tmp / "t.csv",
+                 "prototype,x,y,z,psi,theta,gamma\rcube,0,0,10,0,0,0\rcub,0,0,1,0,0,0\r");
   EXPECT_INPUT_ERROR(tb::input_error_of([&] { load_scene((tmp / "s.yaml").string()); }), "table",
                      (tmp / "t.csv").string(), 3, "unknown prototype 'cub'");
 }

@@ -1,5 +1,5 @@
-// Scene loading (docs/format.md §2): every rejection rule with its line and reason, the exact face data
-// the CR block consumes, camera rays, object tables, and the shipped scenes.
+// Scene loading (docs/format.md §2): every rejection rule with its line and reason, the exact face
+// data the CR block consumes, camera rays, object tables, and the shipped scenes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,9 +15,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "util/input_error.h"
 #include "common/expect_input_error.h"
 #include "input/scene.h"
+#include "util/input_error.h"
 
 namespace fs = std::filesystem;
 using namespace raycross;
@@ -32,8 +32,8 @@ std::optional<InputError> scene_error(const std::string& text) {
 #define EXPECT_SCENE_ERROR(text, expected_line, fragment) \
   EXPECT_INPUT_ERROR(scene_error(text), text, "t.yaml", expected_line, fragment)
 
-// A one-prototype scene around the format page's cube whose parts tests replace; it keeps track of the
-// line each part lands on.
+// A one-prototype scene around the format page's cube whose parts tests replace; it keeps track of
+// the line each part lands on.
 struct CubeScene {
   std::string vertices =
       "[[-1,-1,-1], [1,-1,-1], [1,1,-1], [-1,1,-1], [-1,-1,1], [1,-1,1], [1,1,1], [-1,1,1]]";
@@ -46,9 +46,7 @@ struct CubeScene {
   static constexpr int kFacesLine = 4;
   int face_line(int f) const { return 5 + f; }
   int object_line(int k) const { return 6 + static_cast<int>(faces.size()) + k; }
-  int tail_line(int k) const {
-    return 6 + static_cast<int>(faces.size() + objects.size()) + k;
-  }
+  int tail_line(int k) const { return 6 + static_cast<int>(faces.size() + objects.size()) + k; }
 
   std::string text() const {
     std::string out = "prototypes:\n  p:\n    vertices: " + vertices + "\n    faces:\n";
@@ -115,7 +113,8 @@ std::string table_scene(const std::string& csv_name) {
 }
 constexpr int kTableFileLine = 20;  // `objects: {file: ...}` in table_scene()
 
-// ---- the CR/CROSS rules of docs/format.md §1, written out plainly, to check the hand-made answers ------
+// ---- the CR/CROSS rules of docs/format.md §1, written out plainly, to check the hand-made answers
+// ------
 
 struct RefResult {
   bool hit = false;
@@ -205,8 +204,8 @@ TEST(SceneFaces, CubeNormalsOffsetsAndFirstVerticesAreExact) {
   EXPECT_EQ(p.name, "p");
   ASSERT_EQ(p.vertices.size(), 8u);
   ASSERT_EQ(p.faces.size(), 6u);
-  const glm::dvec3 normals[6] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0},
-                                 {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+  const glm::dvec3 normals[6] = {{0, 0, 1},  {0, 0, -1}, {1, 0, 0},
+                                 {-1, 0, 0}, {0, 1, 0},  {0, -1, 0}};
   const int first[6] = {4, 0, 1, 0, 2, 0};
   for (int f = 0; f < 6; ++f) {
     SCOPED_TRACE("face " + std::to_string(f));
@@ -574,8 +573,9 @@ TEST(SceneReject, ObjectWithoutPositionOrPrototype) {
 
 TEST(SceneReject, ZeroRayDirection) {
   CubeScene s;
-  s.tail = "rays:\n  - {origin: [0, 0, 0], direction: [0, 0, 1]}\n"
-           "  - {origin: [0, 0, 0], direction: [0, -0, 0.0]}\n";
+  s.tail =
+      "rays:\n  - {origin: [0, 0, 0], direction: [0, 0, 1]}\n"
+      "  - {origin: [0, 0, 0], direction: [0, -0, 0.0]}\n";
   EXPECT_SCENE_ERROR(s.text(), s.tail_line(2), "rays[1].direction is zero");
 }
 
@@ -608,8 +608,8 @@ TEST(SceneReject, DuplicateKeys) {
   // two prototypes of the same name
   CubeScene t;
   std::string doubled = t.text();
-  const std::string proto = doubled.substr(doubled.find("  p:"), doubled.find("objects:") -
-                                                                    doubled.find("  p:"));
+  const std::string proto =
+      doubled.substr(doubled.find("  p:"), doubled.find("objects:") - doubled.find("  p:"));
   doubled.insert(doubled.find("objects:"), proto);
   EXPECT_SCENE_ERROR(doubled, 11, "duplicate key 'p'");
 }
@@ -633,8 +633,9 @@ TEST(SceneReject, StructureOfTheDocument) {
   EXPECT_SCENE_ERROR(text.substr(0, text.find("rays:")), 1, "missing key 'rays' or 'camera'");
   // Without a prototypes section only built-in prototypes (facesN) can be named.
   EXPECT_SCENE_ERROR(text.substr(text.find("objects:")), 2, "unknown prototype 'p'");
-  EXPECT_SCENE_ERROR(text + "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], "
-                            "fov_deg: 40, width: 2, height: 2}\n",
+  EXPECT_SCENE_ERROR(text +
+                         "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], "
+                         "fov_deg: 40, width: 2, height: 2}\n",
                      s.tail_line(2), "not both");
   s.objects.clear();
   text = s.text();
@@ -650,12 +651,12 @@ TEST(SceneReject, StructureOfTheDocument) {
 
 TEST(SceneReject, CameraValues) {
   const std::string good_rest = "up: [0, 1, 0], fov_deg: 40";
-  EXPECT_SCENE_ERROR(camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], " + good_rest +
-                                  ", width: 0, height: 2}"),
-                     kCameraLine, "camera.width must be between 1");
-  EXPECT_SCENE_ERROR(camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], " + good_rest +
-                                  ", width: 2, height: -3}"),
-                     kCameraLine, "camera.height must be between 1");
+  EXPECT_SCENE_ERROR(
+      camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], " + good_rest + ", width: 0, height: 2}"),
+      kCameraLine, "camera.width must be between 1");
+  EXPECT_SCENE_ERROR(
+      camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], " + good_rest + ", width: 2, height: -3}"),
+      kCameraLine, "camera.height must be between 1");
   EXPECT_SCENE_ERROR(camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], " + good_rest +
                                   ", width: 2.5, height: 2}"),
                      kCameraLine, "camera.width must be an integer");
@@ -670,9 +671,9 @@ TEST(SceneReject, CameraValues) {
   EXPECT_SCENE_ERROR(camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 0, 0], "
                                   "fov_deg: 40, width: 2, height: 2}"),
                      kCameraLine, "camera.up is zero");
-  EXPECT_SCENE_ERROR(camera_scene("{eye: [1, 2, 3], look_at: [1, 2, 3], " + good_rest +
-                                  ", width: 2, height: 2}"),
-                     kCameraLine, "equals camera.eye");
+  EXPECT_SCENE_ERROR(
+      camera_scene("{eye: [1, 2, 3], look_at: [1, 2, 3], " + good_rest + ", width: 2, height: 2}"),
+      kCameraLine, "equals camera.eye");
   EXPECT_SCENE_ERROR(camera_scene("{eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], "
                                   "width: 2, height: 2}"),
                      kCameraLine, "missing key 'fov_deg'");
@@ -680,8 +681,9 @@ TEST(SceneReject, CameraValues) {
 
 TEST(SceneReject, CameraErrorsPointAtTheOffendingLine) {
   CubeScene s;
-  s.tail = "camera:\n  eye: [0, 0, 0]\n  look_at: [0, 0, 1]\n  up: [0, 1, 0]\n  fov_deg: 40\n"
-           "  width: 2\n  height: 0\n";
+  s.tail =
+      "camera:\n  eye: [0, 0, 0]\n  look_at: [0, 0, 1]\n  up: [0, 1, 0]\n  fov_deg: 40\n"
+      "  width: 2\n  height: 0\n";
   EXPECT_SCENE_ERROR(s.text(), s.tail_line(6), "camera.height");
 }
 
@@ -836,8 +838,7 @@ TEST(ShippedScenes, EverySceneLoads) {
 
 TEST(ShippedScenes, FaceCountScenesHaveTheirFaceCounts) {
   for (int faces : {4, 8, 12, 24, 36}) {
-    const std::string path =
-        source_dir() + "/scenes/faces" + std::to_string(faces) + ".yaml";
+    const std::string path = source_dir() + "/scenes/faces" + std::to_string(faces) + ".yaml";
     SCOPED_TRACE(path);
     const Scene scene = load_scene(path);
     EXPECT_EQ(scene.max_faces(), static_cast<std::size_t>(faces));

@@ -6,11 +6,11 @@
 
 #include <glm/geometric.hpp>
 
-#include "input/builtin_prototypes.h"
 #include "common/cli_util.h"
 #include "common/expect_input_error.h"
-#include "reference/reference.h"
+#include "input/builtin_prototypes.h"
 #include "input/scene.h"
+#include "reference/reference.h"
 
 namespace raycross {
 namespace {
@@ -36,16 +36,16 @@ TEST_P(BuiltinShape, IsAValidConvexPolyhedronWithThatManyFaces) {
   const int faces = GetParam();
   const std::string name = "faces" + std::to_string(faces);
   // Loading validates closedness, convexity, planarity and orientation.
-  const Scene s = load_scene_text("objects:\n  - {prototype: " + name + ", position: [0, 0, 0]}\n" +
-                                      kRays,
-                                  "t.yaml");
+  const Scene s = load_scene_text(
+      "objects:\n  - {prototype: " + name + ", position: [0, 0, 0]}\n" + kRays, "t.yaml");
   ASSERT_EQ(s.prototypes.size(), 1u);
   EXPECT_EQ(s.prototypes[0].name, name);
   EXPECT_EQ(s.prototypes[0].faces.size(), static_cast<std::size_t>(faces));
   // Euler: V - E + F = 2.
   std::size_t edges = 0;
   for (const Face& f : s.prototypes[0].faces) edges += f.loop.size();
-  EXPECT_EQ(static_cast<long>(s.prototypes[0].vertices.size()) - static_cast<long>(edges / 2) + faces, 2);
+  EXPECT_EQ(
+      static_cast<long>(s.prototypes[0].vertices.size()) - static_cast<long>(edges / 2) + faces, 2);
   // The ray along +z through the centre hits it.
   const SinCosRom rom{RomConfig{}};
   const NearestHit h = ReferenceModel(s, rom).trace(s.rays[0]);
@@ -60,7 +60,8 @@ INSTANTIATE_TEST_SUITE_P(FaceCounts, BuiltinShape,
 TEST(BuiltinPrototypes, OutOfRangeFaceCountsAreUnknown) {
   EXPECT_INPUT_ERROR(tb::input_error_of([] {
                        load_scene_text("objects:\n  - {prototype: faces3, position: [0, 0, 0]}\n" +
-                                           std::string(kRays), "t.yaml");
+                                           std::string(kRays),
+                                       "t.yaml");
                      }),
                      "faces3", "t.yaml", 2, "unknown prototype 'faces3'");
 }
@@ -69,7 +70,8 @@ TEST(BuiltinPrototypes, ADeclaredPrototypeOfTheSameNameWins) {
   const Scene s = load_scene_text(
       "prototypes:\n  faces6:\n    vertices: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]\n"
       "    faces: [[0,2,1],[0,1,3],[0,3,2],[1,2,3]]\n"
-      "objects:\n  - {prototype: faces6, position: [0, 0, 0]}\n" + std::string(kRays),
+      "objects:\n  - {prototype: faces6, position: [0, 0, 0]}\n" +
+          std::string(kRays),
       "t.yaml");
   EXPECT_EQ(s.prototypes[0].faces.size(), 4u);
 }
@@ -116,24 +118,27 @@ TEST(Generator, Rejections) {
     return tb::input_error_of([&] { load_scene_text(generated(body), "t.yaml"); });
   };
   const std::string box = "position: {min: [0, 0, 0], max: [1, 1, 1]}";
-  EXPECT_INPUT_ERROR(err("{count: 0, seed: 1, faces: 4, " + box + "}"), "count 0", "t.yaml", 2, "count");
+  EXPECT_INPUT_ERROR(err("{count: 0, seed: 1, faces: 4, " + box + "}"), "count 0", "t.yaml", 2,
+                     "count");
   EXPECT_INPUT_ERROR(err("{count: 5, faces: 4, " + box + "}"), "no seed", "t.yaml", 2, "seed");
-  EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, faces: 3, " + box + "}"), "faces 3", "t.yaml", 2, "faces");
+  EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, faces: 3, " + box + "}"), "faces 3", "t.yaml", 2,
+                     "faces");
   EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, " + box + "}"), "no prototype", "t.yaml", 2,
                      "prototype' or 'faces'");
   EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, faces: 4, prototype: faces4, " + box + "}"), "both",
                      "t.yaml", 2, "not both");
-  EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, faces: 4, position: {min: [2, 0, 0], max: [1, 1, 1]}}"),
-                     "inverted box", "t.yaml", 2, "min must not exceed max");
+  EXPECT_INPUT_ERROR(
+      err("{count: 5, seed: 1, faces: 4, position: {min: [2, 0, 0], max: [1, 1, 1]}}"),
+      "inverted box", "t.yaml", 2, "min must not exceed max");
   EXPECT_INPUT_ERROR(err("{count: 5, seed: 1, faces: 4, " + box + ", colour: red}"), "unknown key",
                      "t.yaml", 2, "colour");
 }
 
 TEST(SceneOverrides, ChangeGeneratorParameters) {
-  const std::string text = generated(
-      "{count: 10, seed: 1, faces: 4, position: {min: [0, 0, 0], max: [1, 1, 1]}}");
-  const Scene s = load_scene_text(text, "t.yaml",
-                                  {{"objects.generate.count", "25"}, {"objects.generate.faces", "36"}});
+  const std::string text =
+      generated("{count: 10, seed: 1, faces: 4, position: {min: [0, 0, 0], max: [1, 1, 1]}}");
+  const Scene s = load_scene_text(
+      text, "t.yaml", {{"objects.generate.count", "25"}, {"objects.generate.faces", "36"}});
   EXPECT_EQ(s.objects.size(), 25u);
   EXPECT_EQ(s.prototypes[0].faces.size(), 36u);
   EXPECT_INPUT_ERROR(tb::input_error_of([&] {
@@ -150,11 +155,14 @@ TEST(SceneTable, WrittenSceneReloadsBitForBit) {
   tb::TempDir tmp;
   const std::string text =
       "prototypes:\n  slab:\n    vertices: [[-1,-1,-1],[1,-1,-1],[1,1,-1],[-1,1,-1],"
-      "[-1,-1,1],[1,-1,1],[1,1,1],[-1,1,1]]\n    faces:\n      - {loop: [4,5,6,7], normal: [0, 0, 3]}\n"
-      "      - [0,3,2,1]\n      - [1,2,6,5]\n      - [0,4,7,3]\n      - [2,3,7,6]\n      - [0,1,5,4]\n"
+      "[-1,-1,1],[1,-1,1],[1,1,1],[-1,1,1]]\n    faces:\n      - {loop: [4,5,6,7], normal: [0, 0, "
+      "3]}\n"
+      "      - [0,3,2,1]\n      - [1,2,6,5]\n      - [0,4,7,3]\n      - [2,3,7,6]\n      - "
+      "[0,1,5,4]\n"
       "objects:\n  generate: {count: 300, seed: 9, prototype: slab, position: {min: [-9, -9, 5], "
       "max: [9, 9, 30]}, angles: {min: [0, 0, 0], max: [360, 180, 360]}}\n"
-      "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], fov_deg: 50, width: 8, height: 6}\n";
+      "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], fov_deg: 50, width: 8, height: "
+      "6}\n";
   const Scene a = load_scene_text(text, "t.yaml");
   tb::write_file(tmp / "objects.csv", object_table_csv(a));
   tb::write_file(tmp / "scene.yaml", scene_yaml_with_table(a, "objects.csv"));
@@ -165,7 +173,8 @@ TEST(SceneTable, WrittenSceneReloadsBitForBit) {
     EXPECT_EQ(b.objects[i].angles_deg, a.objects[i].angles_deg);
   }
   ASSERT_EQ(b.rays.size(), a.rays.size());
-  for (std::size_t r = 0; r < a.rays.size(); ++r) EXPECT_EQ(b.rays[r].direction, a.rays[r].direction);
+  for (std::size_t r = 0; r < a.rays.size(); ++r)
+    EXPECT_EQ(b.rays[r].direction, a.rays[r].direction);
   for (std::size_t f = 0; f < a.prototypes[0].faces.size(); ++f) {
     EXPECT_EQ(b.prototypes[0].faces[f].normal, a.prototypes[0].faces[f].normal);
     EXPECT_EQ(b.prototypes[0].faces[f].d, a.prototypes[0].faces[f].d);
@@ -174,17 +183,25 @@ TEST(SceneTable, WrittenSceneReloadsBitForBit) {
 
 TEST(SceneCommand, WritesTableAndSceneThatRunIdentically) {
   tb::TempDir tmp;
-  tb::write_file(tmp / "gen.yaml",
-                 generated("{count: 40, seed: 3, faces: 8, position: {min: [-2, -2, 0], max: [2, 2, 9]}}"));
+  tb::write_file(
+      tmp / "gen.yaml",
+      generated("{count: 40, seed: 3, faces: 8, position: {min: [-2, -2, 0], max: [2, 2, 9]}}"));
   const tb::Outcome w = tb::run_raycross(
-      {"scene", "--scene", (tmp / "gen.yaml").string(), "--out", (tmp / "t/table.csv").string()}, tmp);
+      {"scene", "--scene", (tmp / "gen.yaml").string(), "--out", (tmp / "t/table.csv").string()},
+      tmp);
   ASSERT_EQ(w.status, 0) << w.err;
   EXPECT_EQ(tb::slurp(tmp / "t/table.csv").substr(0, 32), "prototype,x,y,z,psi,theta,gamma\n");
   const std::string cfg = tb::source_path("configs/default.yaml");
-  ASSERT_EQ(tb::run_raycross({"run", "--config", cfg, "--scene", (tmp / "gen.yaml").string(), "--out",
-                              (tmp / "a").string()}, tmp).status, 0);
+  ASSERT_EQ(tb::run_raycross({"run", "--config", cfg, "--scene", (tmp / "gen.yaml").string(),
+                              "--out", (tmp / "a").string()},
+                             tmp)
+                .status,
+            0);
   ASSERT_EQ(tb::run_raycross({"run", "--config", cfg, "--scene", (tmp / "t/table.yaml").string(),
-                              "--out", (tmp / "b").string()}, tmp).status, 0);
+                              "--out", (tmp / "b").string()},
+                             tmp)
+                .status,
+            0);
   EXPECT_EQ(tb::slurp(tmp / "a/results.csv"), tb::slurp(tmp / "b/results.csv"));
   const tb::Outcome bad = tb::run_raycross(
       {"scene", "--scene", (tmp / "gen.yaml").string(), "--out", (tmp / "t.txt").string()}, tmp);

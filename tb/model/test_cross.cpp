@@ -1,9 +1,9 @@
 // Block CROSS with its lanes, end to end through Top: total cycles against the closed forms the
 // timing configuration implies, and results against the reference model.
-#include "common/bench.h"
-#include "reference/reference.h"
 #include "architecture/bottleneck.h"
+#include "common/bench.h"
 #include "model/top.h"
+#include "reference/reference.h"
 
 namespace raycross {
 namespace {

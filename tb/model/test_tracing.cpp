@@ -27,9 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using tb::Outcome;
-using tb::TempDir;
 using tb::run_raycross;
 using tb::source_path;
+using tb::TempDir;
 
 // A VCD as the tracer writes it: one declaration, time stamp or value change per line.
 struct Vcd {
@@ -119,8 +119,8 @@ std::int64_t signed_value(const std::string& bits) {
 
 std::vector<std::string> run_args(const std::string& config, const std::string& scene,
                                   const fs::path& out, std::vector<std::string> more = {}) {
-  std::vector<std::string> args = {"run", "--config", config, "--scene", scene,
-                                   "--out", out.string()};
+  std::vector<std::string> args = {"run", "--config", config,      "--scene",
+                                   scene, "--out",    out.string()};
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
@@ -174,7 +174,8 @@ TEST(TraceFile, OnlyTheFinishedTraceIsLeftUnderItsName) {
   TempDir tmp;
   const Outcome o = run_raycross(cube_args(tmp / "out", {"--set", "trace.enabled=true"}), tmp);
   ASSERT_EQ(o.status, 0) << o.err;
-  EXPECT_EQ(files_in(tmp / "out"), (std::set<std::string>{"results.csv", "stats.json", "trace.vcd"}));
+  EXPECT_EQ(files_in(tmp / "out"),
+            (std::set<std::string>{"results.csv", "stats.json", "trace.vcd"}));
   EXPECT_TRUE(parse_vcd(tb::slurp(tmp / "out" / "trace.vcd")).has_dump);
 }
 
@@ -218,8 +219,7 @@ TEST(TraceFile, AKilledRunLeavesNoFileUnderTheFinalName) {
           source_path("configs/default.yaml").c_str(), "--scene",
           source_path("scenes/mixed50.yaml").c_str(), "--out", out.c_str(), "--set",
           "trace.enabled=true", "--set", "trace.lanes=[0]", "--set", "kpr=1", "--set",
-          "trace.end_cycle=20000000",
-          static_cast<char*>(nullptr));
+          "trace.end_cycle=20000000", static_cast<char*>(nullptr));
     _exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -245,7 +245,8 @@ TEST(TracePeriod, CyclesDoNotDependOnTheClockPeriod) {
   // Were 713, 599, 127 and 1: the kernel ran on the period and overflowed.
   for (const char* period : {"1", "3e13", "1e14", "1e16"}) {
     const fs::path out = tmp / (std::string("p") + period);
-    const Outcome o = run_raycross(cube_args(out, {"--set", std::string("clock_period_ns=") + period}), tmp);
+    const Outcome o =
+        run_raycross(cube_args(out, {"--set", std::string("clock_period_ns=") + period}), tmp);
     ASSERT_EQ(o.status, 0) << o.err;
     EXPECT_EQ(cycles_of(out), 713u) << period;
   }
@@ -254,10 +255,10 @@ TEST(TracePeriod, CyclesDoNotDependOnTheClockPeriod) {
 TEST(TracePeriod, ALongPeriodScalesOnlyTheTimeAxis) {
   TempDir tmp;
   // 1e15 ns = 1e18 ps a cycle: cycle 10's end, 1.1e19 ps, still fits the 64-bit axis. Hung.
-  const Outcome o = run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e15", "--vcd",
-                                                         (tmp / "t.vcd").string(), "--set",
-                                                         "trace.end_cycle=10"}),
-                                 tmp);
+  const Outcome o = run_raycross(
+      cube_args(tmp / "out", {"--set", "clock_period_ns=1e15", "--vcd", (tmp / "t.vcd").string(),
+                              "--set", "trace.end_cycle=10"}),
+      tmp);
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(cycles_of(tmp / "out"), 713u);
   const Vcd vcd = parse_vcd(tb::slurp(tmp / "t.vcd"));
@@ -275,16 +276,17 @@ TEST(TracePeriod, APeriodTheTraceCannotHoldIsRefused) {
                  "error: --set clock_period_ns=1e15: clock_period_ns = 1e+15 (1000000000000000000 "
                  "ps a cycle) is too long");
   // Two cycles of 1e19 ps do not fit.
-  expect_refused(run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e16", "--set",
-                                                      "trace.enabled=true", "--set",
-                                                      "trace.end_cycle=1"}),
-                              tmp),
-                 tmp / "out", "error: --set clock_period_ns=1e16: clock_period_ns = 1e+16");
+  expect_refused(
+      run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e16", "--set",
+                                           "trace.enabled=true", "--set", "trace.end_cycle=1"}),
+                   tmp),
+      tmp / "out", "error: --set clock_period_ns=1e16: clock_period_ns = 1e+16");
   // Not even one cycle.
-  expect_refused(run_raycross(cube_args(tmp / "out", {"--set", "clock_period_ns=1e17", "--set",
-                                                      "trace.enabled=true"}),
-                              tmp),
-                 tmp / "out", "error: --set clock_period_ns=1e17: clock_period_ns = 1e+17 is too long");
+  expect_refused(
+      run_raycross(
+          cube_args(tmp / "out", {"--set", "clock_period_ns=1e17", "--set", "trace.enabled=true"}),
+          tmp),
+      tmp / "out", "error: --set clock_period_ns=1e17: clock_period_ns = 1e+17 is too long");
   EXPECT_FALSE(fs::exists(tmp / "out" / "trace.vcd.partial"));
   // Written in a file, the refusal names its line.
   tb::write_file(tmp / "c.yaml", "kpr: 8\nclock_period_ns: 1e17\ntrace: {enabled: true}\n");
@@ -320,10 +322,10 @@ TEST(TraceWindow, TheVcdEndsWithTheWindow) {
   // Ended at the run's end (713000) whatever the window.
   Vcd vcd = traced_cube(tmp, {"--set", "trace.end_cycle=300"});
   EXPECT_EQ(vcd.first_stamp, 0u);
-  EXPECT_EQ(vcd.last_stamp, 301000u);  // the end of cycle 300
+  EXPECT_EQ(vcd.last_stamp, 301000u);   // the end of cycle 300
   EXPECT_EQ(vcd.last_change, 300500u);  // its falling clock edge
-  vcd = traced_cube(tmp, {"--set", "trace.start_cycle=100", "--set", "trace.end_cycle=300",
-                          "--set", "clock_period_ns=2.5"});
+  vcd = traced_cube(tmp, {"--set", "trace.start_cycle=100", "--set", "trace.end_cycle=300", "--set",
+                          "clock_period_ns=2.5"});
   EXPECT_EQ(vcd.first_stamp, 100u * 2500u);
   EXPECT_EQ(vcd.last_stamp, 301u * 2500u);
   // A window past the run's end, or none: the VCD ends with the run.
@@ -337,7 +339,8 @@ TEST(TraceWindow, TheVcdEndsWithTheWindow) {
 TEST(TraceWindow, AWindowAfterTheRunIsAWarning) {
   TempDir tmp;
   Outcome o;
-  const Vcd vcd = traced_cube(tmp, {"--set", "trace.start_cycle=5000", "--set", "trace.lanes=1"}, &o);
+  const Vcd vcd =
+      traced_cube(tmp, {"--set", "trace.start_cycle=5000", "--set", "trace.lanes=1"}, &o);
   EXPECT_FALSE(vcd.has_dump);
   const std::string warning =
       "the trace window starts at cycle 5000, but the run ended at cycle 713: the trace holds "
@@ -379,10 +382,9 @@ Vcd traced_mixed50(const TempDir& tmp, std::vector<std::string> more = {}) {
 TEST(TraceNames, EverySignalIsUniqueAndSitsInItsBlock) {
   TempDir tmp;
   const Vcd vcd = traced_mixed50(tmp, {"--no-prune"});
-  const std::set<std::string> blocks = {"rom",         "distributor",    "comparator",
-                                        "mtr2",        "to",             "cr",
-                                        "job_fifo",    "matrix_fifo",    "local_ray_fifo",
-                                        "result_fifo"};
+  const std::set<std::string> blocks = {
+      "rom", "distributor", "comparator",  "mtr2",           "to",
+      "cr",  "job_fifo",    "matrix_fifo", "local_ray_fifo", "result_fifo"};
   std::set<std::string> names;
   std::map<std::string, int> busy_per_lane;
   for (const std::string& id : vcd.ids) {

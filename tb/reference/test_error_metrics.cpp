@@ -98,7 +98,8 @@ TEST(ErrorMetrics, SyntheticRaysWithKnownAnswers) {
   EXPECT_EQ(m.t_ulps_max(), 8.0);
   EXPECT_EQ(m.t_ulps_median(), 0.0);
   EXPECT_DOUBLE_EQ(m.t_rel_max(), 4 * off / two);
-  const double rms = std::sqrt((std::pow(4 * off / two, 2) + std::pow(std::ldexp(1.0, -23), 2)) / 13);
+  const double rms =
+      std::sqrt((std::pow(4 * off / two, 2) + std::pow(std::ldexp(1.0, -23), 2)) / 13);
   EXPECT_DOUBLE_EQ(m.t_rel_rms(), rms);
   EXPECT_EQ(m.flip_band(), 2e-3);
   EXPECT_EQ(m.bin_flips(ErrorMetrics::bin_of(3e-8)), 3u);

@@ -1,10 +1,10 @@
 // Exact reference: against the double reference on every shipped scene, against an independent
-// cpp_rational evaluation of docs/format.md §1, on hand-made cases where double rounding decides wrongly,
-// its ties and margins, and the high-precision sin/cos.
+// cpp_rational evaluation of docs/format.md §1, on hand-made cases where double rounding decides
+// wrongly, its ties and margins, and the high-precision sin/cos.
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>

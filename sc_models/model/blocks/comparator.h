@@ -16,8 +16,8 @@
 
 #include <systemc>
 
-#include "model/block_stats.h"
 #include "datapath/comparator_core.h"
+#include "model/block_stats.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"

@@ -1,5 +1,5 @@
-// Block CR: the per-face plane test of docs/format.md §1 on the ray in object coordinates, giving cross,
-// the entry face gin, t0 and whether the origin is inside.
+// Block CR: the per-face plane test of docs/format.md §1 on the ray in object coordinates, giving
+// cross, the entry face gin, t0 and whether the origin is inside.
 //
 // Timing contract (F = the object's face count, L = cr_face() = P0BL + A1 + DIV + CMP):
 // - sequential (the paper's design): each face in turn takes L cycles, then one compare decides:
@@ -49,12 +49,13 @@ class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
     const ObjectJob& j = job(input);
     const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];
     const auto faces = static_cast<std::uint32_t>(proto.faces.size());
-    return {{j, cr_in_datapath(ctx.datapath.plane, ctx.datapath.divider, proto, local(input, ctx))}, ctx.timing.cr_latency(faces),
+    return {{j, cr_in_datapath(ctx.datapath.plane, ctx.datapath.divider, proto, local(input, ctx))},
+            ctx.timing.cr_latency(faces),
             ctx.timing.cr_interval(faces)};
   }
 };
 
-using Cr = CrBlock<LocalRayJob>;            // after TO
-using CrDirect = CrBlock<ObjectJob>;        // TO elided: the ray as it is
+using Cr = CrBlock<LocalRayJob>;      // after TO
+using CrDirect = CrBlock<ObjectJob>;  // TO elided: the ray as it is
 
 }  // namespace raycross

@@ -6,7 +6,8 @@ namespace {
 // Worst-case pipeline depth without ROM contention: the ROM's latency plus the arithmetic.
 std::size_t mtr2_slots(const ModelContext& ctx) {
   return static_cast<std::size_t>(ctx.timing.rom_latency + ctx.timing.rom_reads_per_object +
-                                  ctx.timing.mtr2_compute()) + 1;
+                                  ctx.timing.mtr2_compute()) +
+         1;
 }
 }  // namespace
 
@@ -24,8 +25,10 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
   const bool pipelined = m_ctx.config.mtr2.pipelined;
-  return {{job, mtr2_matrix(m_ctx.datapath.matrix, m_rom.lookup(job.object))}, latency,
-          pipelined ? 1 : latency, pipelined ? 0 : granted_after};
+  return {{job, mtr2_matrix(m_ctx.datapath.matrix, m_rom.lookup(job.object))},
+          latency,
+          pipelined ? 1 : latency,
+          pipelined ? 0 : granted_after};
 }
 
 }  // namespace raycross

@@ -1,5 +1,5 @@
-// Block MTR2: builds the object's rotation matrix D (docs/format.md §1) from its three angles, whose
-// sin/cos it reads from the shared ROM.
+// Block MTR2: builds the object's rotation matrix D (docs/format.md §1) from its three angles,
+// whose sin/cos it reads from the shared ROM.
 //
 // Timing contract. On accepting an object, MTR2 asks the ROM for three reads in that cycle;
 // the matrix is ready mtr2_compute() = 2*M1 + A1 cycles after the last read's data (see
@@ -9,8 +9,8 @@
 #pragma once
 
 #include "model/blocks/lane_stage.h"
-#include "model/resource_reporter.h"
 #include "model/blocks/rom.h"
+#include "model/resource_reporter.h"
 #include "model/transactions.h"
 
 namespace raycross {

@@ -53,8 +53,8 @@ class Rom : public sc_core::sc_module, public ResourceReporter {
   Cycles book(Cycles now, unsigned reads);
 
   const ModelContext& m_ctx;
-  Cycles m_base = 0;                // cycle of m_used.front()
-  std::deque<std::uint32_t> m_used; // ports granted per cycle from m_base on
+  Cycles m_base = 0;                 // cycle of m_used.front()
+  std::deque<std::uint32_t> m_used;  // ports granted per cycle from m_base on
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
   std::vector<Request*> m_pending;  // requests of the current cycle

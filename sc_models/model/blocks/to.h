@@ -55,7 +55,7 @@ class ToBlock : public LaneStage<In, LocalRayJob>, public ResourceReporter {
   }
 };
 
-using To = ToBlock<MatrixJob>;              // after MTR2
-using ToConstant = ToBlock<ObjectJob>;      // MTR2 elided: the scene's constant D
+using To = ToBlock<MatrixJob>;          // after MTR2
+using ToConstant = ToBlock<ObjectJob>;  // MTR2 elided: the scene's constant D
 
 }  // namespace raycross

@@ -75,12 +75,15 @@ struct ComparatorHarness {
     comparator = std::make_unique<Comparator>("comparator", *ctx, nullptr, outcomes);
     for (int j = 0; j < kpr; ++j) {
       std::vector<ObjectResult> items;
-      for (std::size_t o = static_cast<std::size_t>(j); o < objects; o += static_cast<std::size_t>(kpr)) {
+      for (std::size_t o = static_cast<std::size_t>(j); o < objects;
+           o += static_cast<std::size_t>(kpr)) {
         // Object 5 and object 2 tie at t = 1; every other object is farther or a miss.
         ObjectResult r;
         r.job = {0, static_cast<std::uint32_t>(o), 0};
-        if (o == 2 || o == 5) r.result = hit(1.0, static_cast<int>(o));
-        else if (o % 3 == 0) r.result = hit(10.0 + static_cast<double>(o));
+        if (o == 2 || o == 5)
+          r.result = hit(1.0, static_cast<int>(o));
+        else if (o % 3 == 0)
+          r.result = hit(10.0 + static_cast<double>(o));
         items.push_back(r);
       }
       fifos.push_back(std::make_unique<sc_core::sc_fifo<ObjectResult>>(1));

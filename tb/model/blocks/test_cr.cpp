@@ -23,9 +23,7 @@ TEST(CrKernel, AxisAlignedHitEntersThroughMinusX) {
   EXPECT_FALSE(r.inside);
 }
 
-TEST(CrKernel, ParallelOutsideSlabMisses) {
-  EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross);
-}
+TEST(CrKernel, ParallelOutsideSlabMisses) { EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross); }
 
 TEST(CrKernel, RayInFacePlaneCountsAsInside) {
   const CrResult r = test({-5, 1, 0}, {1, 0, 0});
@@ -48,7 +46,7 @@ TEST(CrKernel, VertexTieKeepsFirstFaceInOrder) {
   const CrResult r = test({-5, -5, -5}, {1, 1, 1});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 4.0);
-  EXPECT_EQ(r.gin, 1);  // -x comes before -y and -z
+  EXPECT_EQ(r.gin, 1);                                     // -x comes before -y and -z
   const CrResult y_first = test({-5, -5, -6}, {1, 1, 1});  // -x and -y tie, -z is later
   EXPECT_EQ(y_first.gin, 5);                               // t = 5 through -z wins
 }
@@ -182,8 +180,8 @@ TEST(CrModule, PipelinedAcceptsAnObjectEveryFaceCountCycles) {
   const std::uint64_t latency = 17 + (6 - 1) + 1;
   sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
   h.expect_results(4);
-  EXPECT_EQ(h.sink.received_at, (std::vector<std::uint64_t>{latency, latency + 6, latency + 12,
-                                                            latency + 18}));
+  EXPECT_EQ(h.sink.received_at,
+            (std::vector<std::uint64_t>{latency, latency + 6, latency + 12, latency + 18}));
   EXPECT_EQ(h.cr.stats.busy, 4u * 6u);
 }
 

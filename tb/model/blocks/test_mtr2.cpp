@@ -18,9 +18,12 @@ PoseSinCos pose(double psi, double theta, double gamma) {
 glm::dmat3 composed(double psi, double theta, double gamma) {
   const SinCos p = sincos_degrees(psi), t = sincos_degrees(theta), g = sincos_degrees(gamma);
   // glm is column-major: glm::dmat3(c0, c1, c2); rows are written out as transposes.
-  const glm::dmat3 rz = glm::transpose(glm::dmat3({p.cos, p.sin, 0}, {-p.sin, p.cos, 0}, {0, 0, 1}));
-  const glm::dmat3 ry = glm::transpose(glm::dmat3({t.cos, 0, -t.sin}, {0, 1, 0}, {t.sin, 0, t.cos}));
-  const glm::dmat3 rx = glm::transpose(glm::dmat3({1, 0, 0}, {0, g.cos, g.sin}, {0, -g.sin, g.cos}));
+  const glm::dmat3 rz =
+      glm::transpose(glm::dmat3({p.cos, p.sin, 0}, {-p.sin, p.cos, 0}, {0, 0, 1}));
+  const glm::dmat3 ry =
+      glm::transpose(glm::dmat3({t.cos, 0, -t.sin}, {0, 1, 0}, {t.sin, 0, t.cos}));
+  const glm::dmat3 rx =
+      glm::transpose(glm::dmat3({1, 0, 0}, {0, g.cos, g.sin}, {0, -g.sin, g.cos}));
   return rx * ry * rz;
 }
 
@@ -77,7 +80,8 @@ struct Mtr2Bench {
     config.rom.ports = ports;
     config.mtr2.pipelined = pipelined;
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
-      scene.objects[i].angles_deg = {7.0 * static_cast<double>(i), 90.0 - static_cast<double>(i), -3.0};
+      scene.objects[i].angles_deg = {7.0 * static_cast<double>(i), 90.0 - static_cast<double>(i),
+                                     -3.0};
   }
   std::vector<ObjectJob> jobs(std::size_t n) const {
     std::vector<ObjectJob> out;
@@ -95,7 +99,8 @@ struct Mtr2Bench {
 };
 
 struct Mtr2Harness {
-  Mtr2Harness(Mtr2Bench& b, std::size_t n, tb::Pacer src_pace = {0, 0}, tb::Pacer sink_pace = {0, 0})
+  Mtr2Harness(Mtr2Bench& b, std::size_t n, tb::Pacer src_pace = {0, 0},
+              tb::Pacer sink_pace = {0, 0})
       : rom("rom", b.context()),
         src("src", b.context(), b.jobs(n), src_pace),
         in_fifo("in_fifo", 1),

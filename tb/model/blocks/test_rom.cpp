@@ -183,8 +183,8 @@ TEST(RomModule, PrivateRomsNeverContend) {
   EXPECT_EQ(rom.stats.reads, 6u);
 }
 
-// Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing the ROM"),
-// node words unchanged on nodes, and the word format applied to the interpolated value.
+// Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing
+// the ROM"), node words unchanged on nodes, and the word format applied to the interpolated value.
 TEST(RomTable, LinearInterpolationSquaresTheStepError) {
   for (int entries : {256, 1024, 4096}) {
     RomConfig nearest_cfg;

@@ -8,7 +8,8 @@ namespace raycross {
 namespace {
 
 TEST(ToKernel, TranslatesThenRotates) {
-  const RotationMatrix yaw90 = mtr2_matrix({sincos_degrees(90), sincos_degrees(0), sincos_degrees(0)});
+  const RotationMatrix yaw90 =
+      mtr2_matrix({sincos_degrees(90), sincos_degrees(0), sincos_degrees(0)});
   const LocalRay l = to_transform(yaw90, {1, 2, 3}, {0, 1, 0}, {1, 0, 0});
   EXPECT_EQ(l.origin, glm::dvec3(2, 0, 3));     // O - P = (0, 2, 3), rotated by yaw 90
   EXPECT_EQ(l.direction, glm::dvec3(1, 0, 0));  // world +y is the object's +x
@@ -18,9 +19,10 @@ TEST(ToKernel, PreservesLengthsAndTheRayParameter) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-100, 100), angle(-180, 180);
   for (int i = 0; i < 100; ++i) {
-    const RotationMatrix d =
-        mtr2_matrix({sincos_degrees(angle(rng)), sincos_degrees(angle(rng)), sincos_degrees(angle(rng))});
-    const glm::dvec3 o{u(rng), u(rng), u(rng)}, v{u(rng), u(rng), u(rng)}, p{u(rng), u(rng), u(rng)};
+    const RotationMatrix d = mtr2_matrix(
+        {sincos_degrees(angle(rng)), sincos_degrees(angle(rng)), sincos_degrees(angle(rng))});
+    const glm::dvec3 o{u(rng), u(rng), u(rng)}, v{u(rng), u(rng), u(rng)},
+        p{u(rng), u(rng), u(rng)};
     const LocalRay l = to_transform(d, o, v, p);
     EXPECT_NEAR(glm::length(l.direction), glm::length(v), 1e-12);
     EXPECT_NEAR(glm::length(l.origin), glm::length(o - p), 1e-12);

@@ -405,6 +405,10 @@ TEST(TraceNames, EverySignalIsUniqueAndSitsInItsBlock) {
   EXPECT_EQ(names.size(), 1 + 3 + 4 + 8 * (3 * 2 + 4));
 }
 
+// The saved view as GTKWave 3.3.118 reads it (checked by opening it): a wire vector is named
+// with its range, an integer without one; a label is shown only from its last dot on, so labels
+// name the lane and block with spaces (lane0 mtr2 busy); and there is no zoom line, so the
+// documented command's initial zoom fit shows the whole window.
 TEST(TraceNames, TheSavedViewLabelsEveryTraceWithItsBlock) {
   TempDir tmp;
   const Vcd vcd = traced_mixed50(tmp);
@@ -413,9 +417,9 @@ TEST(TraceNames, TheSavedViewLabelsEveryTraceWithItsBlock) {
   std::set<std::string> labels;
   std::size_t traces = 0;
   while (std::getline(gtkw, line)) {
+    EXPECT_NE(line[0], '*') << "a fixed zoom: " << line;
     if (line.empty() || line[0] == '[' || line[0] == '@' || line[0] == '-' || line[0] == '*')
       continue;
-    // +{label} path, path as GTKWave names it: vectors with their range.
     ASSERT_EQ(line.rfind("+{", 0), 0u) << "unlabelled: " << line;
     const std::size_t close = line.find("} ");
     ASSERT_NE(close, std::string::npos) << line;
@@ -426,21 +430,23 @@ TEST(TraceNames, TheSavedViewLabelsEveryTraceWithItsBlock) {
     const Vcd::Var* v = vcd.find(path);
     ASSERT_NE(v, nullptr) << path << " is not in the VCD";
     EXPECT_TRUE(labels.insert(label).second) << label << " twice";
+    EXPECT_EQ(label.find('.'), std::string::npos) << label << ": GTKWave would show only its tail";
     ++traces;
+    if (v->type == "wire" && v->width > 1) {
+      ASSERT_NE(range, std::string::npos) << line;
+      EXPECT_EQ(line.substr(line.find('[')), "[" + std::to_string(v->width - 1) + ":0]") << line;
+    } else {
+      EXPECT_EQ(range, std::string::npos) << line << ": GTKWave names this without a range";
+    }
     if (path == "top.clk") {
       EXPECT_EQ(label, "clk");
       continue;
     }
-    if (range != std::string::npos) {
-      EXPECT_EQ(line.substr(line.find('[')), "[" + std::to_string(v->width - 1) + ":0]") << line;
-    }
-    // The label names the block: lane0.mtr2.busy for top.cross.lane_0.mtr2.busy.
-    const std::string block = v->scope.substr(v->scope.rfind('.') + 1) + "." + v->leaf;
-    EXPECT_GE(label.size(), block.size());
-    EXPECT_EQ(label.substr(label.size() - block.size()), block) << label;
+    // The label names the block: "lane0 mtr2 busy" for top.cross.lane_0.mtr2.busy.
+    const std::string block = v->scope.substr(v->scope.rfind('.') + 1) + " " + v->leaf;
     if (v->scope.rfind("top.cross.lane_", 0) == 0) {
       const std::string n = v->scope.substr(15, v->scope.find('.', 15) - 15);
-      EXPECT_EQ(label, "lane" + n + "." + block);
+      EXPECT_EQ(label, "lane" + n + " " + block);
     } else {
       EXPECT_EQ(label, block);
     }

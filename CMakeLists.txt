@@ -87,8 +87,9 @@ raycross_layer(engine
   LINK raycross::model)
 # The commands: run, sweep, scene, stability.
 raycross_layer(cli
-  SOURCES sc_models/cli/run.cpp sc_models/cli/sweep.cpp sc_models/cli/scene_command.cpp
-          sc_models/cli/stability.cpp
+  SOURCES sc_models/cli/run.cpp sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
+          sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
+          sc_models/cli/scene_command.cpp sc_models/cli/stability.cpp
   LINK raycross::engine)
 
 add_executable(raycross sc_models/cli/main.cpp)
@@ -177,8 +178,11 @@ if(RAYCROSS_FUZZ)
   target_compile_options(raycross_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(raycross_options INTERFACE -fsanitize=address,undefined)
-  # sweep.cpp alone rather than raycross::cli: the SystemC model would double the build time.
-  add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/cli/sweep.cpp)
+  # The sweep sources alone rather than raycross::cli: the SystemC model would double the build
+  # time.
+  add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/cli/sweep.cpp
+                 sc_models/cli/sweep_definition.cpp sc_models/cli/sweep_table.cpp
+                 sc_models/cli/sweep_runner.cpp)
   target_link_libraries(raycross_fuzz PRIVATE raycross::architecture)
   target_link_options(raycross_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

@@ -94,6 +94,8 @@ raycross_layer(cli
 
 add_executable(raycross sc_models/cli/main.cpp)
 target_link_libraries(raycross PRIVATE raycross::cli CLI11::CLI11)
+# The shipped data's last fallback when the executable has left its build tree (cli/main.cpp).
+target_compile_definitions(raycross PRIVATE RAYCROSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(RAYCROSS_TESTS)
   find_package(GTest REQUIRED)

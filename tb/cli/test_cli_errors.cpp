@@ -125,6 +125,17 @@ TEST(CommandLine, StabilityRunsFromAnyFolder) {
   EXPECT_NE(tb::slurp(tmp / "out.txt").find("0 unexpected failures"), std::string::npos);
 }
 
+TEST(CommandLine, StabilityRunsFromAnExecutableCopiedElsewhere) {
+  // Beside no repository, the executable falls back to the source tree it was built from.
+  TempDir tmp;
+  tb::fs::copy_file(RAYCROSS_BINARY, tmp / "raycross");
+  const std::string cmd =
+      "cd " + tb::quote(tmp.path().string()) + " && ./raycross stability >out.txt 2>err.txt";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0) << tb::slurp(tmp / "err.txt");
+  EXPECT_NE(tb::slurp(tmp / "out.txt").find("0 unexpected failures"), std::string::npos);
+}
+
 TEST(CommandLine, SceneTablesUseTheShortestExactNumbers) {
   // 0.1 was written 0.10000000000000001.
   TempDir tmp;

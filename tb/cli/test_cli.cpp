@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/cli_util.h"
+#include "common/cube_prototype.h"
 
 namespace raycross {
 namespace {
@@ -19,18 +20,7 @@ using tb::run_raycross;
 using tb::source_path;
 using tb::TempDir;
 
-const std::string kCubeScene = R"(prototypes:
-  cube:
-    vertices: [[-1,-1,-1], [1,-1,-1], [1,1,-1], [-1,1,-1],
-               [-1,-1, 1], [1,-1, 1], [1,1, 1], [-1,1, 1]]
-    faces:
-      - [4, 5, 6, 7]
-      - [0, 3, 2, 1]
-      - [1, 2, 6, 5]
-      - [0, 4, 7, 3]
-      - [2, 3, 7, 6]
-      - [0, 1, 5, 4]
-objects:
+const std::string kCubeScene = tb::kCubePrototype + R"(objects:
   - {prototype: cube, position: [0, 0, 10]}
   - {prototype: cube, position: [0, 0, 20], angles: [90, 0, 0]}
 rays:

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/cli_util.h"
+#include "common/cube_prototype.h"
 
 namespace raycross {
 namespace {
@@ -17,18 +18,7 @@ using tb::run_raycross;
 using tb::source_path;
 using tb::TempDir;
 
-const std::string kCube = R"(prototypes:
-  cube:
-    vertices: [[-1,-1,-1], [1,-1,-1], [1,1,-1], [-1,1,-1],
-               [-1,-1, 1], [1,-1, 1], [1,1, 1], [-1,1, 1]]
-    faces:
-      - [4, 5, 6, 7]
-      - [0, 3, 2, 1]
-      - [1, 2, 6, 5]
-      - [0, 4, 7, 3]
-      - [2, 3, 7, 6]
-      - [0, 1, 5, 4]
-)";
+const std::string& kCube = tb::kCubePrototype;
 
 // ---- the command line -----------------------------------------------------------------------
 

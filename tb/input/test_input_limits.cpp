@@ -11,6 +11,7 @@
 
 #include "cli/sweep.h"
 #include "common/cli_util.h"
+#include "common/cube_prototype.h"
 #include "common/expect_input_error.h"
 #include "input/config.h"
 #include "input/scene.h"
@@ -21,18 +22,7 @@ namespace {
 
 using tb::TempDir;
 
-const std::string kCube = R"(prototypes:
-  cube:
-    vertices: [[-1,-1,-1], [1,-1,-1], [1,1,-1], [-1,1,-1],
-               [-1,-1, 1], [1,-1, 1], [1,1, 1], [-1,1, 1]]
-    faces:
-      - [4, 5, 6, 7]
-      - [0, 3, 2, 1]
-      - [1, 2, 6, 5]
-      - [0, 4, 7, 3]
-      - [2, 3, 7, 6]
-      - [0, 1, 5, 4]
-)";
+const std::string& kCube = tb::kCubePrototype;
 
 std::optional<InputError> yaml_error(const std::string& text) {
   return tb::input_error_of([&] { yaml_load_text(text, "in.yaml"); });

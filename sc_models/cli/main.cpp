@@ -1,11 +1,12 @@
 // raycross: the command line (docs/format.md): run, sweep, scene, stability.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <regex>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <systemc>
@@ -32,12 +33,10 @@ bool parse_shard(const std::string& text, int& index, int& count) {
   return count >= 1 && index < count;
 }
 
-constexpr const char* kCommands[] = {"run", "sweep", "scene", "stability"};
-
 // The shipped data (the stiff-case catalogue) is found beside the executable's source tree,
 // never through the working directory: RAYCROSS_DATA_DIR when set, else the repository the
-// executable was built in (build/raycross sits one level below it), else the one it was
-// configured from.
+// executable sits in (build/raycross is one level below it), else the source tree it was built
+// from (RAYCROSS_SOURCE_DIR, set by CMakeLists.txt).
 std::string data_path(const std::string& relative) {
   namespace fs = std::filesystem;
   if (const char* dir = std::getenv("RAYCROSS_DATA_DIR"); dir != nullptr && *dir != '\0')
@@ -48,11 +47,7 @@ std::string data_path(const std::string& relative) {
     const fs::path beside = exe.parent_path().parent_path() / relative;
     if (fs::exists(beside, ec)) return beside.string();
   }
-#ifdef RAYCROSS_SOURCE_DIR
   return (fs::path(RAYCROSS_SOURCE_DIR) / relative).string();
-#else
-  return relative;
-#endif
 }
 
 const char* const kExitCodes =
@@ -155,13 +150,19 @@ int sc_main(int argc, char* argv[]) {
       kExitCodes + ", or a failure the catalogue does not allow.");
 
   // CLI11 would call an unknown word "not expected" or ask for a subcommand: name the commands.
-  if (argc > 1 && argv[1][0] != '-' &&
-      std::none_of(std::begin(kCommands), std::end(kCommands),
-                   [&](const char* c) { return std::string(argv[1]) == c; })) {
-    std::cerr << "error: unknown command '" << argv[1]
-              << "' (the commands are run, sweep, scene and stability)\n"
-              << "run 'raycross --help' for usage\n";
-    return 2;
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::vector<CLI::App*> commands = app.get_subcommands([](CLI::App*) { return true; });
+    std::string names;
+    bool known = false;
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      known = known || commands[i]->get_name() == argv[1];
+      names += (i == 0 ? "" : i + 1 == commands.size() ? " and " : ", ") + commands[i]->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: unknown command '" << argv[1] << "' (the commands are " << names << ")\n"
+                << "run 'raycross --help' for usage\n";
+      return 2;
+    }
   }
 
   try {

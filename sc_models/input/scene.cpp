@@ -54,18 +54,27 @@ glm::dvec3 unit(const glm::dvec3& v) { return v / std::sqrt(dot3(v, v)); }
 Prototype parse_prototype(const YamlReader& r, const std::string& name, const YAML::Node& key,
                           const YAML::Node& body);
 
+// The messages below and docs/format.md give these values.
+static_assert(kMaxCoordinate == 1e9 && kMinPrototypeSize == 1e-9 && kMinDirectionLength == 1e-9);
+
 std::string range_reason(double value) {
   return "coordinate " + fmt(value) +
          " is outside the supported range [-1e9, 1e9] (the range "
          "where the model's double arithmetic stays exact enough; see docs/format.md)";
 }
 
+// The first of v's components outside the supported range, or -1: YAML and object tables alike.
+int out_of_range(const glm::dvec3& v) {
+  for (int c = 0; c < 3; ++c)
+    if (!(std::fabs(v[c]) <= kMaxCoordinate)) return c;
+  return -1;
+}
+
 // A point or vector of the scene: three finite numbers within kMaxCoordinate.
 glm::dvec3 read_coordinates(const YamlReader& r, const YAML::Node& node, const std::string& path) {
   const glm::dvec3 v = r.vec3(node, path);
-  for (int c = 0; c < 3; ++c)
-    if (!(std::fabs(v[c]) <= kMaxCoordinate))
-      r.fail(node[static_cast<std::size_t>(c)], path, path + ": " + range_reason(v[c]));
+  if (const int c = out_of_range(v); c >= 0)
+    r.fail(node[static_cast<std::size_t>(c)], path, path + ": " + range_reason(v[c]));
   return v;
 }
 
@@ -411,11 +420,10 @@ void load_object_table(const std::string& path, const std::string& text, Prototy
             path, line,
             std::string("column ") + kColumns[c + 1] + ": '" + std::string(s) + "' is not finite");
     }
-    for (int c = 0; c < 3; ++c)
-      if (!(std::fabs(values[c]) <= kMaxCoordinate))
-        throw InputError(path, line,
-                         std::string("column ") + kColumns[c + 1] + ": " + range_reason(values[c]));
     object.position = {values[0], values[1], values[2]};
+    if (const int c = out_of_range(object.position); c >= 0)
+      throw InputError(path, line,
+                       std::string("column ") + kColumns[c + 1] + ": " + range_reason(values[c]));
     object.angles_deg = {values[3], values[4], values[5]};
     out.push_back(object);
     p = eol == end ? end : eol + 1;

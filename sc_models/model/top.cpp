@@ -154,7 +154,6 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
   for (int lane : wanted)
     (static_cast<std::uint64_t>(lane) < m_ctx.plan.lanes ? m_lanes_traced : m_lanes_not_built)
         .push_back(lane);
-  if (wanted.empty()) m_trace_warnings.push_back("trace.lanes is empty: no lane is traced");
   // A count ("the first N lanes", the default 8) traces those of them that exist; a lane
   // asked for by name that is not built gets a warning.
   if (!m_lanes_not_built.empty() && config.trace.lanes_listed) {

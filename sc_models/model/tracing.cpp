@@ -54,7 +54,7 @@ void append_vcd_value(std::string& out, double v) {
 Tracer::Tracer(const std::string& path, std::uint64_t period_ps, sc_core::sc_time cycle_length,
                std::uint64_t start_cycle, std::uint64_t end_cycle, const std::string& clock_name)
     : m_path(path),
-      m_tmp(path + ".partial"),
+      m_output(path),
       m_period(period_ps),
       m_cycle_ticks(cycle_length.value()),
       m_start(start_cycle),
@@ -74,9 +74,11 @@ Tracer::Tracer(const std::string& path, std::uint64_t period_ps, sc_core::sc_tim
                      "cannot write the trace: folder " + folder.string() + " does not exist");
   if (!fs::is_directory(folder, ec))
     throw InputError(path, 0, "cannot write the trace: " + folder.string() + " is not a folder");
-  m_file = std::fopen(m_tmp.c_str(), "wb");
+  m_file = std::fopen(m_output.temporary().c_str(), "wb");
   if (!m_file)
-    throw InputError(path, 0, "cannot write the trace (" + m_tmp + "): " + std::strerror(errno));
+    throw InputError(
+        path, 0,
+        "cannot write the trace (" + m_output.temporary().string() + "): " + std::strerror(errno));
 
   const std::size_t dot = clock_name.rfind('.');
   m_clock_scope = dot == std::string::npos ? "" : clock_name.substr(0, dot);
@@ -84,10 +86,9 @@ Tracer::Tracer(const std::string& path, std::uint64_t period_ps, sc_core::sc_tim
   m_names.insert(clock_name);
 }
 
+// Closed before m_output removes the unpublished file.
 Tracer::~Tracer() {
   if (m_file) std::fclose(m_file);
-  std::error_code ec;
-  if (!m_published) fs::remove(m_tmp, ec);
 }
 
 void Tracer::declare(const std::string& name, const char* type, int width,
@@ -288,7 +289,8 @@ void Tracer::finish(std::uint64_t run_end) {
   const bool closed = std::fclose(m_file) == 0;
   m_file = nullptr;
   if (m_write_failed || !closed)
-    throw std::runtime_error("cannot write the trace " + m_tmp + ": " + std::strerror(errno));
+    throw std::runtime_error("cannot write the trace " + m_output.temporary().string() + ": " +
+                             std::strerror(errno));
 }
 
 void Tracer::flush_buffer() {
@@ -300,8 +302,7 @@ void Tracer::flush_buffer() {
 
 void Tracer::publish() {
   if (!m_finished) throw std::logic_error("the trace is published before the run finished");
-  fs::rename(m_tmp, m_path);
-  m_published = true;
+  m_output.publish();
 }
 
 }  // namespace raycross

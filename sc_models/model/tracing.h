@@ -28,6 +28,8 @@
 
 #include <systemc>
 
+#include "util/atomic_file.h"
+
 namespace raycross {
 
 class Tracer;
@@ -147,11 +149,11 @@ class Tracer {
   void flush_buffer();
   void clear_dirty();
 
-  std::string m_path, m_tmp;
+  std::string m_path;
+  PendingFile m_output;  // m_path's temporary name, removed unless published
   std::FILE* m_file = nullptr;
   std::string m_buffer;
   bool m_write_failed = false;
-  bool m_published = false;
   std::uint64_t m_period;
   std::uint64_t m_cycle_ticks;  // kernel ticks per cycle
   std::uint64_t m_start, m_end;

@@ -29,6 +29,8 @@ class PendingFile {
     os.close();
     if (!os) throw std::runtime_error("cannot write " + m_tmp.string());
   }
+  // Where the content goes until publish(), for a writer that streams it there itself.
+  const std::filesystem::path& temporary() const { return m_tmp; }
   void publish() {
     std::filesystem::rename(m_tmp, m_path);
     m_published = true;

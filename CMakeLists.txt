@@ -61,7 +61,7 @@ raycross_layer(datapath KERNEL_FREE
   LINK raycross::util PkgConfig::SystemC)
 # The configuration, the scene, built-in prototypes, object tables and the generator.
 raycross_layer(input KERNEL_FREE
-  SOURCES sc_models/input/config.cpp sc_models/input/scene.cpp
+  SOURCES sc_models/input/config.cpp sc_models/input/config_schema.cpp sc_models/input/scene.cpp
           sc_models/input/builtin_prototypes.cpp
   LINK raycross::datapath)
 # The golden model, the exact reference and the error metrics.
@@ -131,6 +131,7 @@ if(RAYCROSS_TESTS)
   raycross_test(input test_scene unit input)
   raycross_test(input test_scene_generate system cli)
   raycross_test(input test_config unit input)
+  raycross_test(input test_config_schema unit input)
   raycross_test(input test_input_limits unit cli)
   raycross_test(reference test_exact_reference unit reference)
   raycross_test(reference test_error_metrics unit cli)
@@ -150,6 +151,7 @@ if(RAYCROSS_TESTS)
   raycross_test(cli test_stability system cli)
   raycross_test(cli test_system system cli)
   raycross_test(cli test_paper_reproduction system cli)
+  raycross_test(cli test_reference_docs system cli)
 
   # The layering itself: includes only point down (tb/layers/check_includes.cmake), and a
   # kernel-free source that includes <systemc> does not compile while the fixed-point types do.

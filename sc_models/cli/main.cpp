@@ -1,4 +1,4 @@
-// raycross: the command line (docs/format.md): run, sweep, scene, stability.
+// raycross: the command line (docs/format.md): run, sweep, scene, stability, keys.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -15,6 +15,7 @@
 #include "cli/scene_command.h"
 #include "cli/stability.h"
 #include "cli/sweep.h"
+#include "input/config_schema.h"
 #include "util/input_error.h"
 
 // The library's banner would precede every summary and every error. It is printed before
@@ -149,6 +150,11 @@ int sc_main(int argc, char* argv[]) {
           "bound); --out also writes it as CSV.\n") +
       kExitCodes + ", or a failure the catalogue does not allow.");
 
+  CLI::App* keys_cmd = app.add_subcommand(
+      "keys", "print every configuration key: its type and range, default, unit and meaning");
+  keys_cmd->footer("Prints a Markdown table (docs/configuration.md holds the same).\n" +
+                   std::string(kExitCodes) + ".");
+
   // CLI11 would call an unknown word "not expected" or ask for a subcommand: name the commands.
   if (argc > 1 && argv[1][0] != '-') {
     const std::vector<CLI::App*> commands = app.get_subcommands([](CLI::App*) { return true; });
@@ -193,6 +199,10 @@ int sc_main(int argc, char* argv[]) {
     }
     if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
     if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
+    if (*keys_cmd) {
+      std::cout << raycross::config_reference_markdown();
+      return 0;
+    }
   } catch (const raycross::InputError& e) {
     std::cerr << e.message() << "\n";
     return 2;

@@ -42,14 +42,19 @@ double digit_recurrence(int bits, double x, double y) {
 
 }  // namespace
 
+namespace {
+void check_range(int value, std::pair<int, int> range, const char* name) {
+  if (value < range.first || value > range.second)
+    throw std::invalid_argument("divider: " + std::string(name) + " must be in " +
+                                std::to_string(range.first) + ".." + std::to_string(range.second));
+}
+}  // namespace
+
 void validate(const DividerConfig& c) {
-  if (c.seed_bits < 1 || c.seed_bits > 16)
-    throw std::invalid_argument("divider: seed_bits must be in 1..16");
-  if (c.iterations < 0 || c.iterations > 8)
-    throw std::invalid_argument("divider: iterations must be in 0..8");
-  if (c.quotient_bits < 1 || c.quotient_bits > 53)
-    throw std::invalid_argument("divider: quotient_bits must be in 1..53");
-  if (c.bits_per_cycle < 1) throw std::invalid_argument("divider: bits_per_cycle must be >= 1");
+  check_range(c.seed_bits, kDividerSeedBits, "seed_bits");
+  check_range(c.iterations, kDividerIterations, "iterations");
+  check_range(c.quotient_bits, kDividerQuotientBits, "quotient_bits");
+  check_range(c.bits_per_cycle, kDividerBitsPerCycle, "bits_per_cycle");
 }
 
 DividerKind parse_divider_kind(const std::string& name) {

@@ -349,10 +349,16 @@ std::string YamlReader::string(const YAML::Node& node, const std::string& path) 
 
 std::string YamlReader::choice(const YAML::Node& node, const std::string& path,
                                std::initializer_list<const char*> choices) const {
+  const std::vector<std::string> words(choices.begin(), choices.end());
+  return words[choice_index(node, path, words)];
+}
+
+std::size_t YamlReader::choice_index(const YAML::Node& node, const std::string& path,
+                                     const std::vector<std::string>& choices) const {
   std::string list;
-  for (const char* c : choices) {
-    if (node.IsScalar() && node.Scalar() == c) return c;
-    list += (list.empty() ? "" : ", ") + std::string(c);
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (node.IsScalar() && node.Scalar() == choices[i]) return i;
+    list += (list.empty() ? "" : ", ") + choices[i];
   }
   fail(node, path,
        path + " must be one of: " + list +

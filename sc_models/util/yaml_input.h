@@ -76,6 +76,9 @@ class YamlReader {
   std::string string(const YAML::Node& node, const std::string& path) const;
   std::string choice(const YAML::Node& node, const std::string& path,
                      std::initializer_list<const char*> choices) const;
+  // The index of the node's word in `choices`.
+  std::size_t choice_index(const YAML::Node& node, const std::string& path,
+                           const std::vector<std::string>& choices) const;
   glm::dvec3 vec3(const YAML::Node& node, const std::string& path) const;
   std::vector<int> int_list(const YAML::Node& node, const std::string& path, int lo, int hi) const;
 

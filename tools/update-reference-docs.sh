@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Rewrites the generated tables of docs/configuration.md from `raycross keys` (the schema in
+# sc_models/input/config_schema.cpp). tb/cli/test_reference_docs.cpp checks they agree.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin="${1:-build/raycross}"
+python3 - "$bin" <<'PY'
+import subprocess, sys
+bin = sys.argv[1]
+def replace(path, begin, end, text):
+    doc = open(path).read()
+    a = doc.index(begin) + len(begin)
+    b = doc.index(end)
+    open(path, "w").write(doc[:a] + "\n" + text + doc[b:])
+replace("docs/configuration.md", "<!-- begin: raycross keys -->", "<!-- end: raycross keys -->",
+        subprocess.run([bin, "keys"], check=True, capture_output=True, text=True).stdout)
+PY

@@ -73,6 +73,7 @@ raycross_layer(reference KERNEL_FREE
 raycross_layer(architecture KERNEL_FREE
   SOURCES sc_models/architecture/timing.cpp sc_models/architecture/elaboration.cpp
           sc_models/architecture/resources.cpp sc_models/architecture/bottleneck.cpp
+          sc_models/architecture/stats_catalogue.cpp
   LINK raycross::reference)
 # The SystemC model: the top, CROSS, the lanes, tracing, and model/blocks (the paper's blocks).
 raycross_layer(model
@@ -139,6 +140,7 @@ if(RAYCROSS_TESTS)
   raycross_test(architecture test_bottleneck unit architecture)
   raycross_test(model test_cross unit engine)
   raycross_test(model test_tracing system cli)
+  raycross_test(model test_block_names unit model)
   raycross_test(model/blocks test_rom unit model)
   raycross_test(model/blocks test_mtr2 unit model)
   raycross_test(model/blocks test_to unit model)
@@ -152,6 +154,7 @@ if(RAYCROSS_TESTS)
   raycross_test(cli test_system system cli)
   raycross_test(cli test_paper_reproduction system cli)
   raycross_test(cli test_reference_docs system cli)
+  raycross_test(cli test_stats_catalogue system cli)
 
   # The layering itself: includes only point down (tb/layers/check_includes.cmake), and a
   # kernel-free source that includes <systemc> does not compile while the fixed-point types do.

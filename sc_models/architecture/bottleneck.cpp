@@ -1,5 +1,7 @@
 #include "architecture/bottleneck.h"
 
+#include "architecture/block_names.h"
+
 #include <algorithm>
 
 #include "datapath/comparator_core.h"
@@ -31,11 +33,11 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
   const std::uint64_t busiest_count = objects ? (objects + kpr - 1) / kpr : 0;  // lane 0's objects
 
   std::vector<ResourceBound> b;
-  b.push_back({"lane CR", "top.cross.lane_*.cr", rays * busiest_cr});
+  b.push_back({"lane CR", block_names::kLaneCr, rays * busiest_cr});
   if (timing.mtr2_built)
-    b.push_back({"lane MTR2", "top.cross.lane_*.mtr2", rays * busiest_count * mtr2_interval});
+    b.push_back({"lane MTR2", block_names::kLaneMtr2, rays * busiest_count * mtr2_interval});
   if (timing.to_form != ToForm::none)
-    b.push_back({"lane TO", "top.cross.lane_*.to", rays * busiest_count * to_interval});
+    b.push_back({"lane TO", block_names::kLaneTo, rays * busiest_count * to_interval});
 
   Cycles distribution = static_cast<Cycles>(config.cross.d1_latency);
   for (std::uint64_t g = 0; g < groups; ++g) {
@@ -43,14 +45,14 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
     distribution +=
         rays * (static_cast<Cycles>(config.cross.group_overhead) + (n + width - 1) / width);
   }
-  b.push_back({"distributor", "top.cross.distributor", distribution});
+  b.push_back({"distributor", block_names::kDistributor, distribution});
 
   const Cycles comparator =
       config.cross.comparator == ComparatorKind::tree ? rays * groups : rays * objects * timing.cmp;
-  b.push_back({"comparator", "top.cross.comparator", comparator});
+  b.push_back({"comparator", block_names::kComparator, comparator});
 
   if (config.rom.ports > 0 && timing.mtr2_built)
-    b.push_back({"ROM ports", "top.rom",
+    b.push_back({"ROM ports", block_names::kRom,
                  (rays * objects * timing.rom_reads_per_object +
                   static_cast<Cycles>(config.rom.ports) - 1) /
                      static_cast<Cycles>(config.rom.ports)});
@@ -69,7 +71,7 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
       serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency +
                 timing.to_latency() + slowest + compare;
     }
-    b.push_back({"group serialisation", "top.cross",
+    b.push_back({"group serialisation", block_names::kCross,
                  static_cast<Cycles>(config.cross.d1_latency) +
                      rays * serial / static_cast<Cycles>(config.cross.groups_in_flight)});
   }

@@ -1,5 +1,7 @@
 #include "architecture/elaboration.h"
 
+#include "architecture/block_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -203,8 +205,8 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
     const std::string why =
         "every object reads the same sin/cos (one pose for the whole scene): "
         "D is a constant register";
-    p.elided.push_back({"top.rom", "rom+mtr2", why});
-    p.elided.push_back({"top.cross.lane_*.mtr2", "rom+mtr2", why});
+    p.elided.push_back({block_names::kRom, "rom+mtr2", why});
+    p.elided.push_back({block_names::kLaneMtr2, "rom+mtr2", why});
     p.rom_entries = 0;
     p.rom_interpolation = false;
 
@@ -218,12 +220,12 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
           });
       if (at_origin && ray_rounding_unchanged(scene, to_format, config.format(Stage::plane))) {
         p.to = ToForm::none;
-        p.elided.push_back({"top.cross.lane_*.to", "to",
+        p.elided.push_back({block_names::kLaneTo, "to",
                             "identity poses (D = I, every position 0): the ray is already in "
                             "object coordinates"});
       } else {
         p.to = ToForm::translate;
-        p.elided.push_back({"top.cross.lane_*.to.rotate", "to.rotate",
+        p.elided.push_back({std::string(block_names::kLaneTo) + ".rotate", "to.rotate",
                             "D = I and no ray has a -0.0 component: D (O - P) = O - P and "
                             "D V = V; TO only translates"});
       }
@@ -234,7 +236,8 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   if (objects < kpr) {
     p.lanes = static_cast<std::uint32_t>(std::max<std::uint64_t>(objects, 1));
     p.elided.push_back(
-        {"top.cross.lane_" + std::to_string(p.lanes) + ".." + std::to_string(kpr - 1), "lanes",
+        {block_names::kLanePrefix + std::to_string(p.lanes) + ".." + std::to_string(kpr - 1),
+         "lanes",
          count(objects, "object") + " for kpr " + std::to_string(kpr) + ": only " +
              count(p.lanes, "lane") + " built"});
   }
@@ -243,7 +246,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   const std::uint64_t groups = group_count(objects, kpr);
   if (config.cross.comparator == ComparatorKind::tree && groups <= 1) {
     p.comparator_merge = false;
-    p.elided.push_back({"top.cross.comparator.merge", "merge",
+    p.elided.push_back({std::string(block_names::kComparator) + ".merge", "merge",
                         "one group per ray: no earlier groups' minimum to merge with"});
   }
 
@@ -251,7 +254,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   const std::vector<bool> used = prototypes_used(scene);
   const std::uint32_t faces = largest_prototype(scene, used);
   if (faces < p.face_slots) {
-    p.elided.push_back({"top.cross.lane_*.cr.faces", "faces",
+    p.elided.push_back({std::string(block_names::kLaneCr) + ".faces", "faces",
                         "face storage and counters for " + count(faces, "face") +
                             " (the largest "
                             "prototype used), not capacity.faces = " +
@@ -260,7 +263,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   }
   const std::uint64_t prototypes = used_prototypes(used);
   if (objects < p.max_objects || groups < p.max_groups || prototypes < p.prototypes) {
-    p.elided.push_back({"top.cross.counters", "counters",
+    p.elided.push_back({std::string(block_names::kCross) + ".counters", "counters",
                         "object, group and prototype counters sized to " +
                             count(objects, "object") + ", " + count(groups, "group") + " and " +
                             count(prototypes, "prototype")});
@@ -281,7 +284,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
       }
     if (on_nodes) {
       p.rom_interpolation = false;
-      p.elided.push_back({"top.rom.interpolation", "rom.interpolation",
+      p.elided.push_back({std::string(block_names::kRom) + ".interpolation", "rom.interpolation",
                           "every angle falls on a table node: one read per angle, no "
                           "interpolator"});
     }
@@ -302,11 +305,12 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
       const std::string fits = " fits " + std::to_string(needed[i]) + " integer bits (of " +
                                std::to_string(p.int_bits[i]) + ")";
       if (uniform && s == Stage::matrix)
-        p.elided.push_back(
-            {"top.datapath.int_bits", "arith.int_bits", "every value of this scene" + fits});
+        p.elided.push_back({std::string(block_names::kTop) + ".datapath.int_bits", "arith.int_bits",
+                            "every value of this scene" + fits});
       else if (!uniform)
         p.elided.push_back(
-            {std::string("top.datapath.") + stage_name(s) + ".int_bits", "arith.int_bits",
+            {std::string(block_names::kTop) + ".datapath." + stage_name(s) + ".int_bits",
+             "arith.int_bits",
              std::string("every value of this scene in the ") + stage_name(s) + " stage" + fits});
       p.int_bits[i] = needed[i];
     }
@@ -316,7 +320,7 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   if (p.rom && config.rom.values == RomValues::table) {
     const std::uint64_t nodes = rom_nodes_read(config, scene);
     if (nodes < p.rom_entries) {
-      p.elided.push_back({"top.rom.entries", "rom.entries",
+      p.elided.push_back({std::string(block_names::kRom) + ".entries", "rom.entries",
                           "the scene reads " + count(nodes, "table node") + " of " +
                               std::to_string(p.rom_entries) + ": the ROM keeps only those"});
       p.rom_entries = nodes;

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <systemc>
 
+#include "architecture/stats_catalogue.h"
 #include "cli/run.h"
 #include "cli/scene_command.h"
 #include "cli/stability.h"
@@ -152,8 +153,13 @@ int sc_main(int argc, char* argv[]) {
 
   CLI::App* keys_cmd = app.add_subcommand(
       "keys", "print every configuration key: its type and range, default, unit and meaning");
-  keys_cmd->footer("Prints a Markdown table (docs/configuration.md holds the same).\n" +
-                   std::string(kExitCodes) + ".");
+  bool stats_keys = false;
+  keys_cmd->add_flag("--stats", stats_keys,
+                     "print every stats.json key instead, with its unit and meaning");
+  keys_cmd->footer(
+      "Prints a Markdown table: docs/configuration.md holds the configuration's, docs/format.md\n"
+      "the statistics'.\n" +
+      std::string(kExitCodes) + ".");
 
   // CLI11 would call an unknown word "not expected" or ask for a subcommand: name the commands.
   if (argc > 1 && argv[1][0] != '-') {
@@ -200,7 +206,8 @@ int sc_main(int argc, char* argv[]) {
     if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
     if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
     if (*keys_cmd) {
-      std::cout << raycross::config_reference_markdown();
+      std::cout << (stats_keys ? raycross::stats_reference_markdown()
+                               : raycross::config_reference_markdown());
       return 0;
     }
   } catch (const raycross::InputError& e) {

@@ -1,4 +1,6 @@
 #include "cli/run.h"
+
+#include "architecture/block_names.h"
 #include "util/atomic_file.h"
 
 #include <chrono>
@@ -148,7 +150,7 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   json blocks;
   const RomStats& rs = m.rom;
   if (plan.rom)
-    blocks["top.rom"] = {
+    blocks[block_names::kRom] = {
         {"reads", rs.reads},
         {"port_cycles_used", rs.port_cycles_used},
         {"utilisation", cycles ? static_cast<double>(rs.port_cycles_used) /
@@ -158,8 +160,8 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
                                : 0.0},
         {"wait_cycles", rs.wait_cycles},
         {"max_wait", rs.max_wait}};
-  blocks["top.cross.distributor"] = m.distributor.to_json(cycles);
-  blocks["top.cross.comparator"] = m.comparator.to_json(cycles);
+  blocks[block_names::kDistributor] = m.distributor.to_json(cycles);
+  blocks[block_names::kComparator] = m.comparator.to_json(cycles);
 
   LaneTotals totals;
   json lanes = json::array();
@@ -195,14 +197,14 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   const Cycles lane_cycles = cycles * static_cast<Cycles>(plan.lanes);
   json high_water = {{"job_fifo", totals.job_hw}};
   if (plan.mtr2) {
-    blocks["top.cross.lane_*.mtr2"] = totals.mtr2.to_json(lane_cycles);
+    blocks[block_names::kLaneMtr2] = totals.mtr2.to_json(lane_cycles);
     high_water["matrix_fifo"] = totals.matrix_hw;
   }
   if (plan.to != ToForm::none) {
-    blocks["top.cross.lane_*.to"] = totals.to.to_json(lane_cycles);
+    blocks[block_names::kLaneTo] = totals.to.to_json(lane_cycles);
     high_water["local_ray_fifo"] = totals.local_hw;
   }
-  blocks["top.cross.lane_*.cr"] = totals.cr.to_json(lane_cycles);
+  blocks[block_names::kLaneCr] = totals.cr.to_json(lane_cycles);
   high_water["result_fifo"] = totals.result_hw;
   j["blocks"] = blocks;
   j["lanes"] = lanes;
@@ -278,18 +280,18 @@ void print_summary(std::ostream& out, const json& s, const RunOptions& o, const 
   const auto busy = [&](const char* key) {
     return b.contains(key) ? pct(b[key]["utilisation"].get<double>()) : std::string("not built");
   };
-  out << "  busy: distributor " << busy("top.cross.distributor") << ", lane MTR2 "
-      << busy("top.cross.lane_*.mtr2") << ", TO " << busy("top.cross.lane_*.to") << ", CR "
-      << busy("top.cross.lane_*.cr") << ", comparator " << busy("top.cross.comparator")
-      << ", ROM ports " << busy("top.rom") << "\n";
+  out << "  busy: distributor " << busy(block_names::kDistributor) << ", lane MTR2 "
+      << busy(block_names::kLaneMtr2) << ", TO " << busy(block_names::kLaneTo) << ", CR "
+      << busy(block_names::kLaneCr) << ", comparator " << busy(block_names::kComparator)
+      << ", ROM ports " << busy(block_names::kRom) << "\n";
   // Cycles a block holds an object but waits for ROM grants are not busy (block_stats.h):
   // shown apart, for the blocks that wait at all.
   std::string waiting;
-  const std::pair<const char*, const char*> waiters[] = {{"distributor", "top.cross.distributor"},
-                                                         {"lane MTR2", "top.cross.lane_*.mtr2"},
-                                                         {"TO", "top.cross.lane_*.to"},
-                                                         {"CR", "top.cross.lane_*.cr"},
-                                                         {"comparator", "top.cross.comparator"}};
+  const std::pair<const char*, const char*> waiters[] = {{"distributor", block_names::kDistributor},
+                                                         {"lane MTR2", block_names::kLaneMtr2},
+                                                         {"TO", block_names::kLaneTo},
+                                                         {"CR", block_names::kLaneCr},
+                                                         {"comparator", block_names::kComparator}};
   for (const auto& [name, key] : waiters) {
     if (!b.contains(key) || !b[key].contains("wait_rom") || b[key]["wait_rom"] == 0) continue;
     // The lane blocks are summed over the lanes built.
@@ -421,7 +423,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
       fast_ctx = std::make_unique<ModelContext>(config, scene, *rom_values, simulation_period());
       measured = run_fast_engine(*fast_ctx);
     } else {
-      top = std::make_unique<Top>("top", config, scene, TopOptions{vcd});
+      top = std::make_unique<Top>(block_names::kTop, config, scene, TopOptions{vcd});
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
       top->simulate();
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";

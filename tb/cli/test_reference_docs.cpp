@@ -26,5 +26,15 @@ TEST(ReferenceDocs, ConfigurationKeysAreWhatRaycrossKeysPrints) {
       << "run tools/update-reference-docs.sh";
 }
 
+TEST(ReferenceDocs, StatsKeysAreWhatRaycrossKeysStatsPrints) {
+  TempDir tmp;
+  const Outcome r = run_raycross({"keys", "--stats"}, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(generated_block("docs/format.md", "<!-- begin: raycross keys --stats -->",
+                            "<!-- end: raycross keys --stats -->"),
+            r.out)
+      << "run tools/update-reference-docs.sh";
+}
+
 }  // namespace
 }  // namespace raycross::tb

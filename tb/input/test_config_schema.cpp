@@ -71,9 +71,7 @@ TEST(ConfigSchema, DefaultYamlValuesAreWhatTheResolvedConfigHolds) {
     const nlohmann::json v = k->value(c);
     switch (k->type) {
       case KeyType::integer:
-      case KeyType::number:
-        EXPECT_EQ(v.get<double>(), std::stod(node.Scalar())) << path;
-        break;
+      case KeyType::number: EXPECT_EQ(v.get<double>(), std::stod(node.Scalar())) << path; break;
       case KeyType::boolean: EXPECT_EQ(v.get<bool>(), node.Scalar() == "true") << path; break;
       case KeyType::lanes: EXPECT_EQ(v.size(), std::stoul(node.Scalar())) << path; break;
       default: EXPECT_EQ(v.is_string() ? v.get<std::string>() : v.dump(), node.Scalar()) << path;
@@ -125,8 +123,7 @@ TEST(ConfigSchema, DeclaredRangesAreEnforcedAtBothEnds) {
     for (std::int64_t v : {k.min - 1, full_range ? k.min - 1 : k.max + 1}) {
       SCOPED_TRACE(k.path + " = " + std::to_string(v));
       expect_refused(one_key(k.path, std::to_string(v)), line,
-                         "must be between " + std::to_string(k.min) + " and " +
-                             std::to_string(k.max));
+                     "must be between " + std::to_string(k.min) + " and " + std::to_string(k.max));
     }
     ++checked;
   }
@@ -142,8 +139,7 @@ TEST(ConfigSchema, ChoicesAcceptTheirWordsAndRefuseOthers) {
       EXPECT_EQ(k.value(c), w) << k.path;
     }
     SCOPED_TRACE(k.path);
-    expect_refused(one_key(k.path, "bogus"), line,
-                       "must be one of: ");
+    expect_refused(one_key(k.path, "bogus"), line, "must be one of: ");
   }
 }
 
@@ -154,7 +150,7 @@ TEST(ConfigSchema, NumbersRefuseValuesBelowTheirBound) {
     const double below = k.min_inclusive ? k.number_min - 1 : k.number_min;
     SCOPED_TRACE(k.path);
     expect_refused(one_key(k.path, std::to_string(below)), line,
-                       std::string("must be ") + (k.min_inclusive ? ">= " : "> "));
+                   std::string("must be ") + (k.min_inclusive ? ">= " : "> "));
   }
 }
 

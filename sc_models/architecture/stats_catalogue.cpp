@@ -16,12 +16,14 @@ std::vector<StatDescription> make_catalogue() {
     c.push_back({std::move(pattern), std::move(unit), std::move(meaning), sometimes});
   };
   add("raycross_version", "", "the version of raycross that wrote the file");
-  add("engine", "", "threads (the SystemC model) or fast (the same model as exact recurrences: "
-                    "same cycles), as sim.engine chose");
+  add("engine", "",
+      "threads (the SystemC model) or fast (the same model as exact recurrences: "
+      "same cycles), as sim.engine chose");
   add("config_file", "", "the configuration file as given");
   add("scene_file", "", "the scene file as given");
-  add("config.file", "", "the configuration file, in the resolved configuration (`config`: "
-                         "every key of docs/configuration.md)");
+  add("config.file", "",
+      "the configuration file, in the resolved configuration (`config`: "
+      "every key of docs/configuration.md)");
   add("scene_seed", "", "the generator's seed, or null when the scene lists its objects");
   add("rays", "count", "rays traced");
   add("objects", "count", "objects K_ob");
@@ -117,8 +119,8 @@ std::vector<StatDescription> make_catalogue() {
   add(side + ".word_bits", "bits", "the widest datapath word");
   add(side + ".stage_word_bits.{matrix,transform,plane,divider}", "bits", "each stage's word");
   add(side + ".area_um2", "um^2", "area");
-  add(side + ".area_by_block_um2.{rom,mtr2,to,cr,distributor,comparator,fifos,registers}",
-      "um^2", "area per block (0 for a block not built)");
+  add(side + ".area_by_block_um2.{rom,mtr2,to,cr,distributor,comparator,fifos,registers}", "um^2",
+      "area per block (0 for a block not built)");
   add(side + ".actions.{mul,add,div,cmp}", "count", "operations of this run");
   add(side + ".actions.by_stage.{matrix,transform,plane,divider}.{mul,add,div,cmp}", "count",
       "operations of this run per datapath stage");
@@ -141,8 +143,8 @@ std::vector<StatDescription> make_catalogue() {
   const std::string cmp = "error.{datapath,total}";
   add(cmp + ".format", "", "the divider stage's format (t's ulps are its)");
   add(cmp + ".rays", "count", "rays compared");
-  add(cmp + ".{hit_disagree,false_hits,false_misses,object_disagree,face_disagree}.count",
-      "count", "rays whose hit, object or face differs from the exact reference");
+  add(cmp + ".{hit_disagree,false_hits,false_misses,object_disagree,face_disagree}.count", "count",
+      "rays whose hit, object or face differs from the exact reference");
   add(cmp + ".{hit_disagree,false_hits,false_misses,object_disagree,face_disagree}.of", "count",
       "rays it could differ on");
   add(cmp + ".{hit_disagree,false_hits,false_misses,object_disagree,face_disagree}.rate",
@@ -163,8 +165,7 @@ std::vector<StatDescription> make_catalogue() {
   add("trace", "", "null when the run is not traced");
   add("trace.file", "", "the VCD written", true);
   add("trace.clock_period_ps", "ps", "one cycle on the VCD's time axis", true);
-  add("trace.{start_cycle,end_cycle}", "cycles", "the window recorded (end 0: to the end)",
-      true);
+  add("trace.{start_cycle,end_cycle}", "cycles", "the window recorded (end 0: to the end)", true);
   add("trace.recorded", "", "true when the window holds part of the run", true);
   add("trace.last_timestamp_ps", "ps", "the VCD's last time stamp", true);
   add("trace.{lanes,lanes_not_built}", "", "the lanes traced, and those asked for but not built",
@@ -174,8 +175,7 @@ std::vector<StatDescription> make_catalogue() {
   add("wall_seconds", "s",
       "the whole run up to writing its outputs: loading, simulation, reference model, error "
       "report");
-  add("{scene_load_seconds,simulation_seconds,reference_seconds,error_seconds}", "s",
-      "its parts");
+  add("{scene_load_seconds,simulation_seconds,reference_seconds,error_seconds}", "s", "its parts");
   return c;
 }
 

@@ -219,5 +219,4 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   return j;
 }
 
-
 }  // namespace raycross

@@ -12,7 +12,8 @@ Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelCont
   const int depth = ctx.config.fifo_depth;
   // The blocks in pipeline order, each reading the FIFO its predecessor writes.
   if (ctx.plan.mtr2) {
-    mtr2 = std::make_unique<Mtr2>("mtr2", ctx, *rom, lane_index, traced);
+    mtr2 = std::make_unique<Mtr2>("mtr2", ctx, lane_index, traced);
+    mtr2->rom(*rom);
     matrix_fifo = std::make_unique<StatFifo<MatrixJob>>("matrix_fifo", depth);
     mtr2->in(job_fifo);
     mtr2->out(*matrix_fifo);

@@ -3,9 +3,12 @@
 // architecture, the length of a cycle in kernel time and the tracer (null when off).
 //
 // `period` is only how the kernel counts cycles (Top uses a fixed one, simulation_period() in
-// top.h): clock_period_ns never reaches the kernel, so cycle counts cannot depend on it.
+// top.h): clock_period_ns never reaches the kernel, so cycle counts cannot depend on it. It is an
+// even number of kernel ticks: blocks act at the start of a cycle, the shared ROM arbitrates
+// half a cycle later, once every request of the cycle is in (rom.h).
 #pragma once
 
+#include <stdexcept>
 #include <vector>
 
 #include <systemc>
@@ -28,7 +31,10 @@ struct ModelContext {
         plan(plan_elaboration(c, s, lookups)),
         datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
-        period(clock) {}
+        period(clock) {
+    if (period.value() < 2 || period.value() % 2 != 0)
+      throw std::logic_error("ModelContext: a cycle must be an even number of kernel ticks");
+  }
 
   // The configuration as built: the user's, with the fixed-point words the plan chose.
   static const Config& built(Config& c, const ElaborationPlan& p) {
@@ -50,6 +56,14 @@ struct ModelContext {
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
   sc_core::sc_time cycles(Cycles n) const {
     return sc_core::sc_time::from_value(n * period.value());
+  }
+  // From now to the start of cycle now() + n: what a block waits for n cycles. A block resumed
+  // inside a cycle (by the ROM's arbitration, half a cycle in) is back on the cycle grid after
+  // its next wait.
+  sc_core::sc_time until(Cycles n) const {
+    const std::uint64_t target = (now() + n) * period.value();
+    const std::uint64_t at = sc_core::sc_time_stamp().value();
+    return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
   bool lane_traced(std::size_t lane) const {
     return tracer && lane < traced_lanes.size() && traced_lanes[lane];

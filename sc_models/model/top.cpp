@@ -11,7 +11,7 @@
 
 namespace raycross {
 
-sc_core::sc_time simulation_period() { return sc_core::sc_time::from_value(1); }
+sc_core::sc_time simulation_period() { return sc_core::sc_time::from_value(2); }
 
 namespace {
 

@@ -57,8 +57,9 @@ class Top : public sc_core::sc_module {
   Cross cross;
 };
 
-// One cycle of kernel time in every Top: 1 ps, the kernel's resolution. Cycle counts are kernel
-// ticks, whatever clock_period_ns is.
+// One cycle of kernel time in every Top: two ticks of the kernel's resolution (1 ps), so that the
+// shared ROM can arbitrate between cycles (rom.h). Cycle counts are kernel ticks / 2, whatever
+// clock_period_ns is.
 sc_core::sc_time simulation_period();
 
 // One cycle on the VCD's time axis: clock_period_ns rounded to an even number of picoseconds,

@@ -1,5 +1,7 @@
 #include "model/tracing.h"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -191,6 +193,8 @@ void Tracer::dump(bool clock_high) {
 }
 
 void Tracer::write_changes() {
+  // In declaration order, so the file does not depend on the order the kernel ran the blocks.
+  std::sort(m_dirty.begin(), m_dirty.end());
   std::string v;
   for (std::size_t i : m_dirty) {
     Signal& s = m_signals[i];

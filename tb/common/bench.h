@@ -14,6 +14,7 @@
 #include "input/config.h"
 #include "input/scene.h"
 #include "model/model_context.h"
+#include "model/systemc.h"
 
 namespace raycross::tb {
 
@@ -108,15 +109,14 @@ class Source : public sc_core::sc_module {
         m_ctx(ctx),
         m_items(std::move(items)),
         m_pacer(pacer) {
-    SC_HAS_PROCESS(Source);
-    SC_THREAD(thread);
+    RAYCROSS_THREAD(Source, thread);
   }
 
  private:
   void thread() {
     for (const T& item : m_items) {
       const unsigned gap = m_pacer.next();
-      if (gap) wait(m_ctx.cycles(gap));
+      if (gap) wait(m_ctx.until(gap));
       out.write(item);
       sent_at.push_back(m_ctx.now());
     }
@@ -135,15 +135,14 @@ class Sink : public sc_core::sc_module {
 
   Sink(sc_core::sc_module_name name, const ModelContext& ctx, Pacer pacer = Pacer(0, 0))
       : sc_core::sc_module(name), in("in"), m_ctx(ctx), m_pacer(pacer) {
-    SC_HAS_PROCESS(Sink);
-    SC_THREAD(thread);
+    RAYCROSS_THREAD(Sink, thread);
   }
 
  private:
   void thread() {
     for (;;) {
       const unsigned gap = m_pacer.next();
-      if (gap) wait(m_ctx.cycles(gap));
+      if (gap) wait(m_ctx.until(gap));
       items.push_back(in.read());
       received_at.push_back(m_ctx.now());
     }

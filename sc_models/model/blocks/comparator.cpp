@@ -1,5 +1,7 @@
 #include "model/blocks/comparator.h"
 
+#include "model/systemc.h"
+
 #include <sstream>
 
 namespace raycross {
@@ -12,12 +14,11 @@ Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
       m_group_slots(group_slots),
       m_outcomes(outcomes),
       m_tree("tree", static_cast<int>(ctx.timing.tree_latency()) + 1) {
-  SC_HAS_PROCESS(Comparator);
   if (ctx.config.cross.comparator == ComparatorKind::tree) {
-    SC_THREAD(tree_collect_thread);
-    SC_THREAD(tree_merge_thread);
+    RAYCROSS_THREAD(Comparator, tree_collect_thread);
+    RAYCROSS_THREAD(Comparator, tree_merge_thread);
   } else {
-    SC_THREAD(sequential_thread);
+    RAYCROSS_THREAD(Comparator, sequential_thread);
   }
   if (ctx.tracer) {
     const std::string base = this->name();
@@ -60,7 +61,7 @@ void Comparator::group_resolved(std::uint32_t ray, bool last_of_ray, const Neare
 void Comparator::resolve_without_groups() {
   // No result will ever arrive: the rays are resolved by D1's K_gr = 0 alone.
   const Cycles d1 = static_cast<Cycles>(m_ctx.config.cross.d1_latency);
-  if (d1 > 0) wait(m_ctx.cycles(d1));
+  if (d1 > 0) wait(m_ctx.until(d1));
   for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
     m_outcomes.results[ray] = NearestHit{};
     m_outcomes.resolved_at[ray] = m_ctx.now();
@@ -83,7 +84,7 @@ void Comparator::sequential_thread() {
       const std::uint64_t n = std::min(kpr, objects - first);
       for (std::uint64_t j = 0; j < n; ++j) {
         const ObjectResult r = take(static_cast<std::size_t>(j), ray, first + j);
-        wait(m_ctx.cycles(cmp));
+        wait(m_ctx.until(cmp));
         stats.busy += cmp;
         ++stats.items;
         offer(best, static_cast<std::int64_t>(first + j), r.result);
@@ -117,7 +118,7 @@ void Comparator::tree_collect_thread() {
       const Cycles before = m_ctx.now();
       m_tree.write(group);
       stats.stall_out += m_ctx.now() - before;
-      wait(m_ctx.cycles(1));  // one group enters the tree per cycle
+      wait(m_ctx.until(1));  // one group enters the tree per cycle
       ++stats.busy;
     }
   }
@@ -128,7 +129,7 @@ void Comparator::tree_merge_thread() {
   for (;;) {
     const GroupMin group = m_tree.read();
     const Cycles now = m_ctx.now();
-    if (group.ready > now) wait(m_ctx.cycles(group.ready - now));
+    if (group.ready > now) wait(m_ctx.until(group.ready - now));
     merge_later(best, group.best);
     show(best);
     group_resolved(group.ray, group.last_of_ray, best);

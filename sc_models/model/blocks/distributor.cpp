@@ -1,5 +1,7 @@
 #include "model/blocks/distributor.h"
 
+#include "model/systemc.h"
+
 #include "datapath/comparator_core.h"
 
 namespace raycross {
@@ -10,8 +12,7 @@ Distributor::Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
       job_out("job_out", static_cast<std::size_t>(ctx.plan.lanes)),
       m_ctx(ctx),
       m_group_slots(group_slots) {
-  SC_HAS_PROCESS(Distributor);
-  SC_THREAD(thread);
+  RAYCROSS_THREAD(Distributor, thread);
   if (ctx.tracer) {
     ctx.tracer->add(m_group, std::string(this->name()) + ".group");
     ctx.tracer->add(m_object, std::string(this->name()) + ".object");
@@ -27,7 +28,7 @@ void Distributor::thread() {
   const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
   const std::uint64_t objects = m_ctx.scene.objects.size();
 
-  if (d1 > 0) wait(m_ctx.cycles(d1));
+  if (d1 > 0) wait(m_ctx.until(d1));
   stats.busy += d1;
   groups = group_count(objects, kpr);
 
@@ -39,7 +40,7 @@ void Distributor::thread() {
         m_group_slots->wait();
         stats.stall_out += m_ctx.now() - before;
       }
-      if (overhead > 0) wait(m_ctx.cycles(overhead));
+      if (overhead > 0) wait(m_ctx.until(overhead));
       stats.busy += overhead;
       m_group.set(static_cast<std::int64_t>(global_group));
       const std::uint64_t first = g * kpr;
@@ -47,7 +48,7 @@ void Distributor::thread() {
       unsigned sent_this_cycle = 0;
       for (std::uint64_t j = 0; j < n; ++j) {
         if (sent_this_cycle == width) {
-          wait(m_ctx.cycles(1));
+          wait(m_ctx.until(1));
           ++stats.busy;
           sent_this_cycle = 0;
         }
@@ -62,7 +63,7 @@ void Distributor::thread() {
         ++sent_this_cycle;
         ++stats.items;
       }
-      wait(m_ctx.cycles(1));  // the group's last dispatch cycle
+      wait(m_ctx.until(1));  // the group's last dispatch cycle
       ++stats.busy;
     }
   }

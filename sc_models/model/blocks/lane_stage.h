@@ -20,6 +20,7 @@
 #include "model/block_stats.h"
 #include "model/model_context.h"
 #include "model/stat_fifo.h"
+#include "model/systemc.h"
 #include "model/transactions.h"
 
 namespace raycross {
@@ -47,12 +48,11 @@ class LaneStage : public sc_core::sc_module {
         m_ctx(ctx),
         m_pipelined(pipelined),
         m_in_flight(pipelined ? static_cast<int>(pipeline_slots) : 1) {
-    SC_HAS_PROCESS(LaneStage);
     if (pipelined) {
-      SC_THREAD(accept_thread);
-      SC_THREAD(emit_thread);
+      RAYCROSS_THREAD(LaneStage, accept_thread);
+      RAYCROSS_THREAD(LaneStage, emit_thread);
     } else {
-      SC_THREAD(sequential_thread);
+      RAYCROSS_THREAD(LaneStage, sequential_thread);
     }
     if (traced) {
       m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");
@@ -78,11 +78,11 @@ class LaneStage : public sc_core::sc_module {
       m_object.set(input_object(input));
       const Timed r = process(input);
       if (r.wait > 0) {
-        wait(m_ctx.cycles(r.wait));
+        wait(m_ctx.until(r.wait));
         stats.wait_rom += r.wait;
       }
       m_busy.set(true);
-      wait(m_ctx.cycles(r.latency - r.wait));
+      wait(m_ctx.until(r.latency - r.wait));
       stats.busy += r.latency - r.wait;
       m_busy.set(false);
       const Cycles before = m_ctx.now();
@@ -101,7 +101,7 @@ class LaneStage : public sc_core::sc_module {
       m_in_flight.write({r.value, before + r.latency});
       stats.stall_out += m_ctx.now() - before;
       m_busy.set(++m_inside > 0);
-      wait(m_ctx.cycles(r.interval));
+      wait(m_ctx.until(r.interval));
       stats.busy += r.interval;
     }
   }
@@ -112,7 +112,7 @@ class LaneStage : public sc_core::sc_module {
       const InFlight item = m_in_flight.read();
       const Cycles leave = std::max(item.ready, next_slot);
       const Cycles now = m_ctx.now();
-      if (leave > now) wait(m_ctx.cycles(leave - now));
+      if (leave > now) wait(m_ctx.until(leave - now));
       out.write(item.value);
       next_slot = m_ctx.now() + 1;
       m_busy.set(--m_inside > 0);

@@ -11,21 +11,20 @@ std::size_t mtr2_slots(const ModelContext& ctx) {
 }
 }  // namespace
 
-Mtr2::Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
-           bool traced)
+Mtr2::Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced)
     : LaneStage(name, ctx, ctx.config.mtr2.pipelined, mtr2_slots(ctx), traced),
-      m_rom(rom),
+      rom("rom"),
       m_lane(lane) {}
 
 Mtr2::Timed Mtr2::process(const ObjectJob& job) {
-  const Cycles now = m_ctx.now();
-  const Cycles data_ready = m_rom.read(m_lane, m_ctx.timing.rom_reads_per_object);
+  const Cycles now = m_ctx.now();  // still this cycle after a shared ROM's arbitration
+  const Cycles data_ready = rom->read(m_lane, m_ctx.timing.rom_reads_per_object);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
   // Cycles until the last read is granted: waiting for ports, not computing. A pipelined MTR2
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
   const bool pipelined = m_ctx.config.mtr2.pipelined;
-  return {{job, mtr2_matrix(m_ctx.datapath.matrix, m_rom.lookup(job.object))},
+  return {{job, mtr2_matrix(m_ctx.datapath.matrix, rom->lookup(job.object))},
           latency,
           pipelined ? 1 : latency,
           pipelined ? 0 : granted_after};

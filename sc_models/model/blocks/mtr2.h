@@ -17,13 +17,13 @@ namespace raycross {
 
 class Mtr2 : public LaneStage<ObjectJob, MatrixJob>, public ResourceReporter {
  public:
-  Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
-       bool traced);
+  Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced);
   ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
+
+  sc_core::sc_port<RomReadIf> rom;  // the shared sin/cos ROM
 
  private:
   Timed process(const ObjectJob& job) override;
-  Rom& m_rom;
   std::size_t m_lane;
 };
 

@@ -1,16 +1,17 @@
 #include "model/blocks/rom.h"
 
+#include "model/systemc.h"
+
 #include <algorithm>
 
 namespace raycross {
 
 Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
     : sc_core::sc_module(name), m_ctx(ctx) {
-  SC_HAS_PROCESS(Rom);
-  if (m_ctx.timing.rom_ports > 0) SC_THREAD(arbiter_thread);
+  if (m_ctx.timing.rom_ports > 0) RAYCROSS_THREAD(Rom, arbiter_thread);
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
-    SC_THREAD(trace_thread);
+    RAYCROSS_THREAD(Rom, trace_thread);
   }
 }
 
@@ -22,7 +23,8 @@ Cycles Rom::read(std::size_t lane, unsigned reads) {
     return m_ctx.now() + m_ctx.timing.rom_latency;
   }
   Request request{lane, reads, 0};
-  if (m_pending.empty()) m_requested.notify(sc_core::SC_ZERO_TIME);
+  // Half a cycle on: every lane that asks in this cycle has asked by then.
+  if (m_pending.empty()) m_arbitrate.notify(sc_core::sc_time::from_value(m_ctx.period.value() / 2));
   m_pending.push_back(&request);
   wait(m_granted);
   return request.ready;
@@ -30,10 +32,8 @@ Cycles Rom::read(std::size_t lane, unsigned reads) {
 
 void Rom::arbiter_thread() {
   for (;;) {
-    wait(m_requested);
-    // Let every process that still runs in this cycle ask first, so that the grants do not
-    // depend on the order in which the kernel happens to run the lanes.
-    while (sc_core::sc_pending_activity_at_current_time()) wait(sc_core::SC_ZERO_TIME);
+    wait(m_arbitrate);
+    // In lane order, whatever order the kernel ran the lanes in.
     std::sort(m_pending.begin(), m_pending.end(),
               [](const Request* a, const Request* b) { return a->lane < b->lane; });
     const Cycles now = m_ctx.now();
@@ -92,11 +92,11 @@ void Rom::trace_thread() {
     const auto first = m_trace_plan.begin();
     if (first->first > now) {
       m_ports_in_use.set(0);
-      wait(m_ctx.cycles(first->first - now));
+      wait(m_ctx.until(first->first - now));
       continue;
     }
     m_ports_in_use.set(first->second);
-    wait(m_ctx.cycles(1));
+    wait(m_ctx.until(1));
   }
 }
 

@@ -6,8 +6,10 @@
 // Lanes asking in the same cycle contend and are served in lane order (lane 0 first);
 // reads that do not fit go to the next cycles with a free port, after those already granted.
 // `rom.ports` = 0 gives every lane a private three-port ROM: no contention.
-// Arbitration runs once per cycle in which someone asks, after every request of that cycle is
-// in, and books a grant calendar: no process wakes on idle cycles.
+// Arbitration runs once per cycle in which someone asks, half a cycle after the requests (the
+// kernel counts two ticks a cycle, model_context.h), when every request of that cycle is in
+// whatever order the kernel ran the lanes; it books a grant calendar, so no process wakes on
+// idle cycles. The lanes' MTR2s reach the ROM through a port on RomReadIf.
 #pragma once
 
 #include <cstdint>
@@ -29,15 +31,23 @@ struct RomStats {
   std::uint64_t max_wait = 0;
 };
 
-class Rom : public sc_core::sc_module, public ResourceReporter {
+// What MTR2 asks of the ROM.
+class RomReadIf : public virtual sc_core::sc_interface {
+ public:
+  // Called from a lane's thread at the start of a cycle: asks for `reads` reads in that cycle
+  // and returns, within it, the cycle at which the last one's data is ready (at least one
+  // cycle later: rom.latency >= 1).
+  virtual Cycles read(std::size_t lane, unsigned reads) = 0;
+  // The (sin, cos) pairs the reads return for an object.
+  virtual const PoseSinCos& lookup(std::uint32_t object) const = 0;
+};
+
+class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter {
  public:
   Rom(sc_core::sc_module_name name, const ModelContext& ctx);
 
-  // Called from a lane's thread: asks for `reads` reads in the current cycle and returns, in
-  // the same cycle, the cycle at which the last one's data is ready.
-  Cycles read(std::size_t lane, unsigned reads);
-  // The (sin, cos) pairs the reads return for an object.
-  const PoseSinCos& lookup(std::uint32_t object) const { return m_ctx.lookups[object]; }
+  Cycles read(std::size_t lane, unsigned reads) override;
+  const PoseSinCos& lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
 
   RomStats stats;
   ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }
@@ -58,7 +68,7 @@ class Rom : public sc_core::sc_module, public ResourceReporter {
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
   std::vector<Request*> m_pending;  // requests of the current cycle
-  sc_core::sc_event m_requested, m_granted, m_booked;
+  sc_core::sc_event m_arbitrate, m_granted, m_booked;
   Traced<std::uint32_t> m_ports_in_use;
 };
 

@@ -105,9 +105,10 @@ struct Mtr2Harness {
         src("src", b.context(), b.jobs(n), src_pace),
         in_fifo("in_fifo", 1),
         out_fifo("out_fifo", 1),
-        mtr2("mtr2", b.context(), rom, 0, false),
+        mtr2("mtr2", b.context(), 0, false),
         sink("sink", b.context(), sink_pace) {
     src.out(in_fifo);
+    mtr2.rom(rom);
     mtr2.in(in_fifo);
     mtr2.out(out_fifo);
     sink.in(out_fifo);

@@ -96,18 +96,26 @@ TEST(SinCosRomIdeal, ReadsExactValues) {
 // Each requester asks for `reads` reads at a given cycle and records when its data is ready.
 class Requester : public sc_core::sc_module {
  public:
+  // `deltas`: delta cycles to let pass in cycle `at` before asking, as a lane woken by a FIFO
+  // write later in the cycle would.
   Requester(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
-            std::uint64_t at, unsigned reads)
-      : sc_core::sc_module(name), m_ctx(ctx), m_rom(rom), m_lane(lane), m_at(at), m_reads(reads) {
-    SC_HAS_PROCESS(Requester);
-    SC_THREAD(thread);
+            std::uint64_t at, unsigned reads, int deltas = 0)
+      : sc_core::sc_module(name),
+        m_ctx(ctx),
+        m_rom(rom),
+        m_lane(lane),
+        m_at(at),
+        m_reads(reads),
+        m_deltas(deltas) {
+    RAYCROSS_THREAD(Requester, thread);
   }
   std::uint64_t ready = 0;
   std::uint64_t asked_at = 0;
 
  private:
   void thread() {
-    wait(m_ctx.cycles(m_at));
+    wait(m_ctx.until(m_at));
+    for (int d = 0; d < m_deltas; ++d) wait(sc_core::SC_ZERO_TIME);
     asked_at = m_ctx.now();
     ready = m_rom.read(m_lane, m_reads);
     EXPECT_EQ(m_ctx.now(), asked_at) << "a read request takes no simulated time";
@@ -117,6 +125,7 @@ class Requester : public sc_core::sc_module {
   std::size_t m_lane;
   std::uint64_t m_at;
   unsigned m_reads;
+  int m_deltas;
 };
 
 Config rom_config(int ports, int latency) {
@@ -149,6 +158,21 @@ TEST(RomModule, LanesAskingInOneCycleAreServedInLaneOrder) {
   EXPECT_EQ(rom.stats.reads, 9u);
   EXPECT_EQ(rom.stats.wait_cycles, (0u + 0 + 1) + (1 + 2 + 2) + (3 + 3 + 4));
   EXPECT_EQ(rom.stats.max_wait, 4u);
+}
+
+// Lane order holds however late in the cycle (in delta cycles) a lane asks: the arbitration
+// waits for the cycle's requests without polling the kernel.
+TEST(RomModule, LanesAskingLaterInTheSameCycleStillComeFirstInLaneOrder) {
+  RomBench b(2);
+  Rom rom("rom", b.ctx);
+  Requester r2("r2", b.ctx, rom, 2, 10, 3, 0);
+  Requester r1("r1", b.ctx, rom, 1, 10, 3, 5);
+  Requester r0("r0", b.ctx, rom, 0, 10, 3, 20);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(r0.ready, 11u + 2);
+  EXPECT_EQ(r1.ready, 12u + 2);
+  EXPECT_EQ(r2.ready, 14u + 2);
+  EXPECT_EQ(r0.asked_at, 10u);
 }
 
 TEST(RomModule, LaterRequestsQueueBehindEarlierGrants) {

@@ -19,6 +19,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Boost REQUIRED)
+find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(PNG REQUIRED)
 
 # Warnings and sanitizers travel with the targets, not through global flags.
 add_library(raycross_options INTERFACE)
@@ -64,16 +67,25 @@ raycross_layer(input KERNEL_FREE
   SOURCES sc_models/input/config.cpp sc_models/input/scene.cpp
           sc_models/input/builtin_prototypes.cpp
   LINK raycross::datapath)
+# Mesh models as scenes: Assimp's reading, Qhull's hulls, poses from node transforms.
+raycross_layer(import KERNEL_FREE
+  SOURCES sc_models/import/pose.cpp sc_models/import/convex_hull.cpp
+          sc_models/import/decomposition.cpp sc_models/import/model_import.cpp
+  LINK raycross::input assimp::assimp Qhull::qhull_r)
 # The golden model, the exact reference and the error metrics.
 raycross_layer(reference KERNEL_FREE
   SOURCES sc_models/reference/reference.cpp sc_models/reference/exact_reference.cpp
           sc_models/reference/error_metrics.cpp
   LINK raycross::input Boost::headers)
+# A camera run's pictures (PNG): shading, depth, objects, and the error against the exact one.
+raycross_layer(picture KERNEL_FREE
+  SOURCES sc_models/picture/png_image.cpp sc_models/picture/pictures.cpp
+  LINK raycross::reference PNG::PNG)
 # Timing, elaboration, resources and costs, bottleneck bounds.
 raycross_layer(architecture KERNEL_FREE
   SOURCES sc_models/architecture/timing.cpp sc_models/architecture/elaboration.cpp
           sc_models/architecture/resources.cpp sc_models/architecture/bottleneck.cpp
-  LINK raycross::reference)
+  LINK raycross::picture)
 # The SystemC model: the top, CROSS, the lanes, tracing, and model/blocks (the paper's blocks).
 raycross_layer(model
   SOURCES sc_models/model/tracing.cpp sc_models/model/lane.cpp sc_models/model/cross.cpp
@@ -85,12 +97,13 @@ raycross_layer(model
 raycross_layer(engine
   SOURCES sc_models/engine/fast_engine.cpp
   LINK raycross::model)
-# The commands: run, sweep, scene, stability.
+# The commands: run, sweep, scene, import, stability.
 raycross_layer(cli
   SOURCES sc_models/cli/run.cpp sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
           sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
-          sc_models/cli/scene_command.cpp sc_models/cli/stability.cpp
-  LINK raycross::engine)
+          sc_models/cli/scene_command.cpp sc_models/cli/import_command.cpp
+          sc_models/cli/stability.cpp
+  LINK raycross::engine raycross::import)
 
 add_executable(raycross sc_models/cli/main.cpp)
 target_link_libraries(raycross PRIVATE raycross::cli CLI11::CLI11)

@@ -33,8 +33,11 @@ for arg in "$@"; do
   esac
 done
 
+# Assimp reads mesh models, Qhull finds their hulls, libpng writes the pictures; Embree 3 is the
+# tests' independent ray-tracing oracle, and assimp-testmodels the real models they import.
 packages=(build-essential cmake ninja-build pkg-config libsystemc-dev libglm-dev
-          libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libboost-dev)
+          libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libboost-dev
+          libassimp-dev libqhull-dev libpng-dev libembree-dev assimp-testmodels)
 # clang 14 is Debian 12's; libclang-rt-14-dev holds -fsanitize=fuzzer's runtime, llvm the
 # symbolizer that puts file and line into sanitizer reports.
 if [ "$fuzz" -eq 1 ]; then

@@ -1,4 +1,4 @@
-// raycross: the command line (docs/format.md): run, sweep, scene, stability.
+// raycross: the command line (docs/format.md): run, sweep, scene, import, stability.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <systemc>
 
+#include "cli/import_command.h"
 #include "cli/run.h"
 #include "cli/scene_command.h"
 #include "cli/stability.h"
@@ -130,6 +131,25 @@ int sc_main(int argc, char* argv[]) {
           "YAML of the same name that reads it; numbers in their shortest exact form.\n") +
       kExitCodes + ".");
 
+  raycross::ImportCommandOptions import;
+  CLI::App* import_cmd = app.add_subcommand(
+      "import", "a mesh model (OBJ, PLY, STL, OFF, glTF/GLB) as a scene of convex prototypes");
+  import_cmd->add_option("model", import.model_path, "the model file")->required();
+  import_cmd->add_option("--out", import.out_path, "the scene YAML to write")->required();
+  import_cmd->add_option("--camera", import.camera, "add a camera of W,H pixels framing the model");
+  import_cmd
+      ->add_option("--decompose", import.decompose,
+                   "hull: each part's convex hull (default); acd: an approximate convex "
+                   "decomposition by CoACD (Python)")
+      ->check(CLI::IsMember({"hull", "acd"}));
+  import_cmd->add_option("--report", import.report_path,
+                         "also write a JSON report (parts, prototypes, faces, skipped parts)");
+  import_cmd->footer(
+      std::string(
+          "Writes --out, a scene YAML with its objects inline, whole or not at all; prints a\n"
+          "summary, and each skipped part and warning on stderr. See docs/import.md.\n") +
+      kExitCodes + ".");
+
   raycross::StabilityOptions stability;
   stability.catalogue = data_path("scenes/stiff/cases.yaml");
   CLI::App* stability_cmd =
@@ -192,6 +212,15 @@ int sc_main(int argc, char* argv[]) {
       return raycross::sweep_command(sweep, std::cout, std::cerr);
     }
     if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);
+    if (*import_cmd) {
+      // CoACD's interpreter: RAYCROSS_PYTHON, else the repository's .venv, else python3.
+      if (const char* python = std::getenv("RAYCROSS_PYTHON"); python != nullptr && *python)
+        import.python = python;
+      else if (const std::string venv = data_path(".venv/bin/python");
+               std::filesystem::exists(venv))
+        import.python = venv;
+      return raycross::import_command(import, std::cout, std::cerr);
+    }
     if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
   } catch (const raycross::InputError& e) {
     std::cerr << e.message() << "\n";

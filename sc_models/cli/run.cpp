@@ -19,6 +19,7 @@
 #include "engine/fast_engine.h"
 #include "input/scene.h"
 #include "model/top.h"
+#include "picture/pictures.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
@@ -444,6 +445,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
 
     json stats = collect_stats(measured, ctx, config, scene, sb, o.config_path, o.scene_path);
     stats["error"] = std::move(error);
+    stats["pictures"] = write_pictures(dir, ctx.config, scene, ctx.lookups, measured.outcomes.results);
     stats["scene_load_seconds"] = load_seconds;
     stats["simulation_seconds"] = sim_seconds;
     stats["reference_seconds"] = reference_seconds;

@@ -41,4 +41,9 @@ Scene load_scene_text(const std::string& yaml_text, const std::string& file,
 std::string scene_yaml_with_table(const Scene& scene, const std::string& table_name);
 std::string object_table_csv(const Scene& scene);
 
+// The scene as one YAML file with its objects inline, each line of `comment` as a `#` line at
+// its top: loading it gives the same scene bit for bit (numbers in shortest round-trip form).
+// Prototype names must be plain YAML words ([A-Za-z0-9_]).
+std::string scene_yaml(const Scene& scene, const std::string& comment);
+
 }  // namespace raycross

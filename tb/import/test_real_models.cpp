@@ -21,6 +21,7 @@ namespace {
 struct NodeUse {
   unsigned mesh;
   std::vector<glm::dvec3> world;  // the mesh's vertices used by faces, in the world
+  double bound = 0.0;  // how far a shared prototype may move them: kInstanceTolerance's effect
 };
 
 // In double, so that the test's own rounding stays below the tolerance it checks.
@@ -36,11 +37,16 @@ void walk(const aiScene* s, const aiNode* n, glm::dmat4 m, std::vector<NodeUse>&
   m = m * to_double(n->mTransformation);
   for (unsigned i = 0; i < n->mNumMeshes; ++i) {
     const aiMesh* mesh = s->mMeshes[n->mMeshes[i]];
-    NodeUse use{n->mMeshes[i], {}};
+    NodeUse use{n->mMeshes[i], {}, 0.0};
+    double frobenius = 0.0;
+    for (int c = 0; c < 3; ++c) frobenius += glm::dot(glm::dvec3(m[c]), glm::dvec3(m[c]));
     for (unsigned f = 0; f < mesh->mNumFaces; ++f)
       for (unsigned k = 0; k < mesh->mFaces[f].mNumIndices; ++k) {
         const aiVector3D& v = mesh->mVertices[mesh->mFaces[f].mIndices[k]];
         use.world.push_back(glm::dvec3(m * glm::dvec4(v.x, v.y, v.z, 1.0)));
+        // |(R B - A) v| <= kInstanceTolerance |A|_F |v| (model_import.h).
+        use.bound = std::max(use.bound, kInstanceTolerance * std::sqrt(frobenius) *
+                                            glm::length(glm::dvec3(v.x, v.y, v.z)));
       }
     out.push_back(std::move(use));
   }
@@ -78,8 +84,8 @@ TEST_P(RealModel, ImportsWithEveryVertexInsideItsObjectAndRuns) {
       lo = glm::min(lo, w);
       hi = glm::max(hi, w);
     }
-    // Instances may share a prototype to kInstanceTolerance; the models here stay within 1e-8.
-    const double tol = 1e-8 * glm::length(hi - lo);
+    // The format's own tolerance (1e-9 of the size), plus what sharing a prototype may move.
+    const double tol = 1e-9 * glm::length(hi - lo) + use.bound;
     const std::string prefix = "m" + std::to_string(use.mesh);
     for (const Object& object : scene.objects) {
       const std::string& name = scene.prototypes[object.prototype].name;

@@ -55,8 +55,9 @@ int import_command(const ImportCommandOptions& c, std::ostream& out, std::ostrea
       o.python = c.python.empty() ? "python3" : c.python;
       if (const std::string why = acd_unavailable(o.python); !why.empty())
         throw InputError("--decompose acd", 0,
-                         why + "; CoACD is a Python package: python3 -m pip install coacd, or "
-                               "point RAYCROSS_PYTHON at an interpreter that has it");
+                         why +
+                             "; CoACD is a Python package: python3 -m pip install coacd, or "
+                             "point RAYCROSS_PYTHON at an interpreter that has it");
     } else if (c.decompose != "hull") {
       throw InputError("--decompose " + c.decompose, 0, "expected hull or acd");
     }

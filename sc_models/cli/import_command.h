@@ -10,8 +10,8 @@ namespace raycross {
 
 struct ImportCommandOptions {
   std::string model_path;
-  std::string out_path;     // the scene YAML
-  std::string camera;       // "W,H", or empty: no camera
+  std::string out_path;  // the scene YAML
+  std::string camera;    // "W,H", or empty: no camera
   std::string decompose = "hull";
   std::string report_path;  // JSON report; empty: none
   std::string python;       // the interpreter with CoACD (--decompose acd)

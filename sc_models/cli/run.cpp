@@ -445,7 +445,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
 
     json stats = collect_stats(measured, ctx, config, scene, sb, o.config_path, o.scene_path);
     stats["error"] = std::move(error);
-    stats["pictures"] = write_pictures(dir, ctx.config, scene, ctx.lookups, measured.outcomes.results);
+    stats["pictures"] =
+        write_pictures(dir, ctx.config, scene, ctx.lookups, measured.outcomes.results);
     stats["scene_load_seconds"] = load_seconds;
     stats["simulation_seconds"] = sim_seconds;
     stats["reference_seconds"] = reference_seconds;

@@ -17,8 +17,8 @@ namespace raycross {
 namespace {
 
 struct Facet {
-  glm::dvec3 normal;  // outward unit normal
-  double offset;      // normal . x + offset = 0 on the facet's plane
+  glm::dvec3 normal;      // outward unit normal
+  double offset;          // normal . x + offset = 0 on the facet's plane
   std::vector<int> loop;  // input point indices, counter-clockwise from outside
 };
 
@@ -27,7 +27,8 @@ glm::dvec3 newell(const std::vector<glm::dvec3>& p, const std::vector<int>& loop
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const glm::dvec3& a = p[loop[i]];
     const glm::dvec3& b = p[loop[(i + 1) % loop.size()]];
-    n += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    n +=
+        glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
   }
   return n;
 }

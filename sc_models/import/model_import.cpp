@@ -7,9 +7,9 @@
 #include <map>
 #include <tuple>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
@@ -56,8 +56,8 @@ void collect_instances(const aiNode* node, const glm::dmat4& parent, std::vector
   if (node == nullptr || depth > 1000) return;  // Assimp refuses cycles; a bound all the same
   const glm::dmat4 global = parent * to_glm(node->mTransformation);
   for (unsigned i = 0; i < node->mNumMeshes; ++i)
-    out.push_back({node->mMeshes[i], glm::dmat3(global), glm::dvec3(global[3]),
-                   node->mName.C_Str()});
+    out.push_back(
+        {node->mMeshes[i], glm::dmat3(global), glm::dvec3(global[3]), node->mName.C_Str()});
   for (unsigned c = 0; c < node->mNumChildren; ++c)
     collect_instances(node->mChildren[c], global, out, depth + 1);
 }
@@ -109,8 +109,8 @@ PartMesh part_mesh(const aiMesh* mesh) {
       }
     }
     for (unsigned i = 1; i + 1 < face.mNumIndices; ++i)
-      part.triangles.push_back({point(face.mIndices[0]), point(face.mIndices[i]),
-                                point(face.mIndices[i + 1])});
+      part.triangles.push_back(
+          {point(face.mIndices[0]), point(face.mIndices[i]), point(face.mIndices[i + 1])});
   }
   if (part.triangles.empty())
     part.error = "it has no faces (" + std::to_string(mesh->mNumVertices) +
@@ -175,8 +175,8 @@ void frame(Scene& scene, const ImportOptions& o, const glm::dvec3& lo, const glm
     front[(u + 2) % 3] = 1.0;
     const glm::dvec3 side = glm::cross(up, front);
     const double az = 30.0 * kPi / 180.0, el = 20.0 * kPi / 180.0;
-    const glm::dvec3 dir = std::cos(el) * (std::cos(az) * front + std::sin(az) * side) +
-                           std::sin(el) * up;
+    const glm::dvec3 dir =
+        std::cos(el) * (std::cos(az) * front + std::sin(az) * side) + std::sin(el) * up;
     Camera cam;
     cam.fov_deg = 40.0;
     cam.width = o.camera_width;
@@ -232,9 +232,9 @@ ImportedModel import_model(const ImportOptions& o) {
 
   Assimp::Importer importer;
   // Triangles only (polygons split, points and lines kept apart), checked by Assimp itself.
-  const aiScene* model = importer.ReadFile(
-      file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                aiProcess_ValidateDataStructure);
+  const aiScene* model =
+      importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                  aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if (model == nullptr)
     throw InputError(file, 0, std::string("Assimp cannot read it: ") + importer.GetErrorString());
   if ((model->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || model->mRootNode == nullptr)
@@ -299,8 +299,7 @@ ImportedModel import_model(const ImportOptions& o) {
       points.reserve(part.points.size());
       for (const glm::dvec3& p : part.points) points.push_back(v.residual * p);
       std::string why;
-      const std::vector<std::vector<glm::dvec3>> pieces =
-          decompose(points, part.triangles, o, why);
+      const std::vector<std::vector<glm::dvec3>> pieces = decompose(points, part.triangles, o, why);
       if (!why.empty()) {
         report.skipped.push_back({label, why});
         continue;
@@ -331,7 +330,8 @@ ImportedModel import_model(const ImportOptions& o) {
           proto.faces.push_back(std::move(face));
         }
         if (const std::string objection = loader_objection(proto); !objection.empty()) {
-          report.skipped.push_back({piece_label, "its hull is not a valid prototype: " + objection});
+          report.skipped.push_back(
+              {piece_label, "its hull is not a valid prototype: " + objection});
           continue;
         }
         const auto index = static_cast<std::uint32_t>(scene.prototypes.size());

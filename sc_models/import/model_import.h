@@ -31,12 +31,12 @@ struct SkippedPart {
 
 struct ImportReport {
   std::string model;
-  std::string format;                     // the file's extension, lower case
-  std::size_t parts = 0;                  // mesh parts the model's nodes use
-  std::size_t instances = 0;              // node uses of those parts
-  std::size_t mirrored = 0;               // objects whose transform mirrors (det < 0)
-  std::vector<std::size_t> faces;         // per prototype, in the scene's order
-  std::vector<std::size_t> part_vertices; // vertices per part, for the report
+  std::string format;                      // the file's extension, lower case
+  std::size_t parts = 0;                   // mesh parts the model's nodes use
+  std::size_t instances = 0;               // node uses of those parts
+  std::size_t mirrored = 0;                // objects whose transform mirrors (det < 0)
+  std::vector<std::size_t> faces;          // per prototype, in the scene's order
+  std::vector<std::size_t> part_vertices;  // vertices per part, for the report
   std::vector<SkippedPart> skipped;
   // Parts that are open, non-manifold or inconsistently wound, with their edges not shared by
   // exactly two triangles: imported all the same (a hull needs only the vertices).

@@ -26,7 +26,8 @@ std::uint8_t byte(double v) {
 double shade(const Scene& scene, const std::vector<PoseSinCos>& lookups, const NearestHit& h,
              const Ray& ray) {
   const Object& o = scene.objects[static_cast<std::size_t>(h.object)];
-  const glm::dvec3& n = scene.prototypes[o.prototype].faces[static_cast<std::size_t>(h.face)].normal;
+  const glm::dvec3& n =
+      scene.prototypes[o.prototype].faces[static_cast<std::size_t>(h.face)].normal;
   const RotationMatrix d = mtr2_matrix(lookups[static_cast<std::size_t>(h.object)]);
   const glm::dvec3 world = n.x * d.row[0] + n.y * d.row[1] + n.z * d.row[2];  // D^T n
   const double facing = -glm::dot(glm::normalize(world), glm::normalize(ray.direction));
@@ -76,7 +77,8 @@ json write_pictures(const std::filesystem::path& dir, const Config& config, cons
       continue;
     }
     brightness[p] = shade(scene, lookups, r, scene.rays[p]);
-    image.set(p, byte(brightness[p] * 0.93), byte(brightness[p] * 0.90), byte(brightness[p] * 0.84));
+    image.set(p, byte(brightness[p] * 0.93), byte(brightness[p] * 0.90),
+              byte(brightness[p] * 0.84));
     const double span = t_max > t_min ? t_max - t_min : 1.0;
     const double near = std::isfinite(r.t) ? 1.0 - (r.t - t_min) / span : 0.0;
     const std::uint8_t g = byte(0.2 + 0.8 * near);

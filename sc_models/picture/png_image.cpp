@@ -10,8 +10,8 @@ namespace raycross {
 namespace {
 
 void append(png_structp png, png_bytep data, png_size_t length) {
-  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data),
-                                                         length);
+  static_cast<std::string*>(png_get_io_ptr(png))
+      ->append(reinterpret_cast<const char*>(data), length);
 }
 
 void no_flush(png_structp) {}
@@ -34,8 +34,8 @@ std::string png_bytes(const RgbImage& image) {
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y)
-    png_write_row(png, const_cast<png_bytep>(image.rgb.data() + static_cast<std::size_t>(y) *
-                                                                    image.width * 3));
+    png_write_row(png, const_cast<png_bytep>(image.rgb.data() +
+                                             static_cast<std::size_t>(y) * image.width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return bytes;

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
-#include <gtest/gtest.h>
 
 #include "import/pose.h"
 #include "input/scene.h"
@@ -55,8 +55,8 @@ inline std::string base64(const std::string& bytes) {
 }
 
 // Nodes listed in `roots` form the scene; others are reached as children.
-inline std::string gltf_text(const std::vector<TestMesh>& meshes, const std::vector<TestNode>& nodes,
-                             const std::vector<int>& roots) {
+inline std::string gltf_text(const std::vector<TestMesh>& meshes,
+                             const std::vector<TestNode>& nodes, const std::vector<int>& roots) {
   std::string buffer, views, accessors, mesh_json;
   int view = 0;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
@@ -70,21 +70,21 @@ inline std::string gltf_text(const std::vector<TestMesh>& meshes, const std::vec
     buffer.append(reinterpret_cast<const char*>(mesh.positions.data()), mesh.positions.size() * 12);
     const std::size_t idx_offset = buffer.size();
     buffer.append(reinterpret_cast<const char*>(mesh.indices.data()), mesh.indices.size() * 4);
-    views += std::string(views.empty() ? "" : ",") + "{\"buffer\":0,\"byteOffset\":" +
-             std::to_string(pos_offset) + ",\"byteLength\":" +
-             std::to_string(mesh.positions.size() * 12) + "},{\"buffer\":0,\"byteOffset\":" +
-             std::to_string(idx_offset) +
+    views += std::string(views.empty() ? "" : ",") +
+             "{\"buffer\":0,\"byteOffset\":" + std::to_string(pos_offset) +
+             ",\"byteLength\":" + std::to_string(mesh.positions.size() * 12) +
+             "},{\"buffer\":0,\"byteOffset\":" + std::to_string(idx_offset) +
              ",\"byteLength\":" + std::to_string(mesh.indices.size() * 4) + "}";
     const auto f = [](float v) { return std::to_string(v); };
-    accessors += std::string(accessors.empty() ? "" : ",") + "{\"bufferView\":" +
-                 std::to_string(view) + ",\"componentType\":5126,\"count\":" +
-                 std::to_string(mesh.positions.size()) + ",\"type\":\"VEC3\",\"min\":[" + f(lo.x) +
-                 "," + f(lo.y) + "," + f(lo.z) + "],\"max\":[" + f(hi.x) + "," + f(hi.y) + "," +
-                 f(hi.z) + "]},{\"bufferView\":" + std::to_string(view + 1) +
-                 ",\"componentType\":5125,\"count\":" + std::to_string(mesh.indices.size()) +
-                 ",\"type\":\"SCALAR\"}";
-    mesh_json += std::string(mesh_json.empty() ? "" : ",") +
-                 "{\"name\":\"part" + std::to_string(m) +
+    accessors +=
+        std::string(accessors.empty() ? "" : ",") + "{\"bufferView\":" + std::to_string(view) +
+        ",\"componentType\":5126,\"count\":" + std::to_string(mesh.positions.size()) +
+        ",\"type\":\"VEC3\",\"min\":[" + f(lo.x) + "," + f(lo.y) + "," + f(lo.z) + "],\"max\":[" +
+        f(hi.x) + "," + f(hi.y) + "," + f(hi.z) + "]},{\"bufferView\":" + std::to_string(view + 1) +
+        ",\"componentType\":5125,\"count\":" + std::to_string(mesh.indices.size()) +
+        ",\"type\":\"SCALAR\"}";
+    mesh_json += std::string(mesh_json.empty() ? "" : ",") + "{\"name\":\"part" +
+                 std::to_string(m) +
                  "\",\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(view) +
                  "},\"indices\":" + std::to_string(view + 1) + ",\"mode\":4}]}";
     view += 2;
@@ -109,8 +109,8 @@ inline std::string gltf_text(const std::vector<TestMesh>& meshes, const std::vec
   for (int r : roots) root_list += (root_list.empty() ? "" : ",") + std::to_string(r);
   return "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[" + root_list +
          "]}],\"nodes\":[" + node_json + "],\"meshes\":[" + mesh_json + "],\"accessors\":[" +
-         accessors + "],\"bufferViews\":[" + views + "],\"buffers\":[{\"byteLength\":" +
-         std::to_string(buffer.size()) +
+         accessors + "],\"bufferViews\":[" + views +
+         "],\"buffers\":[{\"byteLength\":" + std::to_string(buffer.size()) +
          ",\"uri\":\"data:application/octet-stream;base64," + base64(buffer) + "\"}]}\n";
 }
 

@@ -86,8 +86,8 @@ class EmbreeScene {
           tris.push_back({static_cast<unsigned>(f.loop[0]), static_cast<unsigned>(f.loop[k]),
                           static_cast<unsigned>(f.loop[k + 1])});
           const glm::dvec3& a = world[i][f.loop[0]];
-          m_facing[i].normals.push_back(glm::normalize(
-              glm::cross(world[i][f.loop[k]] - a, world[i][f.loop[k + 1]] - a)));
+          m_facing[i].normals.push_back(
+              glm::normalize(glm::cross(world[i][f.loop[k]] - a, world[i][f.loop[k + 1]] - a)));
         }
       RTCGeometry g = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -174,10 +174,10 @@ struct Agreement {
 
 // Runs the scene with `raycross run` and compares every ray with Embree.
 Agreement compare(const tb::TempDir& tmp, const std::string& scene_path, const std::string& what) {
-  const tb::Outcome run = tb::run_raycross(
-      {"run", "--config", tb::source_path("configs/default.yaml"), "--scene", scene_path, "--out",
-       (tmp / "run").string(), "--set", "error.rays=0"},
-      tmp);
+  const tb::Outcome run =
+      tb::run_raycross({"run", "--config", tb::source_path("configs/default.yaml"), "--scene",
+                        scene_path, "--out", (tmp / "run").string(), "--set", "error.rays=0"},
+                       tmp);
   EXPECT_EQ(run.status, 0) << run.err;
   const std::vector<Result> project = read_results(tb::slurp(tmp / "run" / "results.csv"));
   const Scene scene = load_scene(scene_path);
@@ -189,9 +189,8 @@ Agreement compare(const tb::TempDir& tmp, const std::string& scene_path, const s
     const Ray& ray = scene.rays[k];
     const Result e = embree.trace(ray.origin, ray.direction);
     const glm::dvec3 dir = glm::normalize(ray.direction);
-    const glm::dvec3 u = glm::normalize(glm::cross(dir, std::abs(dir.x) < 0.9
-                                                             ? glm::dvec3(1, 0, 0)
-                                                             : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 u = glm::normalize(
+        glm::cross(dir, std::abs(dir.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
     const glm::dvec3 w = glm::cross(dir, u);
     bool close = false;
     for (const glm::dvec3& side : {u, -u, w, -w}) {
@@ -209,8 +208,9 @@ Agreement compare(const tb::TempDir& tmp, const std::string& scene_path, const s
     ++a.compared;
     const Result& p = project[k];
     a.hits += p.hit ? 1 : 0;
-    const bool same = p.hit == e.hit && (!p.hit || (p.object == e.object &&
-                                                    std::abs(p.t - e.t) <= kTAgreement * p.t));
+    const bool same =
+        p.hit == e.hit &&
+        (!p.hit || (p.object == e.object && std::abs(p.t - e.t) <= kTAgreement * p.t));
     if (!same) {
       ++a.disagree;
       ADD_FAILURE() << what << " ray " << k << ": raycross " << p.hit << " object " << p.object
@@ -233,9 +233,8 @@ TEST_P(EmbreeOnRealModel, AgreesOnEveryRayNotTooCloseToCall) {
   ASSERT_TRUE(tb::fs::exists(model.source))
       << model.source << " is missing: tools/setup.sh installs assimp-testmodels";
   tb::TempDir tmp;
-  const tb::Outcome o = tb::run_raycross({"import", model.source, "--out",
-                                          (tmp / "scene.yaml").string(), "--camera", "64,48"},
-                                         tmp);
+  const tb::Outcome o = tb::run_raycross(
+      {"import", model.source, "--out", (tmp / "scene.yaml").string(), "--camera", "64,48"}, tmp);
   ASSERT_EQ(o.status, 0) << o.err;
   const Agreement a = compare(tmp, (tmp / "scene.yaml").string(), model.name);
   EXPECT_EQ(a.disagree, 0u);

@@ -65,7 +65,8 @@ struct Imported {
 
 Imported import(const TempDir& tmp, const std::string& model, std::vector<std::string> extra = {}) {
   Imported r;
-  std::vector<std::string> args = {"import", model, "--out", (tmp / "scene.yaml").string(),
+  std::vector<std::string> args = {"import",   model,
+                                   "--out",    (tmp / "scene.yaml").string(),
                                    "--report", (tmp / "report.json").string()};
   args.insert(args.end(), extra.begin(), extra.end());
   r.outcome = tb::run_raycross(args, tmp);
@@ -93,10 +94,10 @@ TEST(Import, AnObjBoxIsOnePrototypeOfSixFacesInItsOwnCoordinates) {
   EXPECT_EQ(r.report["faces"]["max"], 6);
   EXPECT_EQ(r.scene.rays.size(), 3u);  // no --camera: three rays through the centre
   // The rays through the centre hit it; the run accepts the scene.
-  const Outcome run = tb::run_raycross({"run", "--config", tb::source_path("configs/default.yaml"),
-                                        "--scene", (tmp / "scene.yaml").string(), "--out",
-                                        (tmp / "run").string(), "--strict-exact"},
-                                       tmp);
+  const Outcome run = tb::run_raycross(
+      {"run", "--config", tb::source_path("configs/default.yaml"), "--scene",
+       (tmp / "scene.yaml").string(), "--out", (tmp / "run").string(), "--strict-exact"},
+      tmp);
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(tb::slurp(tmp / "run" / "results.csv").find("\n0,1,0,"), std::string::npos);
 }
@@ -112,9 +113,12 @@ TEST(Import, SharedMeshesScaledRotatedAndMirroredNodes) {
   std::vector<tb::TestNode> nodes(7);
   nodes[0] = {0, move({5, 0, 0}) * rotation(30, {0, 0, 1}), {}};
   nodes[1] = {0, move({-5, 1, 2}) * rotation(70, {1, 2, 3}), {}};
-  nodes[2] = {0, move({0, 8, 0}) * rotation(-20, {0, 1, 0}) *
-                     glm::scale(glm::dmat4(1.0), glm::dvec3(2, 1, 1)), {}};  // its own prototype
-  nodes[3] = {1, move({0, -6, 0}) * glm::scale(glm::dmat4(1.0), glm::dvec3(-1, 1, 1)), {}};  // mirror
+  nodes[2] = {
+      0,
+      move({0, 8, 0}) * rotation(-20, {0, 1, 0}) * glm::scale(glm::dmat4(1.0), glm::dvec3(2, 1, 1)),
+      {}};  // its own prototype
+  nodes[3] = {
+      1, move({0, -6, 0}) * glm::scale(glm::dmat4(1.0), glm::dvec3(-1, 1, 1)), {}};  // mirror
   nodes[4] = {-1, move({0, 0, 10}) * rotation(90, {0, 0, 1}), {5}};  // a parent without a mesh
   nodes[5] = {1, move({1, 0, 0}) * rotation(45, {1, 0, 0}), {}};
   nodes[6] = {0, move({0, 0, -9}) * rotation(90, {0, 1, 0}), {}};  // pitch 90: gimbal lock
@@ -156,8 +160,8 @@ TEST(Import, TheCameraFramesTheModel) {
   const glm::dvec3 right = glm::normalize(glm::cross(forward, c.up));
   const glm::dvec3 up = glm::cross(right, forward);
   const double tan_v = std::tan(c.fov_deg / 2 * kPi / 180), tan_h = tan_v * 40.0 / 30.0;
-  for (glm::dvec3 v : {glm::dvec3(0, 0, 0), glm::dvec3(100, 0, 0), glm::dvec3(0, 100, 0),
-                       glm::dvec3(0, 0, 100)}) {
+  for (glm::dvec3 v :
+       {glm::dvec3(0, 0, 0), glm::dvec3(100, 0, 0), glm::dvec3(0, 100, 0), glm::dvec3(0, 0, 100)}) {
     const glm::dvec3 d = v - c.eye;
     const double depth = glm::dot(d, forward);
     ASSERT_GT(depth, 0.0);
@@ -165,10 +169,10 @@ TEST(Import, TheCameraFramesTheModel) {
     EXPECT_LT(std::abs(glm::dot(d, up)) / depth, tan_v);
   }
   // The model fills a fair part of the picture: a run hits some rays and misses others.
-  const Outcome run = tb::run_raycross({"run", "--config", tb::source_path("configs/default.yaml"),
-                                        "--scene", (tmp / "scene.yaml").string(), "--out",
-                                        (tmp / "run").string()},
-                                       tmp);
+  const Outcome run =
+      tb::run_raycross({"run", "--config", tb::source_path("configs/default.yaml"), "--scene",
+                        (tmp / "scene.yaml").string(), "--out", (tmp / "run").string()},
+                       tmp);
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json stats = nlohmann::json::parse(tb::slurp(tmp / "run" / "stats.json"));
   EXPECT_GT(stats["rays_hit"].get<int>(), 100);
@@ -206,7 +210,8 @@ void expect_refused(const TempDir& tmp, const std::string& model, const std::str
 TEST(ImportErrors, AnEmptyFile) {
   TempDir tmp;
   tb::write_file(tmp / "empty.obj", "");
-  expect_refused(tmp, (tmp / "empty.obj").string(), (tmp / "empty.obj").string() + ": the file is empty");
+  expect_refused(tmp, (tmp / "empty.obj").string(),
+                 (tmp / "empty.obj").string() + ": the file is empty");
 }
 
 TEST(ImportErrors, AMeshWithNoFaces) {
@@ -223,7 +228,8 @@ TEST(ImportErrors, AFlatPartAlone) {
 
 TEST(ImportErrors, AFormatAssimpCannotRead) {
   TempDir tmp;
-  tb::write_file(tmp / "bad.ply", "ply\nformat ascii 1.0\nelement vertex banana\nend_header\n1 2 3\n");
+  tb::write_file(tmp / "bad.ply",
+                 "ply\nformat ascii 1.0\nelement vertex banana\nend_header\n1 2 3\n");
   expect_refused(tmp, (tmp / "bad.ply").string(), "bad.ply: Assimp cannot read it");
   tb::write_file(tmp / "bad.glb", std::string("glTF\x02\0\0\0garbage", 15));
   expect_refused(tmp, (tmp / "bad.glb").string(), "bad.glb: ");
@@ -234,7 +240,8 @@ TEST(ImportErrors, AFormatAssimpCannotRead) {
 
 TEST(ImportErrors, BadOptions) {
   TempDir tmp;
-  tb::write_file(tmp / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  tb::write_file(tmp / "t.obj",
+                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   expect_refused(tmp, (tmp / "t.obj").string(), "expected W,H", {"--camera", "40x30"});
   expect_refused(tmp, (tmp / "t.obj").string(), "1 to 65536", {"--camera", "0,30"});
   expect_refused(tmp, (tmp / "t.obj").string(), "4096 x 4096", {"--camera", "8000,8000"});
@@ -256,8 +263,9 @@ TEST(ImportErrors, OneFlatPartAmongGoodOnesIsSkippedAndNamed) {
   EXPECT_NE(r.report["skipped"][0]["part"].get<std::string>().find("flat"), std::string::npos);
   EXPECT_NE(r.report["skipped"][0]["reason"].get<std::string>().find("not a solid"),
             std::string::npos);
-  EXPECT_NE(r.outcome.err.find("warning: " + (tmp / "parts.obj").string() + ": mesh 1 'flat' skipped"),
-            std::string::npos)
+  EXPECT_NE(
+      r.outcome.err.find("warning: " + (tmp / "parts.obj").string() + ": mesh 1 'flat' skipped"),
+      std::string::npos)
       << r.outcome.err;
   EXPECT_NE(r.outcome.err.find("'line' skipped"), std::string::npos) << r.outcome.err;
 }
@@ -277,9 +285,9 @@ TEST(ImportErrors, ANonManifoldSelfIntersectingPartBecomesItsHull) {
   EXPECT_NE(r.outcome.err.find("open or non-manifold"), std::string::npos) << r.outcome.err;
   ASSERT_EQ(r.scene.objects.size(), 1u);
   const double size = std::sqrt(27.0);
-  for (glm::dvec3 v : {glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(0, 2, 0),
-                       glm::dvec3(0, 0, 2), glm::dvec3(1, 1, -1), glm::dvec3(1, 1, 3),
-                       glm::dvec3(3, 3, 3)})
+  for (glm::dvec3 v :
+       {glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(0, 2, 0), glm::dvec3(0, 0, 2),
+        glm::dvec3(1, 1, -1), glm::dvec3(1, 1, 3), glm::dvec3(3, 3, 3)})
     EXPECT_LE(tb::outside_by(r.scene, r.scene.objects[0], v), 1e-9 * size);
 }
 

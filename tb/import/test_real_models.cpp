@@ -4,9 +4,9 @@
 // scene runs with no mismatch against the reference model.
 #include <gtest/gtest.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
@@ -60,10 +60,10 @@ TEST_P(RealModel, ImportsWithEveryVertexInsideItsObjectAndRuns) {
   ASSERT_TRUE(tb::fs::exists(model.source))
       << model.source << " is missing: tools/setup.sh installs assimp-testmodels";
   tb::TempDir tmp;
-  const tb::Outcome o = tb::run_raycross(
-      {"import", model.source, "--out", (tmp / "scene.yaml").string(), "--camera", "32,24",
-       "--report", (tmp / "report.json").string()},
-      tmp);
+  const tb::Outcome o =
+      tb::run_raycross({"import", model.source, "--out", (tmp / "scene.yaml").string(), "--camera",
+                        "32,24", "--report", (tmp / "report.json").string()},
+                       tmp);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json report = nlohmann::json::parse(tb::slurp(tmp / "report.json"));
   const Scene scene = load_scene((tmp / "scene.yaml").string());
@@ -104,11 +104,11 @@ TEST_P(RealModel, ImportsWithEveryVertexInsideItsObjectAndRuns) {
   }
   EXPECT_EQ(contained, uses.size()) << "node uses whose vertices no object of theirs contains";
 
-  const tb::Outcome run = tb::run_raycross(
-      {"run", "--config", tb::source_path("configs/default.yaml"), "--scene",
-       (tmp / "scene.yaml").string(), "--out", (tmp / "run").string(), "--set", "error.rays=0",
-       "--strict"},
-      tmp);
+  const tb::Outcome run =
+      tb::run_raycross({"run", "--config", tb::source_path("configs/default.yaml"), "--scene",
+                        (tmp / "scene.yaml").string(), "--out", (tmp / "run").string(), "--set",
+                        "error.rays=0", "--strict"},
+                       tmp);
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json stats = nlohmann::json::parse(tb::slurp(tmp / "run" / "stats.json"));
   EXPECT_GT(stats["rays_hit"].get<int>(), 0);

@@ -63,9 +63,14 @@ const std::string kScene = tb::kCubePrototype + R"(objects:
 camera: {eye: [0, -15, 4], look_at: [0, 0, 0], up: [0, 0, 1], fov_deg: 40, width: 48, height: 32}
 )";
 
-tb::Outcome run(const tb::TempDir& tmp, const std::string& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", "--config", tb::source_path("configs/default.yaml"),
-                                   "--scene", (tmp / "scene.yaml").string(), "--out",
+tb::Outcome run(const tb::TempDir& tmp, const std::string& out,
+                std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"run",
+                                   "--config",
+                                   tb::source_path("configs/default.yaml"),
+                                   "--scene",
+                                   (tmp / "scene.yaml").string(),
+                                   "--out",
                                    (tmp / out).string()};
   args.insert(args.end(), extra.begin(), extra.end());
   return tb::run_raycross(args, tmp);

@@ -19,6 +19,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Boost REQUIRED)
+find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(PNG REQUIRED)
 
 # Warnings and sanitizers travel with the targets, not through global flags.
 add_library(raycross_options INTERFACE)
@@ -64,11 +67,20 @@ raycross_layer(input KERNEL_FREE
   SOURCES sc_models/input/config.cpp sc_models/input/config_schema.cpp sc_models/input/scene.cpp
           sc_models/input/builtin_prototypes.cpp
   LINK raycross::datapath)
+# Mesh models as scenes: Assimp's reading, Qhull's hulls, poses from node transforms.
+raycross_layer(import KERNEL_FREE
+  SOURCES sc_models/import/pose.cpp sc_models/import/convex_hull.cpp
+          sc_models/import/decomposition.cpp sc_models/import/model_import.cpp
+  LINK raycross::input assimp::assimp Qhull::qhull_r)
 # The golden model, the exact reference and the error metrics.
 raycross_layer(reference KERNEL_FREE
   SOURCES sc_models/reference/reference.cpp sc_models/reference/exact_reference.cpp
           sc_models/reference/error_metrics.cpp
   LINK raycross::input Boost::headers)
+# A camera run's pictures (PNG): shading, depth, objects, and the error against the exact one.
+raycross_layer(picture KERNEL_FREE
+  SOURCES sc_models/picture/png_image.cpp sc_models/picture/pictures.cpp
+  LINK raycross::reference PNG::PNG)
 # Timing, elaboration, resources and costs, bottleneck bounds.
 raycross_layer(architecture KERNEL_FREE
   SOURCES sc_models/architecture/timing.cpp sc_models/architecture/elaboration.cpp
@@ -86,13 +98,14 @@ raycross_layer(model
 raycross_layer(engine
   SOURCES sc_models/engine/fast_engine.cpp
   LINK raycross::model)
-# The commands: run, sweep, scene, stability.
+# The commands: run, sweep, scene, import, stability.
 raycross_layer(cli
   SOURCES sc_models/cli/run.cpp sc_models/cli/run_stats.cpp sc_models/cli/run_summary.cpp
           sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
           sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
-          sc_models/cli/scene_command.cpp sc_models/cli/stability.cpp
-  LINK raycross::engine)
+          sc_models/cli/scene_command.cpp sc_models/cli/import_command.cpp
+          sc_models/cli/stability.cpp
+  LINK raycross::engine raycross::import raycross::picture)
 
 add_executable(raycross sc_models/cli/main.cpp)
 target_link_libraries(raycross PRIVATE raycross::cli CLI11::CLI11)
@@ -135,7 +148,17 @@ if(RAYCROSS_TESTS)
   raycross_test(input test_config unit input)
   raycross_test(input test_config_schema unit input)
   raycross_test(input test_input_limits unit cli)
+  raycross_test(import test_pose unit import)
+  raycross_test(import test_convex_hull unit import)
+  raycross_test(import test_import system cli)
+  raycross_test(import test_real_models system cli)
+  # Embree is the tests' oracle only: the product does not link it.
+  find_package(embree 3 REQUIRED)
+  raycross_test(import test_embree_oracle system cli)
+  target_link_libraries(test_embree_oracle PRIVATE embree)
   raycross_test(reference test_exact_reference unit reference)
+  raycross_test(picture test_pictures system cli)
+  target_link_libraries(test_pictures PRIVATE PNG::PNG)
   raycross_test(reference test_error_metrics unit cli)
   raycross_test(architecture test_elaboration system cli)
   raycross_test(architecture test_bottleneck unit architecture)

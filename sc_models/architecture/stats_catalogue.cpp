@@ -172,6 +172,14 @@ std::vector<StatDescription> make_catalogue() {
       true);
   add("trace.warnings", "", "what the trace could not do as asked", true);
 
+  add("pictures", "", "null when the scene has no camera");
+  add("pictures.{width,height}", "pixels", "the camera's pictures' size");
+  add("pictures.files", "", "the pictures written into --out");
+  add("pictures.depth_range", "", "[t_min, t_max] that depth.png spans, null without a hit");
+  add("pictures.error.rays_compared", "count",
+      "rays error.png compares with the exact reference (a reduced format only)", true);
+  add("pictures.error.{false_hits,false_misses,object_differs,face_differs,tie_differs}", "count",
+      "rays error.png colours by kind (docs/format.md, Pictures)", true);
   add("wall_seconds", "s",
       "the whole run up to writing its outputs: loading, simulation, reference model, error "
       "report");

@@ -87,13 +87,19 @@ raycross_layer(architecture KERNEL_FREE
           sc_models/architecture/resources.cpp sc_models/architecture/bottleneck.cpp
           sc_models/architecture/stats_catalogue.cpp
   LINK raycross::reference)
+# The memory system without the kernel: records, the built-in memory's timing, the fetch rules.
+raycross_layer(memory KERNEL_FREE
+  SOURCES sc_models/memory/record_layout.cpp sc_models/memory/dram_timing.cpp
+          sc_models/memory/memory_trace.cpp sc_models/memory/memory_report.cpp
+  LINK raycross::architecture)
 # The SystemC model: the top, CROSS, the lanes, tracing, and model/blocks (the paper's blocks).
 raycross_layer(model
   SOURCES sc_models/model/tracing.cpp sc_models/model/lane.cpp sc_models/model/cross.cpp
           sc_models/model/top.cpp sc_models/model/blocks/rom.cpp sc_models/model/blocks/mtr2.cpp
           sc_models/model/blocks/cr.cpp sc_models/model/blocks/distributor.cpp
-          sc_models/model/blocks/comparator.cpp
-  LINK raycross::architecture PkgConfig::SystemC)
+          sc_models/model/blocks/comparator.cpp sc_models/model/memory/fetch_unit.cpp
+          sc_models/model/memory/memory_target.cpp
+  LINK raycross::memory PkgConfig::SystemC)
 # The fast engine: the same model as exact recurrences, without threads.
 raycross_layer(engine
   SOURCES sc_models/engine/fast_engine.cpp

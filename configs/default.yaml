@@ -102,6 +102,27 @@ elaboration:
   prune: true           # build only the hardware the scene uses (docs/elaboration.md);
                         # false (or --no-prune): the full architecture, for comparison
 
+memory:                 # where the objects' records come from (docs/memory.md)
+  kind: ideal           # ideal: at the distributor when wanted (no fetch unit); dram: fetched
+                        # through a TLM-2.0 socket from a memory with the figures below
+  preset: none          # ddr4_3200 (25.6 GB/s, 1 channel), gddr6 (448 GB/s, 8), hbm2e (460.8
+                        # GB/s, 8): bandwidth and channels at clock_period_ns; none: as below
+  bandwidth: 32.0       # bytes per cycle over all channels
+  latency: 100          # cycles from a request to its data on an idle channel
+  burst: 64             # bytes one request reads
+  channels: 1           # bursts interleaved over channels by address
+  max_outstanding: 16   # requests in flight
+  buffer: 4096          # bytes of on-chip record buffer in front of the distributor
+  geometry: instanced   # instanced: face planes on chip per prototype; owned: each object's
+                        # record carries its own face planes (the paper's database)
+  record_format: fp64   # fp64, fp32, fp16, bf16: how positions, angles and owned planes are
+                        # stored (angles as ROM indices with a nearest-node table ROM)
+
+dataflow:
+  kind: ray_stationary  # ray_stationary: each ray streams every object (the paper);
+                        # object_stationary: each group is fetched once for ray_batch rays
+  ray_batch: 1          # object_stationary: rays per batch (their best hits in a ray buffer)
+
 capacity:               # what the full architecture is sized for (counters, face storage);
                         # a scene beyond it is an error
   objects: 4294967296   # objects per scene
@@ -165,3 +186,5 @@ cost:
   register_bit: {area_um2: 4.522, energy_pj: 0}     # FIFO, register and pipeline stage bits
   memory_bit: {area_um2: 0.346, energy_pj: 0.15625} # ROM and face-storage bits; energy per
                                                     # bit read, and per FIFO bit moved
+  dram_bit: {energy_pj: 20.0}  # per bit the fetch unit reads from memory: DDR's, M. Horowitz,
+                               # ISSCC 2014 (about 4 for HBM2: M. O'Connor et al., MICRO 2017)

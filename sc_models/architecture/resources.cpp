@@ -50,13 +50,14 @@ ResourceCount& ResourceCount::operator+=(const ResourceCount& o) {
   face_memory_bits += o.face_memory_bits;
   fifo_bits += o.fifo_bits;
   register_bits += o.register_bits;
+  buffer_bits += o.buffer_bits;
   return *this;
 }
 
 bool ResourceCount::operator==(const ResourceCount& o) const {
   return operators == o.operators && rom_bits == o.rom_bits &&
          face_memory_bits == o.face_memory_bits && fifo_bits == o.fifo_bits &&
-         register_bits == o.register_bits;
+         register_bits == o.register_bits && buffer_bits == o.buffer_bits;
 }
 
 ResourceCount ResourceCount::times(std::uint64_t n) const {
@@ -66,6 +67,7 @@ ResourceCount ResourceCount::times(std::uint64_t n) const {
   r.face_memory_bits = face_memory_bits * n;
   r.fifo_bits = fifo_bits * n;
   r.register_bits = register_bits * n;
+  r.buffer_bits = buffer_bits * n;
   return r;
 }
 
@@ -81,7 +83,8 @@ json ResourceCount::to_json() const {
           {"rom_bits", rom_bits},
           {"face_memory_bits", face_memory_bits},
           {"fifo_bits", fifo_bits},
-          {"register_bits", register_bits}};
+          {"register_bits", register_bits},
+          {"buffer_bits", buffer_bits}};
 }
 
 OperatorCount ActionCounts::total() const { return sum(operations); }
@@ -295,6 +298,20 @@ std::vector<std::pair<std::string, ResourceCount>> block_resources(const Config&
   b.emplace_back("fifos", lane_fifo_resources(config, plan).times(plan.lanes));
   b.emplace_back("distributor", distributor_resources(plan));
   b.emplace_back("comparator", comparator_resources(config, plan));
+  if (config.memory.kind == MemoryKind::dram) {
+    ResourceCount fetch;  // the record buffer in front of the distributor
+    fetch.buffer_bits = static_cast<std::uint64_t>(config.memory.buffer) * 8;
+    b.emplace_back("fetch", fetch);
+  }
+  if (config.dataflow.kind == DataflowKind::object_stationary) {
+    // Each ray of a batch keeps its best hit between groups: t, object, face and hit count.
+    ResourceCount rays;
+    const std::uint64_t hit_bits = word_bits(config, Stage::divider) +
+                                   index_bits(plan.max_objects) + index_bits(plan.face_slots) +
+                                   index_bits(plan.max_objects + 1);
+    rays.buffer_bits = static_cast<std::uint64_t>(config.dataflow.ray_batch) * hit_bits;
+    b.emplace_back("ray_buffer", rays);
+  }
   return b;
 }
 
@@ -308,6 +325,11 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   const std::uint64_t rays = scene.rays.size();
   const std::uint64_t objects = scene.objects.size();
   const std::uint64_t pairs = rays * objects;
+  // MTR2 and the ROM work once per object and pass (object-stationary: per batch of rays).
+  const std::uint64_t batch = config.dataflow.kind == DataflowKind::object_stationary
+                                  ? static_cast<std::uint64_t>(config.dataflow.ray_batch)
+                                  : 1;
+  const std::uint64_t matrix_pairs = (rays + batch - 1) / batch * objects;
   std::uint64_t faces = 0;
   for (const Object& o : scene.objects) faces += scene.prototypes[o.prototype].faces.size();
   faces *= rays;
@@ -319,15 +341,15 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
   OperatorCount& divider = at(a, Stage::divider);
   if (plan.rom) {
     const std::uint64_t reads = plan.rom_interpolation ? 6 : 3;  // nodes per object
-    a.rom_bits_read = pairs * reads * 2 * rom_word_bits(config);
+    a.rom_bits_read = matrix_pairs * reads * 2 * rom_word_bits(config);
     if (plan.rom_interpolation) {
-      matrix.mul += pairs * 6;
-      matrix.add += pairs * 12;
+      matrix.mul += matrix_pairs * 6;
+      matrix.add += matrix_pairs * 12;
     }
   }
   if (plan.mtr2) {
-    matrix.mul += pairs * kMtr2Mul;
-    matrix.add += pairs * kMtr2Add;
+    matrix.mul += matrix_pairs * kMtr2Mul;
+    matrix.add += matrix_pairs * kMtr2Add;
   }
   if (plan.to == ToForm::rotate) {
     transform.mul += pairs * kToMul;
@@ -415,7 +437,8 @@ double operator_sum(const Config& config, const StageOperators& ops, double Oper
 double area_um2(const Config& config, const ResourceCount& r) {
   const CostConfig& c = config.cost;
   return operator_sum(config, r.operators, &OperatorCost::area_um2) +
-         static_cast<double>(r.rom_bits + r.face_memory_bits) * c.memory_bit.area_um2 +
+         static_cast<double>(r.rom_bits + r.face_memory_bits + r.buffer_bits) *
+             c.memory_bit.area_um2 +
          static_cast<double>(r.fifo_bits + r.register_bits) * c.register_bit.area_um2;
 }
 
@@ -423,8 +446,8 @@ std::vector<std::pair<std::string, double>> area_by_block_um2(const Config& conf
                                                               const ElaborationPlan& plan) {
   // Every block named, 0 where it is not built, so that the breakdown has the same keys always.
   std::vector<std::pair<std::string, double>> area = {
-      {"rom", 0.0},         {"mtr2", 0.0},       {"to", 0.0},    {"cr", 0.0},
-      {"distributor", 0.0}, {"comparator", 0.0}, {"fifos", 0.0}, {"registers", 0.0}};
+      {"rom", 0.0},        {"mtr2", 0.0},  {"to", 0.0},        {"cr", 0.0},    {"distributor", 0.0},
+      {"comparator", 0.0}, {"fifos", 0.0}, {"registers", 0.0}, {"fetch", 0.0}, {"ray_buffer", 0.0}};
   const auto entry = [&](const std::string& name) -> double& {
     for (auto& [n, a] : area)
       if (n == name) return a;

@@ -38,6 +38,7 @@ struct ResourceCount {
   std::uint64_t face_memory_bits = 0;  // face planes stored per lane
   std::uint64_t fifo_bits = 0;         // FIFO slots x transaction width
   std::uint64_t register_bits = 0;     // block output and state registers, counters
+  std::uint64_t buffer_bits = 0;       // SRAM: the record buffer, the ray buffer
 
   ResourceCount& operator+=(const ResourceCount& o);
   bool operator==(const ResourceCount& o) const;

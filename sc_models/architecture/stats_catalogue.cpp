@@ -116,17 +116,23 @@ std::vector<StatDescription> make_catalogue() {
       "operators per datapath stage");
   add(side + ".{rom_bits,face_memory_bits,fifo_bits,register_bits}", "bits",
       "ROM, face memory, FIFO and register bits (pipeline and divider stage registers included)");
+  add(side + ".buffer_bits", "bits",
+      "SRAM of the record buffer (memory.kind dram) and the ray buffer (object_stationary)");
   add(side + ".word_bits", "bits", "the widest datapath word");
   add(side + ".stage_word_bits.{matrix,transform,plane,divider}", "bits", "each stage's word");
   add(side + ".area_um2", "um^2", "area");
-  add(side + ".area_by_block_um2.{rom,mtr2,to,cr,distributor,comparator,fifos,registers}", "um^2",
-      "area per block (0 for a block not built)");
+  add(side +
+          ".area_by_block_um2.{rom,mtr2,to,cr,distributor,comparator,fifos,registers,fetch,"
+          "ray_buffer}",
+      "um^2", "area per block (0 for a block not built)");
   add(side + ".actions.{mul,add,div,cmp}", "count", "operations of this run");
   add(side + ".actions.by_stage.{matrix,transform,plane,divider}.{mul,add,div,cmp}", "count",
       "operations of this run per datapath stage");
   add(side + ".actions.{rom_bits_read,fifo_bits_moved}", "bits",
       "ROM bits read and FIFO bits moved in this run");
-  add(side + ".energy_pj", "pJ", "energy of this run's operations and accesses");
+  add(side + ".energy_pj", "pJ",
+      "energy of this run's operations and accesses, the memory's reads included");
+  add(side + ".dram_energy_pj", "pJ", "of that, reading the records from memory");
   add(side + ".energy_per_ray_pj", "pJ", "energy_pj / rays");
 
   add("error.rays_sampled", "count", "rays compared with the exact reference");
@@ -172,6 +178,25 @@ std::vector<StatDescription> make_catalogue() {
       true);
   add("trace.warnings", "", "what the trace could not do as asked", true);
 
+  add("memory.kind", "", "memory.kind: ideal or dram");
+  add("memory.geometry", "", "memory.geometry: instanced or owned");
+  add("memory.record_bytes", "bytes", "an object's record, the mean over the objects");
+  add("memory.record_bytes_max", "bytes", "the largest record");
+  add("memory.record_bits.{position,angles,prototype,planes_per_face}", "bits",
+      "the record's fields (0 where the elaboration needs none)");
+  add("memory.record_bits.angles_as_rom_index", "", "true when the angles are ROM indices");
+  add("memory.passes", "count", "passes over the records: rays, or ray batches");
+  add("memory.bytes_per_pass", "bytes", "the records of every object, back to back");
+  add("memory.requests", "count", "burst requests the fetch unit issued (0 with ideal memory)");
+  add("memory.bytes_read", "bytes",
+      "bytes read from memory: requests x burst (ideal memory: the records' bytes)");
+  add("memory.bytes_per_ray", "bytes", "bytes_read / rays");
+  add("memory.bandwidth_bytes_per_cycle", "bytes per cycle",
+      "the memory's peak bandwidth (null with ideal memory)");
+  add("memory.bandwidth_utilisation", "fraction", "bytes_read / (bandwidth x cycles)");
+  add("memory.gigabytes_per_second", "GB/s", "bytes_read over the run's time at the clock");
+  add("memory.stall_cycles", "cycles", "cycles the distributor waited for a record");
+  add("memory.energy_pj", "pJ", "bytes_read x 8 x cost.dram_bit.energy_pj (dram only)");
   add("pictures", "", "null when the scene has no camera");
   add("pictures.{width,height}", "pixels", "the camera's pictures' size");
   add("pictures.files", "", "the pictures written into --out");

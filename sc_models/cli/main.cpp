@@ -81,6 +81,9 @@ int sc_main(int argc, char* argv[]) {
   run_cmd->add_option("--scene-set", run.scene_overrides,
                       "override a scene key: key=value, e.g. objects.generate.count=1000");
   run_cmd->add_option("--vcd", run.vcd_path, "write a VCD trace to FILE");
+  run_cmd->add_option("--memory-trace", run.memory_trace_path,
+                      "write every memory request to FILE in DRAMSys's trace format "
+                      "(memory.kind dram)");
   run_cmd->add_flag("--strict", run.strict, "exit 3 when a ray differs from the reference model");
   run_cmd->add_flag("--strict-exact", run.strict_exact,
                     "exit 3 also when a compared ray's hit, object or face differs from the "

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,8 @@
 #include "cli/run_stats.h"
 #include "engine/fast_engine.h"
 #include "input/scene.h"
+#include "memory/memory_trace.h"
+#include "memory/record_layout.h"
 #include "model/top.h"
 #include "picture/pictures.h"
 #include "reference/error_metrics.h"
@@ -95,19 +98,34 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   }
   const bool fast = config.sim_engine == SimEngine::fast ||
                     (config.sim_engine == SimEngine::automatic && fast_unsupported.empty());
+  if (!o.memory_trace_path.empty() && config.memory.kind != MemoryKind::dram) {
+    err << "error: " << config.file
+        << ": --memory-trace needs memory.kind: dram (ideal memory makes no requests)\n";
+    return 2;
+  }
+  // The model and the reference model read the objects as their records store them; the
+  // exact reference (the error report) reads the scene as written.
+  std::optional<Scene> stored_copy;
+  if (config.memory.record_format != FormatKind::fp64) stored_copy = stored_scene(scene, config);
+  const Scene& stored = stored_copy ? *stored_copy : scene;
 
   try {
     std::unique_ptr<Top> top;
     std::unique_ptr<SinCosRom> rom_values;
     std::unique_ptr<ModelContext> fast_ctx;
+    std::unique_ptr<MemoryTrace> memory_trace;
+    if (!o.memory_trace_path.empty())
+      memory_trace = std::make_unique<MemoryTrace>(o.memory_trace_path);
     Measurements measured;
     const auto sim_start = std::chrono::steady_clock::now();
     if (fast) {
       rom_values = std::make_unique<SinCosRom>(config.rom);
-      fast_ctx = std::make_unique<ModelContext>(config, scene, *rom_values, simulation_period());
+      fast_ctx = std::make_unique<ModelContext>(config, stored, *rom_values, simulation_period());
+      fast_ctx->memory_trace = memory_trace.get();
       measured = run_fast_engine(*fast_ctx);
     } else {
-      top = std::make_unique<Top>(block_names::kTop, config, scene, TopOptions{vcd});
+      top = std::make_unique<Top>(block_names::kTop, config, stored,
+                                  TopOptions{vcd, memory_trace.get()});
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
       top->simulate();
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
@@ -117,7 +135,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const ModelContext& ctx = fast ? *fast_ctx : top->context();
 
     const auto ref_start = std::chrono::steady_clock::now();
-    const ReferenceModel reference(scene, ctx.lookups, ctx.datapath);
+    const ReferenceModel reference(stored, ctx.lookups, ctx.datapath);
     const Scoreboard sb = check_against_reference(measured.outcomes.results, reference.trace_all());
     const double reference_seconds = seconds_since(ref_start);
 
@@ -125,7 +143,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     json error = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);
     const double error_seconds = seconds_since(error_start);
 
-    json stats = collect_stats(measured, ctx, config, scene, sb, o.config_path, o.scene_path);
+    json stats = collect_stats(measured, ctx, config, stored, sb, o.config_path, o.scene_path);
     stats["error"] = std::move(error);
     stats["pictures"] =
         write_pictures(dir, ctx.config, scene, ctx.lookups, measured.outcomes.results);
@@ -142,6 +160,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     stats_file.write(json_text(stats, 2) + "\n");
     // stats.json last: its presence means the run finished (a sweep resumes on it).
     if (top) top->publish_trace();
+    if (memory_trace) memory_trace->publish();
     results_file.publish();
     stats_file.publish();
     print_summary(out, stats, o, dir, vcd);

@@ -18,6 +18,7 @@ struct RunOptions {
   std::vector<std::string> overrides;        // config "key=value"
   std::vector<std::string> scene_overrides;  // scene "key=value"
   std::string vcd_path;                      // --vcd FILE; empty: the config decides
+  std::string memory_trace_path;             // --memory-trace FILE (memory.kind dram)
   bool strict = false;                       // a scoreboard mismatch fails the run
   bool strict_exact = false;  // so does any hit, object or face that differs from the
                               // exact reference on the rays the error report compares

@@ -6,7 +6,9 @@
 
 #include "architecture/block_names.h"
 #include "architecture/bottleneck.h"
+#include "architecture/dispatch_order.h"
 #include "architecture/resources.h"
+#include "memory/memory_report.h"
 
 namespace raycross {
 
@@ -184,6 +186,19 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
                                                             : "none"}};
   j["elided"] = elided;
   j["resources"] = resources_json(config, plan, scene);
+  const std::uint64_t passes = DispatchOrder(config, scene.rays.size(), m.groups).passes();
+  j["memory"] = memory_report(config, scene, ctx.record, passes, m.fetch, cycles);
+  {
+    // Reading the records from memory costs energy in either architecture alike.
+    const double dram = j["memory"]["energy_pj"].get<double>();
+    const double rays = scene.rays.empty() ? 1.0 : static_cast<double>(scene.rays.size());
+    for (const char* side : {"built", "full"}) {
+      json& r = j["resources"][side];
+      r["dram_energy_pj"] = dram;
+      r["energy_pj"] = r["energy_pj"].get<double>() + dram;
+      r["energy_per_ray_pj"] = r["energy_per_ray_pj"].get<double>() + dram / rays;
+    }
+  }
   // Absolute figures at the configured clock; power is the dynamic power the energy model gives.
   const double time_per_ray_ns = j["cycles_per_ray"].get<double>() * config.clock_period_ns;
   const double rays_per_second = time_per_ray_ns > 0.0 ? 1e9 / time_per_ray_ns : 0.0;
@@ -191,7 +206,8 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["rays_per_second"] = rays_per_second;
   j["power_w"] =
       j["resources"]["built"]["energy_per_ray_pj"].get<double>() * 1e-12 * rays_per_second;
-  const std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
+  std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
+  for (const ResourceBound& b : memory_bounds(config, m.fetch.requests)) bounds.push_back(b);
   const std::vector<ResourceBound> limits = limiting_set(bounds);
   const ResourceBound& limit = limits.front();
   const auto share = [cycles](Cycles c) {

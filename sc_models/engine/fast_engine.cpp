@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <deque>
+#include <memory>
 
+#include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
+#include "memory/dram_timing.h"
 #include "reference/reference.h"
 
 namespace raycross {
@@ -193,11 +196,23 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
     }
   }
 
+  // The memory's fetch unit, when the records come from memory.
+  std::unique_ptr<FetchTimes> fetch;
+  DispatchOrder order(c, scene.rays.size(), groups);
+  if (ctx.records)
+    fetch = std::make_unique<FetchTimes>(c.memory, *ctx.records, order.passes(), ctx.memory_trace);
+  // Each ray's best hit so far (object-stationary rays take turns: the ray buffer).
+  std::vector<NearestHit> ray_buffer(order.batch());
+  std::uint64_t mtr2_objects = 0;  // objects MTR2 computed a matrix for (not held)
+
   std::uint64_t q = 0;  // global group number
-  for (std::uint32_t ray_index = 0; ray_index < scene.rays.size(); ++ray_index) {
+  for (GroupVisit visit; order.next(visit); ++q) {
+    const std::uint32_t ray_index = visit.ray;
     const Ray& ray = scene.rays[ray_index];
-    NearestHit best;
-    for (std::uint64_t g = 0; g < groups; ++g, ++q) {
+    const std::uint64_t g = visit.group;
+    NearestHit& best = ray_buffer[ray_index % ray_buffer.size()];
+    if (g == 0) best = NearestHit{};
+    {
       if (in_flight > 0 && q >= in_flight) {
         const Cycles slot = resolved_ring[q % in_flight];
         if (slot > dist_time) {
@@ -219,12 +234,22 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
           ++out.distributor.busy;
           sent_this_cycle = 0;
         }
-        const Cycles dispatched = std::max(dist_time, lane.job.space());
+        Cycles ready = dist_time;
+        if (fetch && visit.fetch) {
+          // The record must be in the buffer before it can go.
+          const Cycles in_buffer = fetch->available(visit.pass, object);
+          if (in_buffer > ready) {
+            fetch->stats.stall_cycles += in_buffer - ready;
+            ready = in_buffer;
+          }
+        }
+        const Cycles dispatched = std::max(ready, lane.job.space());
+        out.distributor.stall_out += dispatched - ready;
         if (dispatched != dist_time) {
-          out.distributor.stall_out += dispatched - dist_time;
           dist_time = dispatched;
           sent_this_cycle = 0;
         }
+        if (fetch && visit.fetch) fetch->dispatched(visit.pass, object, dispatched);
         ++sent_this_cycle;
         ++out.distributor.items;
         lane.job.wrote(dispatched);
@@ -235,8 +260,12 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
         FifoTimes* source = &lane.job;
         Cycles available = dispatched;
         if (plan.mtr2) {
-          const StageTimes::Pass m = lane.mtr2.pass(available, mtr2_latency, mtr2_interval,
-                                                    lane.matrix.space(), lane.m.mtr2);
+          // A held object's matrix is in the lane already: one cycle to read its register.
+          const bool held = !visit.fetch;
+          mtr2_objects += held ? 0 : 1;
+          const StageTimes::Pass m =
+              lane.mtr2.pass(available, held ? 1 : mtr2_latency, held ? 1 : mtr2_interval,
+                             lane.matrix.space(), lane.m.mtr2);
           source->read(m.read);
           lane.matrix.wrote(m.wrote);
           source = &lane.matrix;
@@ -291,7 +320,7 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
         resolved = cmp_time;
       }
       if (in_flight > 0) resolved_ring[q % in_flight] = resolved;
-      if (g + 1 == groups) {
+      if (visit.last_of_ray) {
         out.outcomes.results[ray_index] = best;
         out.outcomes.resolved_at[ray_index] = resolved;
         out.outcomes.last_cycle = resolved;
@@ -299,9 +328,10 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
       }
     }
   }
+  if (fetch) out.fetch = fetch->stats;
 
   if (plan.rom) {
-    out.rom.reads = timing.rom_reads_per_object * objects * scene.rays.size();
+    out.rom.reads = timing.rom_reads_per_object * mtr2_objects;
     out.rom.port_cycles_used = out.rom.reads;
   }
   out.lanes.reserve(lanes.size());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 
 #include "input/config_schema.h"
 #include "util/input_error.h"
@@ -98,6 +99,24 @@ void finish_format(const YamlReader& r, const YAML::Node& root, const std::strin
   r.fail(n, path, path + ": int_bits + frac_bits must be at most 53 (a word is held in a double)");
 }
 
+// A memory preset's bandwidth at the clock and its channels, unless the file gives them; a
+// bandwidth that disagrees with the preset is refused (the resolved config, which lists both,
+// reloads).
+void resolve_preset(const YamlReader& r, const YAML::Node& root, Config& c) {
+  if (c.memory.preset == MemoryPreset::none) return;
+  const MemoryPresetValues p = memory_preset_values(c.memory.preset);
+  const double bandwidth = p.gigabytes_per_second * c.clock_period_ns;  // bytes per cycle
+  if (c.memory.bandwidth_given && c.memory.bandwidth != bandwidth) {
+    std::ostringstream msg;
+    msg << "memory.preset " << p.name << " is " << p.gigabytes_per_second << " GB/s, " << bandwidth
+        << " bytes per cycle at clock_period_ns " << c.clock_period_ns
+        << ", but memory.bandwidth is " << c.memory.bandwidth << ": give one of them";
+    r.fail(root["memory"]["preset"], "memory.preset", msg.str());
+  }
+  c.memory.bandwidth = bandwidth;
+  if (!c.memory.channels_given) c.memory.channels = p.channels;
+}
+
 // The rules that tie keys together, once every key is read.
 void resolve_config(const YamlReader& r, const YAML::Node& root, Config& c,
                     const ConfigReading& reading) {
@@ -128,6 +147,7 @@ void resolve_config(const YamlReader& r, const YAML::Node& root, Config& c,
            "divider.kind newton_raphson in fixed point needs the divider stage's int_bits >= 3 "
            "(it holds 2)");
   if (const YAML::Node n = root["capacity"]) c.capacity.line = yaml_line(n);
+  resolve_preset(r, root, c);
 }
 
 Config read_config(const YamlReader& r, const YAML::Node& root, const std::string& file) {
@@ -167,6 +187,20 @@ CostConfig cost_defaults() {
   c.register_bit = {4.522, 0.0};
   c.memory_bit = {0.346, 10.0 / 64.0};
   return c;
+}
+
+MemoryPresetValues memory_preset_values(MemoryPreset preset) {
+  // JEDEC JESD79-4 DDR4-3200: 3200 MT/s x 8 bytes on one 64-bit channel. GDDR6 as on a
+  // mid-range GPU (AMD Radeon RX 5700 XT, NVIDIA GeForce RTX 2070): 14 Gb/s per pin x 256 bits,
+  // eight 32-bit channels. HBM2E: one stack of 1024 bits at 3.6 Gb/s per pin (SK hynix HBM2E,
+  // 2019), eight 128-bit channels.
+  switch (preset) {
+    case MemoryPreset::ddr4_3200: return {"ddr4_3200", 25.6, 1};
+    case MemoryPreset::gddr6: return {"gddr6", 448.0, 8};
+    case MemoryPreset::hbm2e: return {"hbm2e", 460.8, 8};
+    case MemoryPreset::none: break;
+  }
+  return {"none", 0.0, 1};
 }
 
 Config load_config(const std::string& path, const std::vector<ConfigOverride>& overrides) {

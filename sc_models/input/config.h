@@ -83,6 +83,39 @@ struct TraceConfig {
   std::uint64_t end_cycle = 0;    // last cycle recorded; 0: until the end
 };
 
+// Where the objects' records come from (docs/memory.md). `ideal`: they are simply there when
+// the distributor wants them (no fetch unit is built). `dram`: a fetch unit reads them through a
+// TLM-2.0 socket from a memory of this bandwidth, latency and burst size, into an on-chip buffer
+// in front of the distributor.
+enum class MemoryKind { ideal, dram };
+// A bandwidth (and channel count) from a named memory system.
+enum class MemoryPreset { none, ddr4_3200, gddr6, hbm2e };
+// Where the face planes live: on chip per prototype (`instanced`), or in every object's record
+// (`owned`, the paper's database: a record grows with its faces).
+enum class GeometryMode { instanced, owned };
+enum class DataflowKind { ray_stationary, object_stationary };
+
+struct MemoryConfig {
+  MemoryKind kind = MemoryKind::ideal;
+  MemoryPreset preset = MemoryPreset::none;
+  double bandwidth = 32.0;   // bytes per cycle over all channels
+  int latency = 100;         // cycles from a request to its data, on an idle channel
+  int burst = 64;            // bytes one request reads
+  int channels = 1;          // bursts are interleaved over channels by address
+  int max_outstanding = 16;  // requests in flight
+  int buffer = 4096;         // bytes of on-chip record buffer in front of the distributor
+  GeometryMode geometry = GeometryMode::instanced;
+  FormatKind record_format = FormatKind::fp64;  // positions, angles and owned planes as stored
+  bool bandwidth_given = false, channels_given = false;  // (the preset fills the others)
+  InputLocation preset_at, buffer_at;
+};
+
+struct DataflowConfig {
+  DataflowKind kind = DataflowKind::ray_stationary;
+  int ray_batch = 1;  // object_stationary: rays that stream through a group while it is held
+  InputLocation ray_batch_at;
+};
+
 // What the full architecture is sized for (what --no-prune builds): counters and face storage.
 struct CapacityConfig {
   std::uint64_t objects = 4294967296ull;  // objects per scene (object index range)
@@ -106,13 +139,22 @@ struct FormatCost {
 struct CostConfig {
   std::vector<std::pair<std::string, FormatCost>> formats;  // by format name (fp64, ..., fixed)
   OperatorCost register_bit;                                // one flip-flop; energy per bit written
-  OperatorCost memory_bit;  // one SRAM/ROM cell; energy per bit read or written
+  OperatorCost memory_bit;           // one SRAM/ROM cell; energy per bit read or written
+  double dram_bit_energy_pj = 20.0;  // energy per bit read from memory (memory.kind dram)
   const FormatCost* find(const std::string& format) const {
     for (const auto& [name, cost] : formats)
       if (name == format) return &cost;
     return nullptr;
   }
 };
+
+// A memory preset's figures (sources in config.cpp and docs/memory.md).
+struct MemoryPresetValues {
+  const char* name;
+  double gigabytes_per_second;
+  int channels;
+};
+MemoryPresetValues memory_preset_values(MemoryPreset preset);
 
 // The built-in cost table (Horowitz, ISSCC 2014, 45 nm; see configs/default.yaml).
 CostConfig cost_defaults();
@@ -140,6 +182,8 @@ struct Config {
   TraceConfig trace;
   bool prune = true;  // build only what the scene uses (elaboration.h)
   CapacityConfig capacity;
+  MemoryConfig memory;
+  DataflowConfig dataflow;
   CostConfig cost = cost_defaults();
 
   const NumberFormat& format(Stage s) const { return stages[index(s)].format; }

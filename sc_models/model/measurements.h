@@ -3,6 +3,8 @@
 // FIFO high-water marks. stats.json is written from this.
 #pragma once
 
+#include "memory/dram_timing.h"
+
 #include <string>
 #include <vector>
 
@@ -24,6 +26,7 @@ struct Measurements {
   std::uint64_t groups = 0;
   RomStats rom;
   BlockStats distributor, comparator;
+  FetchStats fetch;  // the fetch unit's, when memory.kind is dram
   std::vector<LaneMeasurements> lanes;
 };
 

@@ -8,6 +8,7 @@
 // half a cycle later, once every request of the cycle is in (rom.h).
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -18,6 +19,9 @@
 #include "input/config.h"
 #include "input/configured_datapath.h"
 #include "input/scene.h"
+#include "memory/dram_timing.h"
+#include "memory/memory_trace.h"
+#include "memory/record_layout.h"
 #include "model/tracing.h"
 #include "reference/reference.h"
 
@@ -31,9 +35,19 @@ struct ModelContext {
         plan(plan_elaboration(c, s, lookups)),
         datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
+        record(record_layout(config, plan)),
+        records(make_records(config, record, s)),
         period(clock) {
     if (period.value() < 2 || period.value() % 2 != 0)
       throw std::logic_error("ModelContext: a cycle must be an even number of kernel ticks");
+  }
+
+  static std::unique_ptr<RecordStream> make_records(const Config& c, const RecordLayout& l,
+                                                    const Scene& s) {
+    if (c.memory.kind != MemoryKind::dram) return nullptr;
+    check_record_buffer(c, s, l);
+    return std::make_unique<RecordStream>(record_offsets(l, s),
+                                          static_cast<std::uint64_t>(c.memory.burst));
   }
 
   // The configuration as built: the user's, with the fixed-point words the plan chose.
@@ -48,9 +62,12 @@ struct ModelContext {
   ElaborationPlan plan;
   Datapath datapath;  // its stages' formats and the divider
   BlockTiming timing;
-  sc_core::sc_time period;  // one cycle of kernel time
+  RecordLayout record;                    // an object's record as memory holds it
+  std::unique_ptr<RecordStream> records;  // where the bursts lie; null with ideal memory
+  sc_core::sc_time period;                // one cycle of kernel time
   Tracer* tracer = nullptr;
-  std::vector<bool> traced_lanes;  // per lane: is it in the VCD
+  MemoryTrace* memory_trace = nullptr;  // --memory-trace: every memory request
+  std::vector<bool> traced_lanes;       // per lane: is it in the VCD
 
   Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.

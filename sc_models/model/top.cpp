@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
 #include "util/input_error.h"
 
@@ -146,6 +147,17 @@ Top::Top(sc_core::sc_module_name name, const Config& config, const Scene& scene,
       cross("cross", m_ctx, rom.get(), m_outcomes) {
   m_outcomes.results.resize(scene.rays.size());
   m_outcomes.resolved_at.resize(scene.rays.size(), 0);
+  m_ctx.memory_trace = options.memory_trace;
+  if (m_ctx.records) {
+    const std::uint64_t passes =
+        DispatchOrder(config, scene.rays.size(),
+                      group_count(scene.objects.size(), static_cast<std::uint64_t>(config.kpr)))
+            .passes();
+    fetch = std::make_unique<FetchUnit>("fetch", m_ctx, passes, options.memory_trace);
+    memory = std::make_unique<MemoryTarget>("memory", m_ctx);
+    fetch->socket.bind(memory->socket);
+    cross.distributor.fetch = fetch.get();
+  }
   if (!m_tracer) return;
   // Lanes the elaboration did not build (fewer objects than kpr, or a count beyond kpr) cannot
   // be traced: say so rather than leave them out silently.
@@ -182,6 +194,7 @@ Measurements Top::measurements() const {
   if (rom) m.rom = rom->stats;
   m.distributor = cross.distributor.stats;
   m.comparator = cross.comparator.stats;
+  if (fetch) m.fetch = fetch->stats;
   for (const Lane& lane : cross.lanes) {
     LaneMeasurements l;
     l.mtr2 = lane.mtr2_stats();

@@ -12,11 +12,14 @@
 #include "model/blocks/rom.h"
 #include "model/cross.h"
 #include "model/measurements.h"
+#include "model/memory/fetch_unit.h"
+#include "model/memory/memory_target.h"
 
 namespace raycross {
 
 struct TopOptions {
-  std::string vcd_path;  // empty: no VCD
+  std::string vcd_path;                 // empty: no VCD
+  MemoryTrace* memory_trace = nullptr;  // --memory-trace
 };
 
 class Top : public sc_core::sc_module {
@@ -55,6 +58,9 @@ class Top : public sc_core::sc_module {
  public:
   std::unique_ptr<Rom> rom;  // null when the plan elides it
   Cross cross;
+  // With memory.kind dram: the fetch unit and the memory on its TLM-2.0 socket; else null.
+  std::unique_ptr<FetchUnit> fetch;
+  std::unique_ptr<MemoryTarget> memory;
 };
 
 // One cycle of kernel time in every Top: two ticks of the kernel's resolution (1 ps), so that the

@@ -16,6 +16,7 @@ struct ObjectJob {
   std::uint32_t ray = 0;
   std::uint32_t object = 0;
   std::uint64_t group = 0;  // global group sequence number over all rays
+  bool held = false;        // object_stationary: the lane holds the object and its matrix
 };
 
 // MTR2 -> TO.

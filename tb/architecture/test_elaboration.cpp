@@ -719,7 +719,7 @@ TEST(AreaByBlock, BlocksSumToTheAreaAndRegistersAndFifosAreTheirBits) {
     sum += um2;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"rom", "mtr2", "to", "cr", "distributor", "comparator",
-                                             "fifos", "registers"}));
+                                             "fifos", "registers", "fetch", "ray_buffer"}));
   EXPECT_NEAR(sum, area_um2(c, total), 1e-9 * sum);
   EXPECT_DOUBLE_EQ(block_area(c, "registers"), static_cast<double>(total.register_bits) * 4.522);
   EXPECT_DOUBLE_EQ(block_area(c, "fifos"), static_cast<double>(total.fifo_bits) * 4.522);

@@ -432,7 +432,7 @@ TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
                                            {"start_cycle", 100},
                                            {"end_cycle", 2000}}));
   EXPECT_EQ(j.at("sim").at("engine"), "auto");
-  EXPECT_EQ(j.size(), 18u);
+  EXPECT_EQ(j.size(), 20u);
   const nlohmann::json d = config_to_json(Config());
   EXPECT_EQ(d.at("rom").at("values"), "ideal");
   EXPECT_EQ(d.at("cr").at("timing"), "sequential");

@@ -1,7 +1,7 @@
 # Every #include "layer/..." in sc_models/ points to the same layer or one below it, in the order
-# util < datapath < input < import < reference < picture < architecture < model < engine < cli
+# util < datapath < input < import < reference < picture < architecture < memory < model < engine < cli
 # (model/blocks is part of model). Run as: cmake -DROOT=<repository> -P check_includes.cmake
-set(layers util datapath input import reference picture architecture model engine cli)
+set(layers util datapath input import reference picture architecture memory model engine cli)
 file(GLOB_RECURSE sources RELATIVE "${ROOT}/sc_models" "${ROOT}/sc_models/*.h" "${ROOT}/sc_models/*.cpp")
 set(violations 0)
 foreach(source ${sources})

@@ -1,5 +1,7 @@
 #include "model/blocks/comparator.h"
 
+#include "architecture/dispatch_order.h"
+
 #include "model/systemc.h"
 
 #include <sstream>
@@ -76,22 +78,24 @@ void Comparator::sequential_thread() {
   const std::uint64_t groups = group_count(objects, kpr);
   const Cycles cmp = m_ctx.timing.cmp;
   if (groups == 0) return resolve_without_groups();
-  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
-    NearestHit best;
-    show(best);
-    for (std::uint64_t g = 0; g < groups; ++g) {
-      const std::uint64_t first = g * kpr;
-      const std::uint64_t n = std::min(kpr, objects - first);
-      for (std::uint64_t j = 0; j < n; ++j) {
-        const ObjectResult r = take(static_cast<std::size_t>(j), ray, first + j);
-        wait(m_ctx.until(cmp));
-        stats.busy += cmp;
-        ++stats.items;
-        offer(best, static_cast<std::int64_t>(first + j), r.result);
-        show(best);
-      }
-      group_resolved(ray, g + 1 == groups, best);
+  // Each ray's best so far: object-stationary rays take turns (the ray buffer).
+  DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
+  std::vector<NearestHit> best(order.batch());
+  for (GroupVisit visit; order.next(visit);) {
+    NearestHit& ray_best = best[visit.ray % best.size()];
+    if (visit.group == 0) ray_best = NearestHit{};
+    show(ray_best);
+    const std::uint64_t first = visit.group * kpr;
+    const std::uint64_t n = std::min(kpr, objects - first);
+    for (std::uint64_t j = 0; j < n; ++j) {
+      const ObjectResult r = take(static_cast<std::size_t>(j), visit.ray, first + j);
+      wait(m_ctx.until(cmp));
+      stats.busy += cmp;
+      ++stats.items;
+      offer(ray_best, static_cast<std::int64_t>(first + j), r.result);
+      show(ray_best);
     }
+    group_resolved(visit.ray, visit.last_of_ray, ray_best);
   }
 }
 
@@ -100,40 +104,41 @@ void Comparator::tree_collect_thread() {
   const std::uint64_t objects = m_ctx.scene.objects.size();
   const std::uint64_t groups = group_count(objects, kpr);
   if (groups == 0) return resolve_without_groups();
-  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
-    for (std::uint64_t g = 0; g < groups; ++g) {
-      const std::uint64_t first = g * kpr;
-      const std::uint64_t n = std::min(kpr, objects - first);
-      GroupMin group;
-      group.ray = ray;
-      group.last_of_ray = g + 1 == groups;
-      // The tree's result does not depend on arrival order; offering in index order gives
-      // the same lowest-index tie-break as the tree's strict compares.
-      for (std::uint64_t j = 0; j < n; ++j) {
-        const ObjectResult r = take(static_cast<std::size_t>(j), ray, first + j);
-        offer(group.best, static_cast<std::int64_t>(first + j), r.result);
-        ++stats.items;
-      }
-      group.ready = m_ctx.now() + m_ctx.timing.tree_latency();
-      const Cycles before = m_ctx.now();
-      m_tree.write(group);
-      stats.stall_out += m_ctx.now() - before;
-      wait(m_ctx.until(1));  // one group enters the tree per cycle
-      ++stats.busy;
+  DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
+  for (GroupVisit visit; order.next(visit);) {
+    const std::uint64_t first = visit.group * kpr;
+    const std::uint64_t n = std::min(kpr, objects - first);
+    GroupMin group;
+    group.ray = visit.ray;
+    group.last_of_ray = visit.last_of_ray;
+    // The tree's result does not depend on arrival order; offering in index order gives
+    // the same lowest-index tie-break as the tree's strict compares.
+    for (std::uint64_t j = 0; j < n; ++j) {
+      const ObjectResult r = take(static_cast<std::size_t>(j), visit.ray, first + j);
+      offer(group.best, static_cast<std::int64_t>(first + j), r.result);
+      ++stats.items;
     }
+    group.ready = m_ctx.now() + m_ctx.timing.tree_latency();
+    const Cycles before = m_ctx.now();
+    m_tree.write(group);
+    stats.stall_out += m_ctx.now() - before;
+    wait(m_ctx.until(1));  // one group enters the tree per cycle
+    ++stats.busy;
   }
 }
 
 void Comparator::tree_merge_thread() {
-  NearestHit best;
+  // The ray buffer, as above.
+  std::vector<NearestHit> best(DispatchOrder(m_ctx.config, m_ctx.scene.rays.size(), 1).batch());
   for (;;) {
     const GroupMin group = m_tree.read();
     const Cycles now = m_ctx.now();
     if (group.ready > now) wait(m_ctx.until(group.ready - now));
-    merge_later(best, group.best);
-    show(best);
-    group_resolved(group.ray, group.last_of_ray, best);
-    if (group.last_of_ray) best = NearestHit{};
+    NearestHit& ray_best = best[group.ray % best.size()];
+    merge_later(ray_best, group.best);
+    show(ray_best);
+    group_resolved(group.ray, group.last_of_ray, ray_best);
+    if (group.last_of_ray) ray_best = NearestHit{};
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "model/systemc.h"
 
+#include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
 
 namespace raycross {
@@ -33,8 +34,10 @@ void Distributor::thread() {
   groups = group_count(objects, kpr);
 
   std::uint64_t global_group = 0;
-  for (std::uint32_t ray = 0; ray < m_ctx.scene.rays.size(); ++ray) {
-    for (std::uint64_t g = 0; g < groups; ++g, ++global_group) {
+  DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
+  for (GroupVisit visit; order.next(visit); ++global_group) {
+    {
+      const std::uint64_t g = visit.group;
       if (m_group_slots) {
         const Cycles before = m_ctx.now();
         m_group_slots->wait();
@@ -52,14 +55,16 @@ void Distributor::thread() {
           ++stats.busy;
           sent_this_cycle = 0;
         }
-        const ObjectJob job{ray, static_cast<std::uint32_t>(first + j), global_group};
+        const ObjectJob job{visit.ray, static_cast<std::uint32_t>(first + j), global_group,
+                            !visit.fetch};
         m_object.set(static_cast<std::int64_t>(job.object));
+        const Cycles planned = m_ctx.now();
+        if (fetch && visit.fetch) fetch->wait_record(visit.pass, job.object);
         const Cycles before = m_ctx.now();
         job_out[static_cast<std::size_t>(j)]->write(job);
-        if (m_ctx.now() != before) {
-          stats.stall_out += m_ctx.now() - before;
-          sent_this_cycle = 0;  // the object left in a later cycle than planned
-        }
+        stats.stall_out += m_ctx.now() - before;
+        if (fetch && visit.fetch) fetch->dispatched(visit.pass, job.object);
+        if (m_ctx.now() != planned) sent_this_cycle = 0;  // it left later than planned
         ++sent_this_cycle;
         ++stats.items;
       }

@@ -6,12 +6,16 @@
 // `cross.distribution_width` objects per cycle (ceil(n / width) cycles for n objects). A full
 // lane FIFO stalls the distributor (it dispatches in order). With `cross.groups_in_flight`
 // = G > 0 a group may start only while fewer than G groups are dispatched and unresolved by
-// the comparator; G = 0 leaves the overlap of groups to the FIFOs alone.
+// the comparator; G = 0 leaves the overlap of groups to the FIFOs alone. Groups go out in the
+// dataflow's order (dispatch_order.h). With records in memory, an object that has to be fetched
+// leaves once its record is in the buffer (fetch_unit.h); the cycles waited are the memory's
+// stall cycles, not stall_out.
 #pragma once
 
 #include <systemc>
 
 #include "model/block_stats.h"
+#include "model/memory/record_source.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
@@ -24,6 +28,8 @@ class Distributor : public sc_core::sc_module, public ResourceReporter {
               sc_core::sc_semaphore* group_slots);
 
   sc_core::sc_vector<sc_core::sc_fifo_out<ObjectJob>> job_out;
+  // With memory.kind dram: where the records come from (fetch_unit.h); null otherwise.
+  RecordSource* fetch = nullptr;
   BlockStats stats;
   std::uint64_t groups = 0;  // K_gr computed by D1
   ResourceCount resources() const override { return distributor_resources(m_ctx.plan); }

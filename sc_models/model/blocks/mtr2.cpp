@@ -17,6 +17,9 @@ Mtr2::Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t la
       m_lane(lane) {}
 
 Mtr2::Timed Mtr2::process(const ObjectJob& job) {
+  // Object-stationary: the lane holds the object and the matrix MTR2 made for it; handing it on
+  // is one register read, with no ROM reads.
+  if (job.held) return {{job, m_held}, 1, 1, 0};
   const Cycles now = m_ctx.now();  // still this cycle after a shared ROM's arbitration
   const Cycles data_ready = rom->read(m_lane, m_ctx.timing.rom_reads_per_object);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
@@ -24,10 +27,8 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
   const bool pipelined = m_ctx.config.mtr2.pipelined;
-  return {{job, mtr2_matrix(m_ctx.datapath.matrix, rom->lookup(job.object))},
-          latency,
-          pipelined ? 1 : latency,
-          pipelined ? 0 : granted_after};
+  m_held = mtr2_matrix(m_ctx.datapath.matrix, rom->lookup(job.object));
+  return {{job, m_held}, latency, pipelined ? 1 : latency, pipelined ? 0 : granted_after};
 }
 
 }  // namespace raycross

@@ -5,7 +5,8 @@
 // the matrix is ready mtr2_compute() = 2*M1 + A1 cycles after the last read's data (see
 // rom.h for grants and contention). Not pipelined by default; `mtr2.pipelined` accepts one
 // object per cycle. The cycles a sequential MTR2 holds an object until its last read is granted
-// are its wait_rom, not busy (block_stats.h).
+// are its wait_rom, not busy (block_stats.h). A held object (object_stationary, after the first
+// ray of its batch) reuses the matrix in one cycle.
 #pragma once
 
 #include "model/blocks/lane_stage.h"
@@ -25,6 +26,7 @@ class Mtr2 : public LaneStage<ObjectJob, MatrixJob>, public ResourceReporter {
  private:
   Timed process(const ObjectJob& job) override;
   std::size_t m_lane;
+  RotationMatrix m_held{};  // the last object's matrix, for the rays that reuse it
 };
 
 }  // namespace raycross

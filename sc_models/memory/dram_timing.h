@@ -1,0 +1,93 @@
+// The built-in memory's timing and the fetch unit's issue rules, as recurrences both engines
+// share: the SystemC memory target answers each TLM-2.0 request with DramTiming, and the fast
+// engine runs FetchTimes, which issues the same requests in the same cycles.
+//
+// Memory. A burst at address a goes to channel (a / burst) mod channels. Each channel moves
+// bandwidth / channels bytes per cycle, one burst after the other: a request issued in cycle c
+// starts when its channel is free (at c at the earliest) and its data is ready `latency` cycles
+// after its transfer ends, rounded up to a whole cycle. Transfers are counted in 1/65536 cycle,
+// so a fractional bandwidth accumulates without drift.
+//
+// Fetch unit. One pass reads the records of every object back to back, in bursts. It issues at
+// most one request a cycle, in address order; request g waits for request g - max_outstanding
+// to have returned and for burst g - B of the buffer (B = buffer / burst) to have been emptied,
+// that is, every record overlapping it handed to a lane. A record is in the buffer once every
+// burst up to its last has returned (records leave in order). The times are all "at or after":
+// a slot freed in cycle t is taken in cycle t.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "architecture/timing.h"
+#include "input/config.h"
+#include "memory/memory_trace.h"
+
+namespace raycross {
+
+class DramTiming {
+ public:
+  explicit DramTiming(const MemoryConfig& memory);
+  // The cycle the data of a request issued in cycle `issue` for the burst at `address` is ready.
+  Cycles respond(Cycles issue, std::uint64_t address);
+
+ private:
+  static constexpr std::uint64_t kUnits = 65536;  // per cycle
+  std::uint64_t m_burst, m_latency, m_transfer_units;
+  std::vector<std::uint64_t> m_channel_free;  // in units
+};
+
+// The fetch unit's statistics.
+struct FetchStats {
+  std::uint64_t requests = 0;
+  std::uint64_t bytes_read = 0;
+  std::uint64_t records = 0;      // records fetched
+  std::uint64_t stall_cycles = 0;  // cycles the distributor waited for a record
+  Cycles last_response = 0;
+};
+
+// Where the bursts of one pass lie: record k occupies bytes [offset[k], offset[k + 1]).
+class RecordStream {
+ public:
+  RecordStream(std::vector<std::uint64_t> offsets, std::uint64_t burst);
+  std::uint64_t records() const { return m_offset.size() - 1; }
+  std::uint64_t bursts_per_pass() const { return m_bursts; }
+  std::uint64_t first_burst(std::uint64_t k) const { return m_offset[k] / m_burst; }
+  std::uint64_t last_burst(std::uint64_t k) const {
+    return (std::max(m_offset[k + 1], m_offset[k] + 1) - 1) / m_burst;
+  }
+  std::uint64_t burst_bytes() const { return m_burst; }
+
+ private:
+  std::vector<std::uint64_t> m_offset;
+  std::uint64_t m_burst, m_bursts;
+};
+
+// The fetch unit and the memory for the fast engine, driven in dispatch order.
+class FetchTimes {
+ public:
+  // `trace` (may be null) gets every request.
+  FetchTimes(const MemoryConfig& memory, const RecordStream& stream, std::uint64_t passes,
+             MemoryTrace* trace = nullptr);
+  // The cycle record k of pass `pass` is in the buffer (issuing what it needs first).
+  Cycles available(std::uint64_t pass, std::uint64_t k);
+  // Record k of pass `pass` was handed to its lane in `cycle`.
+  void dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle);
+  FetchStats stats;
+
+ private:
+  void issue_next();
+  const RecordStream& m_stream;
+  MemoryTrace* m_trace;
+  DramTiming m_dram;
+  std::uint64_t m_outstanding, m_buffer_bursts;
+  bool m_buffer_binds;  // false when the buffer holds every burst of the run
+  std::uint64_t m_issued = 0;             // requests issued so far (global burst index)
+  Cycles m_last_issue = 0;
+  std::vector<Cycles> m_complete;         // ring of max_outstanding
+  std::vector<Cycles> m_freed;            // ring of buffer bursts
+  std::vector<Cycles> m_done_upto;        // ring: max completion of bursts <= g
+  Cycles m_done_max = 0;
+};
+
+}  // namespace raycross

@@ -1,5 +1,6 @@
-// Configuration loading: defaults, every key and enum value, strict rejection with file and line,
-// `--set` overrides (and how their errors are named), and the JSON form written to stats.json.
+// Configuration loading: defaults, every key and enum value, per-stage formats, and the JSON form
+// written to stats.json. Rejections are in test_config_reject.cpp, `--set` overrides in
+// test_config_overrides.cpp.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -12,63 +13,14 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/expect_input_error.h"
+#include "common/config_text.h"
 #include "input/config.h"
 #include "util/input_error.h"
 
 namespace fs = std::filesystem;
 using namespace raycross;
-
-namespace {
-
-std::optional<InputError> config_error(const std::string& text,
-                                       const std::vector<ConfigOverride>& overrides = {}) {
-  return tb::input_error_of([&] { load_config_text(text, "c.yaml", overrides); });
-}
-
-#define EXPECT_CONFIG_ERROR(text, expected_line, fragment) \
-  EXPECT_INPUT_ERROR(config_error(text), text, "c.yaml", expected_line, fragment)
-
-// An error caused by the override `label` ("--set key=value"): named by it, without a line.
-#define EXPECT_OVERRIDE_ERROR(text, overrides, label, fragment) \
-  EXPECT_INPUT_ERROR(config_error(text, overrides), label, label, 0, fragment)
-
-std::vector<ConfigOverride> sets(std::initializer_list<const char*> texts) {
-  std::vector<ConfigOverride> out;
-  for (const char* t : texts) out.push_back(parse_override(t));
-  return out;
-}
-
-// Every field differs from its default.
-const char* const kFullConfig = R"(kpr: 64
-clock_period_ns: 2.5
-arith: {format: fp64}
-latency: {mul: 4, add: 2, div: 20, cmp: 3}
-rom:
-  values: table
-  entries: 1024
-  word_frac_bits: 16
-  latency: 2
-  ports: 4
-mtr2: {pipelined: true}
-to: {pipelined: true}
-cr: {timing: pipelined}
-cross:
-  d1_latency: 0
-  distribution_width: 4
-  group_overhead: 3
-  groups_in_flight: 2
-  comparator: tree
-fifo: {depth: 16}
-trace:
-  enabled: true
-  file: out.vcd
-  lanes: [0, 3, 5]
-  start_cycle: 100
-  end_cycle: 2000
-)";
-
-}  // namespace
+using raycross::tb::kFullConfig;
+using raycross::tb::sets;
 
 // ---- values ----------------------------------------------------------------------------------
 
@@ -203,201 +155,6 @@ TEST(ConfigLoad, FromAFile) {
   fs::remove_all(dir);
 }
 
-// ---- rejections ------------------------------------------------------------------------------
-
-TEST(ConfigReject, WrongTypes) {
-  EXPECT_CONFIG_ERROR("kpr: abc\n", 1, "kpr must be an integer");
-  EXPECT_CONFIG_ERROR("kpr: 1.5\n", 1, "kpr must be an integer");
-  EXPECT_CONFIG_ERROR("kpr: \"8\"\n", 1, "kpr must be an integer");
-  EXPECT_CONFIG_ERROR("kpr: [8]\n", 1, "kpr must be an integer");
-  EXPECT_CONFIG_ERROR("kpr:\nfifo: {depth: 2}\n", 1, "kpr has no value");
-  EXPECT_CONFIG_ERROR("kpr: 2\nrom:\n", 2, "rom has no value");
-  EXPECT_CONFIG_ERROR("# header\nclock_period_ns: fast\n", 2, "clock_period_ns must be a number");
-  EXPECT_CONFIG_ERROR("mtr2: {pipelined: yes}\n", 1, "mtr2.pipelined must be true or false");
-  EXPECT_CONFIG_ERROR("to: {pipelined: 1}\n", 1, "to.pipelined must be true or false");
-  EXPECT_CONFIG_ERROR("trace:\n  file: [a, b]\n", 2, "trace.file must be a string");
-  EXPECT_CONFIG_ERROR("trace:\n  lanes: {a: 1}\n", 2, "trace.lanes must be a lane count");
-  EXPECT_CONFIG_ERROR("trace:\n  lanes: abc\n", 2, "trace.lanes must be an integer");
-}
-
-TEST(ConfigReject, BadEnumValues) {
-  EXPECT_CONFIG_ERROR("cr: {timing: fast}\n", 1, "cr.timing must be one of: sequential, pipelined");
-  EXPECT_CONFIG_ERROR("rom:\n  values: exact\n", 2, "rom.values must be one of: ideal, table");
-  EXPECT_CONFIG_ERROR("cross:\n  comparator: heap\n", 2, "cross.comparator must be one of");
-  EXPECT_CONFIG_ERROR("arith: {format: fp8}\n", 1,
-                      "arith.format must be one of: fp64, fp32, fp16, bf16, fixed");
-  EXPECT_CONFIG_ERROR("arith: {format: fixed, rounding: up}\n", 1, "arith.rounding");
-  EXPECT_CONFIG_ERROR("divider:\n  kind: srt\n", 2, "divider.kind must be one of");
-  EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 30, frac_bits: 30}\n", 1,
-                      "int_bits + frac_bits must be at most 53");
-  EXPECT_CONFIG_ERROR("arith: {format: fixed, int_bits: 2}\ndivider: {kind: newton_raphson}\n", 2,
-                      "needs the divider stage's int_bits >= 3");
-  EXPECT_CONFIG_ERROR("latency:\n  by_format:\n    fp8: {mul: 1}\n", 3, "latency.by_format");
-}
-
-TEST(ConfigReject, OutOfRange) {
-  EXPECT_CONFIG_ERROR("kpr: 0\n", 1, "kpr must be between 1 and 4096");
-  EXPECT_CONFIG_ERROR("kpr: 4097\n", 1, "kpr must be between 1 and 4096");
-  EXPECT_CONFIG_ERROR("kpr: -3\n", 1, "kpr must be between 1 and 4096");
-  EXPECT_CONFIG_ERROR("clock_period_ns: 0\n", 1, "clock_period_ns must be > 0");
-  EXPECT_CONFIG_ERROR("clock_period_ns: -1\n", 1, "clock_period_ns must be > 0");
-  EXPECT_CONFIG_ERROR("clock_period_ns: .inf\n", 1, "finite");
-  EXPECT_CONFIG_ERROR("clock_period_ns: .nan\n", 1, "finite");
-  for (const char* key : {"mul", "add", "div", "cmp"}) {
-    EXPECT_CONFIG_ERROR(std::string("latency:\n  ") + key + ": 0\n", 2,
-                        std::string("latency.") + key + " must be between 1");
-    EXPECT_CONFIG_ERROR(std::string("latency:\n  ") + key + ": -1\n", 2,
-                        std::string("latency.") + key + " must be between 1");
-  }
-  EXPECT_CONFIG_ERROR("rom: {entries: 3}\n", 1, "rom.entries must be between 4 and 1048576");
-  EXPECT_CONFIG_ERROR("rom: {entries: 1048577}\n", 1, "rom.entries");
-  EXPECT_CONFIG_ERROR("rom: {word_frac_bits: 53}\n", 1,
-                      "rom.word_frac_bits must be between 0 and 52");
-  EXPECT_CONFIG_ERROR("rom: {word_frac_bits: -1}\n", 1, "rom.word_frac_bits");
-  EXPECT_CONFIG_ERROR("rom: {latency: 0}\n", 1, "rom.latency must be between 1");
-  EXPECT_CONFIG_ERROR("rom: {ports: -1}\n", 1, "rom.ports must be between 0 and 4096");
-  EXPECT_CONFIG_ERROR("rom: {ports: 4097}\n", 1, "rom.ports must be between 0 and 4096");
-  EXPECT_CONFIG_ERROR("cross: {d1_latency: -1}\n", 1, "cross.d1_latency must be between 0");
-  EXPECT_CONFIG_ERROR("cross: {distribution_width: 0}\n", 1, "cross.distribution_width");
-  EXPECT_CONFIG_ERROR("cross: {group_overhead: -2}\n", 1, "cross.group_overhead");
-  EXPECT_CONFIG_ERROR("cross: {groups_in_flight: -1}\n", 1, "cross.groups_in_flight");
-  EXPECT_CONFIG_ERROR("fifo: {depth: 0}\n", 1, "fifo.depth must be between 1 and 1024");
-  EXPECT_CONFIG_ERROR("fifo: {depth: 1025}\n", 1, "fifo.depth must be between 1 and 1024");
-  EXPECT_CONFIG_ERROR("trace: {lanes: 0}\n", 1, "trace.lanes must be between 1");
-  EXPECT_CONFIG_ERROR("trace:\n  lanes: [0, -1]\n", 2, "trace.lanes[1] must be between 0");
-  EXPECT_CONFIG_ERROR("trace:\n  lanes: [0, 2, 2]\n", 2, "lane 2 twice");
-  EXPECT_CONFIG_ERROR("trace: {start_cycle: -1}\n", 1, "trace.start_cycle");
-  EXPECT_CONFIG_ERROR("trace:\n  start_cycle: 10\n  end_cycle: 9\n", 3,
-                      "trace.end_cycle must be 0 or >= trace.start_cycle");
-  EXPECT_CONFIG_ERROR("trace: {file: \"\"}\n", 1, "trace.file is empty");
-}
-
-TEST(ConfigReject, UnknownKeysAndShapes) {
-  EXPECT_CONFIG_ERROR("kpr: 8\nspeed: 3\n", 2, "unknown key 'speed'");
-  EXPECT_CONFIG_ERROR("kpr: 8\nspeed: 3\n", 2, "allowed: kpr, clock_period_ns, arith");
-  EXPECT_CONFIG_ERROR("rom:\n  entries: 8\n  size: 3\n", 3, "unknown key 'size' in rom");
-  EXPECT_CONFIG_ERROR("rom:\n  entries: 8\n  size: 3\n", 3,
-                      "allowed: values, entries, word_frac_bits, latency, ports");
-  EXPECT_CONFIG_ERROR("cross: {comparator: tree, lanes: 2}\n", 1, "unknown key 'lanes' in cross");
-  EXPECT_CONFIG_ERROR("trace: {enable: true}\n", 1, "unknown key 'enable' in trace");
-  EXPECT_CONFIG_ERROR("rom: 5\n", 1, "rom must be a map");
-  EXPECT_CONFIG_ERROR("kpr: 8\nfifo: [2]\n", 2, "fifo must be a map");
-  EXPECT_CONFIG_ERROR("- kpr\n", 1, "must be a map");
-}
-
-TEST(ConfigReject, DuplicateKeysAndSyntax) {
-  EXPECT_CONFIG_ERROR("kpr: 8\nfifo: {depth: 2}\nkpr: 16\n", 3, "duplicate key 'kpr'");
-  EXPECT_CONFIG_ERROR("rom: {ports: 1, ports: 2}\n", 1, "duplicate key 'ports'");
-  const std::optional<InputError> e = config_error("kpr: 8\nrom: {ports: 1\nfifo: 3\n");
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->file(), "c.yaml");
-  EXPECT_GE(e->line(), 2);
-  EXPECT_NE(e->reason().find("YAML"), std::string::npos);
-}
-
-TEST(ConfigReject, MissingFile) {
-  try {
-    load_config("/nonexistent/c.yaml");
-    FAIL() << "accepted a missing file";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "/nonexistent/c.yaml");
-    EXPECT_EQ(e.line(), 0);
-    EXPECT_NE(e.reason().find("cannot open"), std::string::npos);
-  }
-}
-
-// ---- overrides -------------------------------------------------------------------------------
-
-TEST(ConfigOverrides, ParseOverride) {
-  const ConfigOverride a = parse_override("kpr=64");
-  EXPECT_EQ(a.key, "kpr");
-  EXPECT_EQ(a.value, "64");
-  const ConfigOverride b = parse_override("trace.file=a=b.vcd");
-  EXPECT_EQ(b.key, "trace.file");
-  EXPECT_EQ(b.value, "a=b.vcd");
-  const ConfigOverride c = parse_override("rom.values=");
-  EXPECT_EQ(c.key, "rom.values");
-  EXPECT_EQ(c.value, "");
-  for (const char* bad : {"kpr", "=64", ""}) {
-    try {
-      parse_override(bad);
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "--set");
-      EXPECT_EQ(e.line(), 0);
-      EXPECT_EQ(e.message().rfind("error: --set: ", 0), 0u) << e.message();
-    }
-  }
-}
-
-TEST(ConfigOverrides, ScalarsNestedKeysAndLists) {
-  const Config c = load_config_text(
-      kFullConfig, "c.yaml",
-      sets({"kpr=128", "rom.values=ideal", "trace.lanes=[1, 2]", "cross.comparator=sequential",
-            "mtr2.pipelined=false", "clock_period_ns=0.5"}));
-  EXPECT_EQ(c.kpr, 128);
-  EXPECT_EQ(c.rom.values, RomValues::ideal);
-  EXPECT_EQ(c.rom.entries, 1024);  // the rest of the section stays
-  EXPECT_EQ(c.trace.lanes, (std::vector<int>{1, 2}));
-  EXPECT_EQ(c.cross.comparator, ComparatorKind::sequential);
-  EXPECT_EQ(c.cross.distribution_width, 4);
-  EXPECT_FALSE(c.mtr2.pipelined);
-  EXPECT_EQ(c.clock_period_ns, 0.5);
-}
-
-TEST(ConfigOverrides, CreateMissingSectionsAndLaterOverridesWin) {
-  const Config c = load_config_text("kpr: 8\n", "c.yaml",
-                                    sets({"rom.entries=16", "kpr=2", "kpr=4", "fifo.depth=9"}));
-  EXPECT_EQ(c.rom.entries, 16);
-  EXPECT_EQ(c.rom.ports, Config().rom.ports);
-  EXPECT_EQ(c.kpr, 4);
-  EXPECT_EQ(c.fifo_depth, 9);
-  const Config d = load_config_text("", "c.yaml", sets({"rom={values: table, entries: 64}"}));
-  EXPECT_EQ(d.rom.values, RomValues::table);
-  EXPECT_EQ(d.rom.entries, 64);
-}
-
-TEST(ConfigOverrides, BadValuesNameTheOverride) {
-  EXPECT_OVERRIDE_ERROR("kpr: 8\n", sets({"kpr=0"}), "--set kpr=0",
-                        "kpr must be between 1 and 4096");
-  EXPECT_OVERRIDE_ERROR("kpr: 8\n", sets({"kpr=abc"}), "--set kpr=abc", "kpr must be an integer");
-  EXPECT_OVERRIDE_ERROR("kpr: 8\n", sets({"kpr=1.5"}), "--set kpr=1.5", "kpr must be an integer");
-  EXPECT_OVERRIDE_ERROR("", sets({"cr.timing=fast"}), "--set cr.timing=fast", "cr.timing");
-  EXPECT_OVERRIDE_ERROR("", sets({"fifo.depth=0"}), "--set fifo.depth=0", "fifo.depth");
-  EXPECT_OVERRIDE_ERROR("", sets({"trace.lanes=[1, -2]"}), "--set trace.lanes=[1, -2]",
-                        "trace.lanes[1]");
-  EXPECT_OVERRIDE_ERROR("", sets({"rom={values: table, entries: 3}"}),
-                        "--set rom={values: table, entries: 3}", "rom.entries");
-  EXPECT_OVERRIDE_ERROR("", sets({"arith.format=fp8"}), "--set arith.format=fp8", "fp64");
-  EXPECT_OVERRIDE_ERROR("", sets({"kpr="}), "--set kpr=", "kpr has no value");
-  EXPECT_OVERRIDE_ERROR("", sets({"kpr=[1,"}), "--set kpr=[1,", "cannot parse the value");
-  const std::optional<InputError> e = config_error("", sets({"kpr=0"}));
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->message(), "error: --set kpr=0: kpr must be between 1 and 4096, not 0");
-}
-
-TEST(ConfigOverrides, UnknownKeysNameTheOverride) {
-  EXPECT_OVERRIDE_ERROR("", sets({"speed=3"}), "--set speed=3", "unknown key 'speed'");
-  EXPECT_OVERRIDE_ERROR("rom: {entries: 8}\n", sets({"rom.size=3"}), "--set rom.size=3",
-                        "unknown key 'size' in rom");
-  EXPECT_OVERRIDE_ERROR("", sets({"engine.speed=3"}), "--set engine.speed=3",
-                        "unknown key 'engine'");
-  EXPECT_OVERRIDE_ERROR("kpr: 8\n", sets({"kpr.lanes=3"}), "--set kpr.lanes=3", "kpr is not a map");
-  EXPECT_OVERRIDE_ERROR("", sets({"rom..entries=3"}), "--set rom..entries=3", "malformed key");
-  EXPECT_OVERRIDE_ERROR("", sets({"rom.=3"}), "--set rom.=3", "malformed key");
-}
-
-TEST(ConfigOverrides, ErrorsInTheFileStillNameTheFile) {
-  const std::optional<InputError> e =
-      config_error("kpr: 8\nrom:\n  ports: -2\n", sets({"kpr=16", "rom.entries=64"}));
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->file(), "c.yaml");
-  EXPECT_EQ(e->line(), 3);
-  EXPECT_NE(e->reason().find("rom.ports"), std::string::npos);
-  // an override fixes the file's bad value
-  EXPECT_EQ(load_config_text("rom:\n  ports: -2\n", "c.yaml", sets({"rom.ports=2"})).rom.ports, 2);
-}
-
 // ---- JSON ------------------------------------------------------------------------------------
 
 TEST(ConfigJson, HasEveryKeyNestedLikeTheYaml) {
@@ -520,19 +277,9 @@ TEST(ConfigStages, SetOverridesReachOneStage) {
   EXPECT_EQ(c.format(Stage::divider), NumberFormat::fp32());
 }
 
-TEST(ConfigStages, RejectedWithTheirLine) {
-  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    cr: {format: fp16}\n", 3, "arith.stages");
-  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: {format: fp8}\n", 3,
-                      "arith.stages.plane.format must be one of");
-  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: {width: 3}\n", 3, "width");
-  EXPECT_CONFIG_ERROR("arith:\n  stages:\n    plane: fp16\n", 3, "arith.stages.plane");
-  EXPECT_CONFIG_ERROR(
-      "arith:\n  stages:\n    divider: {format: fixed, int_bits: 40, frac_bits: 20}\n", 3,
-      "int_bits + frac_bits must be at most 53");
-  EXPECT_CONFIG_ERROR(
-      "arith: {stages: {divider: {format: fixed, int_bits: 2}}}\ndivider: {kind: newton_raphson}\n",
-      2, "needs the divider stage's int_bits >= 3");
-  // The same word in another stage is fine.
+// The divider's word rule (test_config_reject.cpp) binds the divider stage alone: the same word
+// in another stage is fine.
+TEST(ConfigStages, NewtonRaphsonsWordRuleLeavesTheOtherStagesAlone) {
   EXPECT_NO_THROW(load_config_text(
       "arith: {stages: {plane: {format: fixed, int_bits: 2}}}\ndivider: {kind: newton_raphson}\n",
       "c"));

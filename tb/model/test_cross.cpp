@@ -2,6 +2,7 @@
 // timing configuration implies, and results against the reference model.
 #include "architecture/bottleneck.h"
 #include "common/bench.h"
+#include "engine/fast_engine.h"
 #include "model/top.h"
 #include "reference/reference.h"
 
@@ -151,7 +152,10 @@ TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
   const Scene s = tb::cube_row_scene(12);
   Top top("top", c, s);
   top.simulate();
-  for (const Lane& lane : top.cross.lanes) {
+  const Measurements fast = run_fast_engine(top.context());
+  ASSERT_EQ(fast.lanes.size(), top.cross.lanes.size());
+  for (std::size_t j = 0; j < top.cross.lanes.size(); ++j) {
+    const Lane& lane = top.cross.lanes[j];
     // CR is the slowest block: everything in front of it fills up, nothing behind it does.
     EXPECT_EQ(lane.job_fifo.high_water(), 2);
     EXPECT_EQ(lane.matrix_fifo->high_water(), 2);
@@ -163,9 +167,14 @@ TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
     EXPECT_EQ(lane.cr->stats.items, 6u);
     EXPECT_EQ(lane.cr->stats.busy, 6u * (6 * kFace + 1));
     // Six objects per lane: CR holds one, TO one (stalled), the FIFOs between them four, so
-    // MTR2 never waits for space.
-    EXPECT_GT(lane.to->stats.stall_out, 0u);
+    // MTR2 never waits for space. TO's object 3 finds the FIFO to CR full (objects 1 and 2)
+    // until CR takes object 1, l_cr after object 0, which TO finished 3 MTR2 latencies earlier
+    // than object 3; each later object then waits l_cr less its own TO latency.
+    const std::uint64_t l_cr = 6 * kFace + 1;
+    EXPECT_EQ(lane.to->stats.stall_out, (l_cr - 3 * kMtr2) + 2 * (l_cr - kTo)) << j;
+    EXPECT_EQ(lane.to->stats.stall_out, fast.lanes[j].to.stall_out) << j;
     EXPECT_EQ(lane.mtr2->stats.stall_out, 0u);
+    EXPECT_EQ(fast.lanes[j].mtr2.stall_out, 0u);
   }
 }
 

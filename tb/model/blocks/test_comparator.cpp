@@ -148,17 +148,75 @@ TEST(ComparatorModule, TreeOverSevenLanesUsesThreeLevelsPlusTheMerge) {
   EXPECT_EQ(h.outcomes.last_cycle, 4u);
 }
 
+// The comparator's contract (comparator.h) over paced lanes, as the fast engine chains it: each
+// lane's source writes its k-th result `gap` cycles after its (k - 1)-th, or once the comparator
+// took that one (FIFOs of one); the comparator takes a group's results in lane order.
+struct PacedComparator {
+  std::vector<std::vector<Cycles>> sent;  // per lane, as the sources record it
+  Cycles last_cycle = 0;
+  BlockStats stats;
+};
+
+PacedComparator paced_comparator(const ComparatorHarness& h, unsigned max_gap) {
+  const std::size_t kpr = static_cast<std::size_t>(h.config.kpr);
+  const std::size_t objects = h.scene.objects.size();
+  const bool tree = h.config.cross.comparator == ComparatorKind::tree;
+  const Cycles cmp = h.ctx->timing.cmp, depth = h.ctx->timing.tree_latency();
+  std::vector<tb::Pacer> pacers;
+  for (std::size_t j = 0; j < kpr; ++j) pacers.emplace_back(static_cast<unsigned>(j) + 1, max_gap);
+  PacedComparator p;
+  p.sent.resize(kpr);
+  std::vector<Cycles> taken_last(kpr, 0);
+  Cycles free = 0;  // when the comparator takes its next result (tree: its collector)
+  // The tree's FIFO of groups (depth + 1) and its merge: when it took each group, when done.
+  std::vector<Cycles> merge_took(static_cast<std::size_t>(depth) + 1, 0);
+  Cycles merge_done = 0;
+  for (std::size_t first = 0, q = 0; first < objects; first += kpr, ++q) {
+    const std::size_t n = std::min(kpr, objects - first);
+    for (std::size_t j = 0; j < n; ++j) {
+      const Cycles previous = p.sent[j].empty() ? 0 : p.sent[j].back();
+      const Cycles sent = std::max(previous + pacers[j].next(), taken_last[j]);
+      const Cycles taken = std::max(free, sent);
+      p.sent[j].push_back(sent);
+      taken_last[j] = taken;
+      free = tree ? taken : taken + cmp;
+      p.stats.busy += tree ? 0 : cmp;
+      ++p.stats.items;
+    }
+    if (!tree) {
+      p.last_cycle = free;
+      continue;
+    }
+    const Cycles ready = free + depth;
+    const std::size_t slot = q % merge_took.size();
+    const Cycles entered = std::max(free, q >= merge_took.size() ? merge_took[slot] : 0);
+    p.stats.stall_out += entered - free;
+    free = entered + 1;  // one group enters the tree per cycle
+    ++p.stats.busy;
+    merge_took[slot] = std::max(entered, merge_done);
+    merge_done = std::max(merge_took[slot], ready);
+    p.last_cycle = merge_done;
+  }
+  return p;
+}
+
 class ComparatorPacing : public ::testing::TestWithParam<ComparatorKind> {};
 
 TEST_P(ComparatorPacing, LateLanesChangeOnlyTiming) {
-  ComparatorHarness h(4, GetParam(), 23, 1, 40);
+  const unsigned max_gap = 40;
+  ComparatorHarness h(4, GetParam(), 23, 1, max_gap);
   sc_core::sc_start(sc_core::sc_time(100000, sc_core::SC_NS));
   expect_nearest(h.outcomes, 23);
-  // The ray resolves no earlier than the last result arrives plus one compare.
-  std::uint64_t last_sent = 0;
-  for (const auto& src : h.sources) last_sent = std::max(last_sent, src->sent_at.back());
-  EXPECT_GE(h.outcomes.last_cycle, last_sent + 1);
-  EXPECT_GT(h.outcomes.last_cycle, 23u);
+  // Every result leaves its lane, and the ray resolves, at the cycle the contract gives.
+  const PacedComparator want = paced_comparator(h, max_gap);
+  for (std::size_t j = 0; j < h.sources.size(); ++j)
+    EXPECT_EQ(h.sources[j]->sent_at, want.sent[j]) << "lane " << j;
+  EXPECT_EQ(h.outcomes.last_cycle, want.last_cycle);
+  EXPECT_EQ(h.comparator->stats.busy, want.stats.busy);
+  EXPECT_EQ(h.comparator->stats.stall_out, want.stats.stall_out);
+  EXPECT_EQ(h.comparator->stats.items, 23u);
+  // The lanes' gaps, not the comparator's pace, set the time: 23 results would take 23 cycles.
+  EXPECT_GT(want.last_cycle, 23u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, ComparatorPacing,

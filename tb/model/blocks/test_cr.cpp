@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/bench.h"
+#include "common/paced_stage.h"
 #include "model/blocks/cr.h"
 
 namespace raycross {
@@ -189,19 +190,24 @@ class CrBackPressure : public ::testing::TestWithParam<CrTiming> {};
 
 TEST_P(CrBackPressure, RandomPacingChangesOnlyTiming) {
   const std::size_t n = 40;
-  CrHarness h(GetParam(), n, 1, tb::Pacer(7, 60), tb::Pacer(11, 300));
+  const tb::Pacer source(7, 60), sink(11, 300);
+  CrHarness h(GetParam(), n, 1, source, sink);
   sc_core::sc_start(sc_core::sc_time(1e6, sc_core::SC_NS));
   h.expect_results(n);
-  const std::uint64_t latency = h.ctx.timing.cr_latency(6);
-  const std::uint64_t interval = h.ctx.timing.cr_interval(6);
-  for (std::size_t i = 0; i < n; ++i) {
-    // Never earlier than the block allows: latency after the job was offered,
-    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[i] + latency) << i;
-    // ...and never faster than one interval per object since the first was offered.
-    EXPECT_GE(h.sink.received_at[i], h.src.sent_at[0] + latency + i * interval) << i;
-  }
-  // The sink's pauses exceed the block's pace, so the block must have stalled on its output.
-  EXPECT_GT(h.cr.stats.stall_out, 0u);
+  // Every transfer at the cycle the fast engine's recurrences give for the same pacing.
+  tb::PacedStage stage;
+  stage.pipelined = GetParam() == CrTiming::pipelined;
+  stage.slots = cr_pipeline_slots(h.ctx);
+  stage.latency = h.ctx.timing.cr_latency(6);
+  stage.interval = h.ctx.timing.cr_interval(6);
+  const tb::PacedTimes want = tb::paced_times(n, stage, source, sink);
+  EXPECT_EQ(h.src.sent_at, want.sent_at);
+  EXPECT_EQ(h.sink.received_at, want.received_at);
+  EXPECT_EQ(h.cr.stats.busy, want.stats.busy);
+  EXPECT_EQ(h.cr.stats.stall_out, want.stats.stall_out);
+  EXPECT_EQ(h.cr.stats.items, n);
+  // The sink's pauses exceed the block's pace: the block does stall on its output.
+  EXPECT_GT(want.stats.stall_out, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Timings, CrBackPressure,

@@ -5,6 +5,7 @@
 #include <glm/mat3x3.hpp>
 
 #include "common/bench.h"
+#include "common/paced_stage.h"
 #include "model/blocks/mtr2.h"
 
 namespace raycross {
@@ -160,11 +161,28 @@ class Mtr2BackPressure : public ::testing::TestWithParam<bool> {};
 
 TEST_P(Mtr2BackPressure, RandomPacingChangesOnlyTiming) {
   Mtr2Bench b(3, GetParam());
-  Mtr2Harness h(b, 30, tb::Pacer(3, 12), tb::Pacer(5, 25));
+  const tb::Pacer source(3, 12), sink(5, 25);
+  Mtr2Harness h(b, 30, source, sink);
   sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
   h.check_matrices(b.context(), 30);
-  for (std::size_t i = 0; i < 30; ++i) EXPECT_GE(h.sink.received_at[i], h.src.sent_at[i] + 10);
-  EXPECT_GT(h.mtr2.stats.stall_out, 0u);
+  // Three ports serve an object's three reads at once: every object takes ROM 2 + 2*3 + 2, and
+  // every transfer is at the cycle the fast engine's recurrences give for the same pacing.
+  const BlockTiming& t = b.context().timing;
+  tb::PacedStage stage;
+  stage.pipelined = GetParam();
+  stage.latency = t.mtr2_latency();
+  ASSERT_EQ(stage.latency, 10u);
+  stage.interval = GetParam() ? 1 : stage.latency;
+  stage.slots =
+      static_cast<std::size_t>(t.rom_latency + t.rom_reads_per_object + t.mtr2_compute()) + 1;
+  const tb::PacedTimes want = tb::paced_times(30, stage, source, sink);
+  EXPECT_EQ(h.src.sent_at, want.sent_at);
+  EXPECT_EQ(h.sink.received_at, want.received_at);
+  EXPECT_EQ(h.mtr2.stats.busy, want.stats.busy);
+  EXPECT_EQ(h.mtr2.stats.stall_out, want.stats.stall_out);
+  EXPECT_EQ(h.mtr2.stats.wait_rom, 0u);
+  EXPECT_EQ(h.mtr2.stats.items, 30u);
+  EXPECT_GT(want.stats.stall_out, 0u);  // the sink's pauses do back up into the block
 }
 
 INSTANTIATE_TEST_SUITE_P(Timings, Mtr2BackPressure, ::testing::Values(false, true),

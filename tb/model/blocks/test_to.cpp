@@ -2,6 +2,7 @@
 #include <random>
 
 #include "common/bench.h"
+#include "common/paced_stage.h"
 #include "model/blocks/to.h"
 
 namespace raycross {
@@ -89,11 +90,24 @@ TEST(ToModule, PipelinedAcceptsOneObjectPerCycle) {
 class ToBackPressure : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ToBackPressure, RandomPacingChangesOnlyTiming) {
-  ToHarness h(GetParam(), 30, tb::Pacer(9, 10), tb::Pacer(4, 30));
+  const tb::Pacer source(9, 10), sink(4, 30);
+  ToHarness h(GetParam(), 30, source, sink);
   sc_core::sc_start(sc_core::sc_time(10000, sc_core::SC_NS));
   h.check(30);
-  for (std::size_t i = 0; i < 30; ++i) EXPECT_GE(h.sink->received_at[i], h.src->sent_at[i] + 9);
-  EXPECT_GT(h.to->stats.stall_out, 0u);
+  // Every transfer at the cycle the fast engine's recurrences give for the same pacing.
+  tb::PacedStage stage;
+  stage.pipelined = GetParam();
+  stage.latency = h.ctx->timing.to_latency();
+  ASSERT_EQ(stage.latency, 9u);
+  stage.interval = GetParam() ? 1 : stage.latency;
+  stage.slots = static_cast<std::size_t>(stage.latency) + 1;
+  const tb::PacedTimes want = tb::paced_times(30, stage, source, sink);
+  EXPECT_EQ(h.src->sent_at, want.sent_at);
+  EXPECT_EQ(h.sink->received_at, want.received_at);
+  EXPECT_EQ(h.to->stats.busy, want.stats.busy);
+  EXPECT_EQ(h.to->stats.stall_out, want.stats.stall_out);
+  EXPECT_EQ(h.to->stats.items, 30u);
+  EXPECT_GT(want.stats.stall_out, 0u);  // the sink's pauses do back up into the block
 }
 
 INSTANTIATE_TEST_SUITE_P(Timings, ToBackPressure, ::testing::Values(false, true),

@@ -76,41 +76,46 @@ inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
   return r;
 }
 
+// The face loop of the CR variants: the local ray rounded into the plane stage `p`, then each
+// face in the prototype's order, its dev and div as the divider stage `q` receives them handed to
+// `on_face(dev, div, f)`, which returns false when the object is missed (a NaN dev or div misses
+// before it). Stops at the first miss; true when every face was seen.
+template <class P, class Q, class OnFace>
+inline bool each_face_plane(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray,
+                            OnFace&& on_face) {
+  const LocalRay r = ray_in(p, ray);
+  const int faces = static_cast<int>(proto.faces.size());
+  for (int f = 0; f < faces; ++f) {
+    FacePlane plane{};
+    if (!divider_operands(p, q, proto.faces[static_cast<std::size_t>(f)], r, plane)) return false;
+    if (!on_face(plane.dev, plane.div, f)) return false;
+  }
+  return true;
+}
+
 // dev and div in the plane stage `p`, t = -dev/div in the divider stage `q` (datapath.h): the
 // local ray enters p's format and dev, div enter q's. Every decision after the plane sums is on
 // q's values, as the divider and its compare unit see them.
 template <class P, class Q>
 inline CrResult cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
-  const LocalRay r = ray_in(p, ray);
   double t_in = -std::numeric_limits<double>::infinity();
   double t_out = std::numeric_limits<double>::infinity();
   int gin = -1;
-  bool missed = false;
-  const int faces = static_cast<int>(proto.faces.size());
-  for (int f = 0; f < faces && !missed; ++f) {
-    FacePlane plane{};
-    if (!divider_operands(p, q, proto.faces[static_cast<std::size_t>(f)], r, plane)) {
-      missed = true;
-      continue;
-    }
-    const auto [dev, div] = plane;
-    if (div == 0.0) {
-      // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
-      if (dev > 0.0) missed = true;
-    } else {
-      const double t = q.div(q.neg(dev), div);
-      if (std::isnan(t)) {
-        missed = true;
-      } else if (div < 0.0) {
-        if (t > t_in) {  // strict: on a tie the first face in order stays
-          t_in = t;
-          gin = f;
-        }
-      } else if (t < t_out) {
-        t_out = t;
+  const bool missed = !each_face_plane(p, q, proto, ray, [&](double dev, double div, int f) {
+    // The ray runs parallel to the plane: outside it misses; on or inside, no bound.
+    if (div == 0.0) return !(dev > 0.0);
+    const double t = q.div(q.neg(dev), div);
+    if (std::isnan(t)) return false;
+    if (div < 0.0) {
+      if (t > t_in) {  // strict: on a tie the first face in order stays
+        t_in = t;
+        gin = f;
       }
+    } else if (t < t_out) {
+      t_out = t;
     }
-  }
+    return true;
+  });
   return cr_decide(missed, t_in, t_out, gin);
 }
 // One format for both.

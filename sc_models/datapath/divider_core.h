@@ -78,39 +78,28 @@ bool fraction_greater(double n1, double d1, double n2, double d2);
 template <class P, class Q>
 inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& proto,
                                        const LocalRay& ray) {
-  const LocalRay r = ray_in(p, ray);
   bool has_in = false, has_out = false;
   double n_in = 0, d_in = 0, n_out = 0, d_out = 0;  // t_in = n_in / d_in, t_out = n_out / d_out
   int gin = -1;
-  bool missed = false;
-  const int faces = static_cast<int>(proto.faces.size());
-  for (int f = 0; f < faces && !missed; ++f) {
-    FacePlane plane{};
-    if (!divider_operands(p, q, proto.faces[static_cast<std::size_t>(f)], r, plane)) {
-      missed = true;
-      continue;
-    }
-    const auto [dev, div] = plane;
-    if (std::isinf(dev) && std::isinf(div)) {
-      missed = true;  // the inf / inf that cr_test's division would turn into NaN
-    } else if (div == 0.0) {
-      if (dev > 0.0) missed = true;
-    } else {
-      const double num = q.neg(dev);
-      if (div < 0.0) {
-        if (!has_in || fraction_greater(num, div, n_in, d_in)) {
-          has_in = true;
-          n_in = num;
-          d_in = div;
-          gin = f;
-        }
-      } else if (!has_out || fraction_greater(n_out, d_out, num, div)) {
-        has_out = true;
-        n_out = num;
-        d_out = div;
+  const bool missed = !each_face_plane(p, q, proto, ray, [&](double dev, double div, int f) {
+    // The inf / inf that cr_test's division would turn into NaN.
+    if (std::isinf(dev) && std::isinf(div)) return false;
+    if (div == 0.0) return !(dev > 0.0);
+    const double num = q.neg(dev);
+    if (div < 0.0) {
+      if (!has_in || fraction_greater(num, div, n_in, d_in)) {
+        has_in = true;
+        n_in = num;
+        d_in = div;
+        gin = f;
       }
+    } else if (!has_out || fraction_greater(n_out, d_out, num, div)) {
+      has_out = true;
+      n_out = num;
+      d_out = div;
     }
-  }
+    return true;
+  });
   if (missed) return {};
   // No entering face: t_in = -inf; no exiting face: t_out = +inf.
   const bool interval = !has_in || !has_out || fraction_greater(n_out, d_out, n_in, d_in);

@@ -29,7 +29,8 @@ class GroupResolver : public sc_core::sc_module {
     dont_initialize();
   }
 
-  // One more object reached its lane; dispatch is in order, so the objects arrive in it.
+  // One more object reached its lane. A group's objects all arrive before the next group's
+  // (which leave at least a cycle later), so counting them finds each group's last.
   void arrived() {
     const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
     const std::uint64_t objects = m_ctx.scene.objects.size();

@@ -8,6 +8,7 @@
 
 #include "common/bench.h"
 #include "model/blocks/distributor.h"
+#include "model/systemc.h"
 
 namespace raycross {
 namespace {
@@ -23,10 +24,7 @@ class GroupResolver : public sc_core::sc_module {
         m_slots(slots),
         m_resolve(resolve),
         m_resolved("resolved") {
-    SC_HAS_PROCESS(GroupResolver);
-    SC_METHOD(free_slot);
-    sensitive << m_resolved;
-    dont_initialize();
+    RAYCROSS_THREAD(GroupResolver, free_slots);
   }
 
   // One more object reached its lane. A group's objects all arrive before the next group's
@@ -40,7 +38,12 @@ class GroupResolver : public sc_core::sc_module {
   }
 
  private:
-  void free_slot() { m_slots.post(); }
+  void free_slots() {
+    for (;;) {
+      wait(m_resolved.default_event());
+      m_slots.post();
+    }
+  }
 
   const ModelContext& m_ctx;
   sc_core::sc_semaphore& m_slots;
@@ -60,13 +63,12 @@ class LaneReader : public sc_core::sc_module {
   LaneReader(sc_core::sc_module_name name, const ModelContext& ctx, Cycles start,
              GroupResolver* resolver)
       : sc_core::sc_module(name), in("in"), m_ctx(ctx), m_start(start), m_resolver(resolver) {
-    SC_HAS_PROCESS(LaneReader);
-    SC_THREAD(thread);
+    RAYCROSS_THREAD(LaneReader, thread);
   }
 
  private:
   void thread() {
-    if (m_start > 0) wait(m_ctx.cycles(m_start));
+    if (m_start > 0) wait(m_ctx.until(m_start));
     for (;;) {
       items.push_back(in.read());
       received_at.push_back(m_ctx.now());

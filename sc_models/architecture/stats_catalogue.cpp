@@ -36,6 +36,16 @@ std::vector<StatDescription> make_catalogue() {
   add("rays_per_second", "1/s", "1e9 / time_per_ray_ns");
   add("power_w", "W",
       "dynamic power: the built architecture's energy_per_ray_pj x 1e-12 x rays_per_second");
+  add("cycles_x_area", "cycles x um^2",
+      "cycles_per_ray x resources.built.area_um2: the area-time product per ray, whatever the "
+      "clock (lower is better)");
+  add("energy_x_delay", "pJ x ns",
+      "resources.built.energy_per_ray_pj x time_per_ray_ns: the energy-delay product per ray "
+      "(lower is better)");
+  add("rays_per_joule", "1/J", "1e12 / resources.built.energy_per_ray_pj (0 without rays)");
+  add("hit_disagree_rate", "fraction",
+      "the hit-flip rate: error.total.hit_disagree.rate, the share of the compared rays whose hit "
+      "or miss differs from the exact reference; null when the error report compared no ray");
   add("rays_hit", "count", "rays with a hit");
   add("objects_crossed", "count", "object crossings summed over the rays");
   add("inside", "count", "ray origins inside an object, summed over the rays");

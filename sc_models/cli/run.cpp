@@ -127,6 +127,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
 
     json stats = collect_stats(measured, ctx, config, scene, sb, o.config_path, o.scene_path);
     stats["error"] = std::move(error);
+    add_derived_figures(stats);
     stats["pictures"] =
         write_pictures(dir, ctx.config, scene, ctx.lookups, measured.outcomes.results);
     stats["scene_load_seconds"] = load_seconds;

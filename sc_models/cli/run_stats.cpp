@@ -219,4 +219,19 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   return j;
 }
 
+void add_derived_figures(json& stats) {
+  const double cycles_per_ray = stats["cycles_per_ray"].get<double>();
+  const double time_per_ray_ns = stats["time_per_ray_ns"].get<double>();
+  const json& built = stats["resources"]["built"];
+  const double energy_per_ray_pj = built["energy_per_ray_pj"].get<double>();
+  // Per ray, like the figures they combine, so scenes of different sizes compare.
+  stats["cycles_x_area"] = cycles_per_ray * built["area_um2"].get<double>();
+  stats["energy_x_delay"] = energy_per_ray_pj * time_per_ray_ns;
+  // 0 without rays, as rays_per_second is: nothing was traced, at no energy.
+  stats["rays_per_joule"] = energy_per_ray_pj > 0.0 ? 1e12 / energy_per_ray_pj : 0.0;
+  const json& error = stats["error"];
+  const bool compared = error.contains("total") && error["total"]["rays"].get<std::uint64_t>() > 0;
+  stats["hit_disagree_rate"] = compared ? error["total"]["hit_disagree"]["rate"] : json(nullptr);
+}
+
 }  // namespace raycross

@@ -30,6 +30,11 @@ nlohmann::json collect_stats(const Measurements& m, const ModelContext& ctx, con
                              const Scene& scene, const Scoreboard& sb,
                              const std::string& config_path, const std::string& scene_path);
 
+// The figures derived from a stats.json that holds its error report: cycles_x_area,
+// energy_x_delay, rays_per_joule and hit_disagree_rate (the hit-flip rate, null when the error
+// report compared no ray).
+void add_derived_figures(nlohmann::json& stats);
+
 // The one-screen summary of a complete stats.json.
 void print_summary(std::ostream& out, const nlohmann::json& stats, const RunOptions& options,
                    const std::filesystem::path& dir, const std::string& vcd);

@@ -32,7 +32,8 @@ const char* const kStatColumns =
     "config_hash,version,seed,lanes_built,area_um2,energy_per_ray_pj,full_area_um2,"
     "full_energy_per_ray_pj,error_rays,hit_disagree_rate,object_disagree_rate,"
     "face_disagree_rate,t_rel_max,t_rel_rms,datapath_hit_disagree_rate,datapath_t_rel_max,"
-    "time_per_ray_ns,rays_per_second,power_w,bottleneck_limiting,lane_imbalance";
+    "time_per_ray_ns,rays_per_second,power_w,bottleneck_limiting,lane_imbalance,cycles_x_area,"
+    "energy_x_delay,rays_per_joule";
 
 std::string csv_header(const Sweep& s) {
   std::string h = "point";
@@ -82,6 +83,9 @@ std::string csv_row(const Sweep& s, const Point& p, const json& stats) {
   row += "," + json_field(stats, "time_per_ray_ns") + "," + json_field(stats, "rays_per_second") +
          "," + json_field(stats, "power_w") + "," + csv_field(limiting) + "," +
          json_field(imbalance, "ratio");
+  // The derived figures (stats_catalogue.h); the hit-flip rate is hit_disagree_rate above.
+  row += "," + json_field(stats, "cycles_x_area") + "," + json_field(stats, "energy_x_delay") +
+         "," + json_field(stats, "rays_per_joule");
   return row + "\n";
 }
 

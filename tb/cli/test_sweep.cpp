@@ -65,7 +65,10 @@ const std::vector<std::string> kStatColumns = {"cycles",
                                                "rays_per_second",
                                                "power_w",
                                                "bottleneck_limiting",
-                                               "lane_imbalance"};
+                                               "lane_imbalance",
+                                               "cycles_x_area",
+                                               "energy_x_delay",
+                                               "rays_per_joule"};
 
 std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -246,6 +249,10 @@ TEST(Sweep, GridIsACartesianProductAndTheCsvCarriesEachPointsStatistics) {
     EXPECT_EQ(r[column(h, "bottleneck_limiting")], limiting);
     EXPECT_FALSE(limiting.empty());
     EXPECT_EQ(r[column(h, "lane_imbalance")], s["lane_imbalance"]["ratio"].dump());
+    EXPECT_EQ(r[column(h, "cycles_x_area")], s["cycles_x_area"].dump());
+    EXPECT_EQ(r[column(h, "energy_x_delay")], s["energy_x_delay"].dump());
+    EXPECT_EQ(r[column(h, "rays_per_joule")], s["rays_per_joule"].dump());
+    EXPECT_EQ(r[column(h, "hit_disagree_rate")], stat_text(s["hit_disagree_rate"]));
     // Both the swept and the fixed keys reached the point.
     EXPECT_EQ(s["config"]["kpr"].dump(), order[i].first);
     EXPECT_EQ(s["config"]["cr"]["timing"], order[i].second);

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Error against run time from a sweep.csv of configs/sweeps/formats.yaml (docs/numerics.md).
+"""Error against run time from a sweep.csv of configs/sweeps/formats.yaml (docs/numerics.md),
+drawn by tools/plot_sweep.py.
 
   error_vs_cycles.png  t_rel_max (against exact sin/cos) against cycles per ray, one marker per
                        format, filled for the ideal ROM and hollow for the table; the Pareto
@@ -10,103 +11,85 @@ Also prints the points as a markdown table, Pareto points marked.
 usage: tools/plot_numerics.py SWEEP_CSV --out DIR
 """
 import argparse
-import csv
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from plot_sweep import PlotError, markdown_table, number, pareto, plot, read_rows  # noqa: E402
 
 MARKERS = {"fp64": "o", "fp32": "s", "fp16": "^", "bf16": "v", "fixed": "D"}
 # A t error of zero cannot go on a log axis: it is drawn at this floor.
 FLOOR = 1e-17
+# The error axis and the front of every numerics figure: fewer cycles against less error.
+ERROR_AXIS = dict(logx=True, logy=True, ylabel="max relative t error (against exact sin/cos)",
+                  grid="both", legend=True, legend_fontsize=8, scatter=True)
+FRONT = dict(front_line="-", front_marks=False,
+             front_style={"color": "C3", "label": "Pareto front", "linewidth": 1.2})
+
+
+def t_rel(row):
+    v = number(row, "t_rel_max")
+    return None if v is None else max(v, FLOOR)
+
+
+def datapath_t_rel(row):
+    return max(number(row, "datapath_t_rel_max") or 0.0, FLOOR)
 
 
 def error_rows(path):
     """The rows of a sweep.csv whose point has an error report."""
-    with open(path, newline="") as f:
-        return [r for r in csv.DictReader(f) if r.get("t_rel_max")]
+    return [r for r in read_rows(path) if r.get("t_rel_max")]
 
 
-def read(path):
-    out = []
-    for r in error_rows(path):
-        out.append({
-            "format": r["arith.format"], "divider": r["divider.kind"], "rom": r["rom.values"],
-            "cycles": float(r["cycles_per_ray"]), "wall": float(r["wall_seconds"]),
-            "t_rel": max(float(r["t_rel_max"]), FLOOR),
-            "datapath_t_rel": max(float(r["datapath_t_rel_max"] or 0), FLOOR),
-            "hit": float(r["hit_disagree_rate"]), "face": float(r["face_disagree_rate"]),
-            "area": float(r["area_um2"]), "energy": float(r["energy_per_ray_pj"]),
-        })
-    return out
+def front(rows):
+    """Cycles per ray against t error, both minimised."""
+    return pareto(rows, [("cycles_per_ray", "min"), (t_rel, "min")])
 
 
-def pareto(points, x, y):
-    """Points not dominated in (x, y), both minimised, sorted by x."""
-    front = []
-    for p in sorted(points, key=lambda p: (p[x], p[y])):
-        if not front or p[y] < front[-1][y]:
-            front.append(p)
-    return front
-
-
-def scatter(points, x, xlabel, out, front=None):
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    for p in points:
-        ax.scatter(p[x], p["t_rel"], marker=MARKERS.get(p["format"], "o"), s=40,
-                   facecolors="C0" if p["rom"] == "ideal" else "none", edgecolors="C0")
-    if front:
-        ax.plot([p[x] for p in front], [p["t_rel"] for p in front], "-", color="C3",
-                label="Pareto front", linewidth=1.2)
-    for fmt, m in MARKERS.items():
-        ax.scatter([], [], marker=m, facecolors="C0", edgecolors="C0", label=fmt)
-    ax.scatter([], [], marker="o", facecolors="none", edgecolors="C0", label="table ROM")
-    finish(fig, ax, xlabel, out)
-
-
-def finish(fig, ax, xlabel, out):
-    """Log axes, the t error's label, grid and legend; written to `out`."""
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("max relative t error (against exact sin/cos)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-
-
-def start(doc, reader):
-    """Parses SWEEP_CSV --out DIR, reads the points with `reader` and returns them with the
-    output directory (created) and their Pareto front in cycles against t error."""
+def start(doc):
+    """Parses SWEEP_CSV --out DIR and returns the rows with an error report and the output
+    directory (created)."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("sweep_csv")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    points = reader(a.sweep_csv)
-    if not points:
+    try:
+        rows = error_rows(a.sweep_csv)
+    except PlotError as e:
+        sys.exit(f"error: {e}")
+    if not rows:
         sys.exit(f"error: {a.sweep_csv}: no points with an error report")
-    return points, out, pareto(points, "cycles", "t_rel")
+    return rows, out
+
+
+def fmt(column, spec, scale=1.0):
+    return lambda r: f"{number(r, column) / scale:{spec}}"
 
 
 def main() -> int:
-    points, out, front = start(__doc__, read)
-    scatter(points, "cycles", "cycles per ray", out / "error_vs_cycles.png", front)
-    scatter(points, "wall", "simulator wall time per point (s)", out / "error_vs_wall.png")
-    on_front = {id(p) for p in front}
-    print("| format | divider | ROM | cycles/ray | t_rel_max | datapath t_rel_max | hit flips | "
-          "face flips | area mm^2 | nJ/ray | wall s | Pareto |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for p in sorted(points, key=lambda p: p["cycles"]):
-        print(f"| {p['format']} | {p['divider']} | {p['rom']} | {p['cycles']:.0f} | "
-              f"{p['t_rel']:.2e} | {p['datapath_t_rel']:.2e} | {p['hit']:.4f} | {p['face']:.4f} | "
-              f"{p['area'] / 1e6:.2f} | {p['energy'] / 1e3:.1f} | {p['wall']:.2f} | "
-              f"{'yes' if id(p) in on_front else ''} |")
+    rows, out = start(__doc__)
+    style = dict(marker_by=("arith.format", MARKERS, "o"), fill_by=("rom.values", {"ideal": True}),
+                 figsize=(7.5, 5), proxies=[{"marker": m, "facecolors": "C0", "edgecolors": "C0",
+                                             "label": f} for f, m in MARKERS.items()] +
+                 [{"marker": "o", "facecolors": "none", "edgecolors": "C0", "label": "table ROM"}],
+                 **ERROR_AXIS)
+    plot(rows, out / "error_vs_cycles.png", "cycles_per_ray", t_rel, xlabel="cycles per ray",
+         front=[("cycles_per_ray", "min"), (t_rel, "min")], **FRONT, **style)
+    plot(rows, out / "error_vs_wall.png", "wall_seconds", t_rel,
+         xlabel="simulator wall time per point (s)", **style)
+    on_front = {id(r) for r in front(rows)}
+    print(markdown_table(sorted(rows, key=lambda r: number(r, "cycles_per_ray")), [
+        ("format", lambda r: r["arith.format"]), ("divider", lambda r: r["divider.kind"]),
+        ("ROM", lambda r: r["rom.values"]), ("cycles/ray", fmt("cycles_per_ray", ".0f")),
+        ("t_rel_max", lambda r: f"{t_rel(r):.2e}"),
+        ("datapath t_rel_max", lambda r: f"{datapath_t_rel(r):.2e}"),
+        ("hit flips", fmt("hit_disagree_rate", ".4f")),
+        ("face flips", fmt("face_disagree_rate", ".4f")),
+        ("area mm^2", fmt("area_um2", ".2f", 1e6)), ("nJ/ray", fmt("energy_per_ray_pj", ".1f", 1e3)),
+        ("wall s", fmt("wall_seconds", ".2f")),
+        ("Pareto", lambda r: "yes" if id(r) in on_front else "")]))
     return 0
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Figures of the paper reproduction from a sweep.csv of configs/sweeps/paper-fig7.yaml
-(and, optionally, of configs/sweeps/paper-variants.yaml).
+(and, optionally, of configs/sweeps/paper-variants.yaml), drawn by tools/plot_sweep.py.
 
   fig7.png      T (million cycles) against kpr, one curve per face count, log-log, with the
                 ideal T(1)/kpr line of each curve (the paper's Fig. 7)
@@ -12,114 +12,50 @@ Also prints the figures as a table (markdown), for docs/paper-reproduction.md.
 usage: tools/plot_paper.py SWEEP_CSV --out DIR [--faces 36] [--variants VARIANTS_CSV]
 """
 import argparse
-import csv
 import sys
-from collections import defaultdict
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from plot_sweep import PlotError, check_columns, group, plot, read_rows  # noqa: E402
 
 FACES = "scene.objects.generate.faces"
+VARIANT_KEYS = ["cr.timing", "cross.comparator", "cross.distribution_width"]
+KPR = "kpr"
+AXES = dict(x=KPR, logx=True, xbase=2, xlabel="kpr (parallel lanes)",
+            ylabel="T, million cycles")
 
 
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+def mcycles(row):
+    return int(row["cycles"]) / 1e6
 
 
-def curves(rows, key):
-    """{value of key: [(kpr, cycles), ...] sorted by kpr}"""
-    out = defaultdict(list)
-    for r in rows:
-        out[r[key]].append((int(r["kpr"]), int(r["cycles"])))
-    return {k: sorted(v) for k, v in out.items()}
+def ideal(ax, key, pts, colour):
+    """The curve's ideal T(1) / kpr, dotted."""
+    k = [p[0] for p in pts]
+    ax.plot(k, [pts[0][1] * k[0] / x for x in k], ":", color=colour, linewidth=1)
 
 
-def fig7(by_faces, out):
-    fig, ax = plt.subplots(figsize=(7, 5))
-    for faces in sorted(by_faces, key=int):
-        pts = by_faces[faces]
-        k = [p[0] for p in pts]
-        t = [p[1] / 1e6 for p in pts]
-        line, = ax.loglog(k, t, "o-", label=f"C{faces}")
-        ax.loglog(k, [t[0] * k[0] / x for x in k], ":", color=line.get_color(), linewidth=1)
-    ax.set_xscale("log", base=2)
-    ax.set_xlabel("kpr (parallel lanes)")
-    ax.set_ylabel("T, million cycles")
-    ax.set_title("Tracing time against kpr (dotted: ideal T(1)/kpr)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(title="faces")
-    fig.tight_layout()
-    fig.savefig(out / "fig7.png", dpi=120)
+def speedups(rows):
+    """One row per doubling of kpr within a face count: the speed-up at the doubled kpr."""
+    out = []
+    for faces, members in group(rows, FACES).items():
+        t = {int(r[KPR]): int(r["cycles"]) for r in members}
+        out += [{FACES: faces, "kpr": 2 * k, "speedup": t[k] / t[2 * k]}
+                for k in sorted(t) if 2 * k in t]
+    return out
 
 
-def fig6(pts, faces, out):
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.plot([p[0] for p in pts], [p[1] / 1e6 for p in pts], "o-")
-    ax.set_xscale("log", base=2)
-    ax.set_xlabel("kpr (parallel lanes)")
-    ax.set_ylabel("T, million cycles")
-    ax.set_title(f"Tracing time against kpr, {faces}-face objects")
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out / "fig6.png", dpi=120)
-
-
-def doubling(by_faces, out):
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for faces in sorted(by_faces, key=int):
-        pts = dict(by_faces[faces])
-        ks = [k for k in sorted(pts) if 2 * k in pts]
-        ax.plot([2 * k for k in ks], [pts[k] / pts[2 * k] for k in ks], "o-", label=f"C{faces}")
-    ax.axhline(2.0, color="grey", linestyle="--", linewidth=1, label="ideal 2x")
-    ax.set_xscale("log", base=2)
-    ax.set_xlabel("kpr after doubling")
-    ax.set_ylabel("speed-up T(kpr/2) / T(kpr)")
-    ax.set_title("What each doubling of kpr buys")
-    ax.set_ylim(0.9, 2.1)
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "doubling.png", dpi=120)
-
-
-def variants(rows, out):
-    keys = ["cr.timing", "cross.comparator", "cross.distribution_width"]
-    groups = defaultdict(list)
-    for r in rows:
-        groups[tuple(r[k] for k in keys)].append((int(r["kpr"]), int(r["cycles"])))
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    for name, pts in sorted(groups.items()):
-        pts.sort()
-        label = f"CR {name[0]}, comparator {name[1]}, width {name[2]}"
-        ax.loglog([p[0] for p in pts], [p[1] / 1e6 for p in pts], "o-", label=label, markersize=3)
-    ax.set_xscale("log", base=2)
-    ax.set_xlabel("kpr (parallel lanes)")
-    ax.set_ylabel("T, million cycles")
-    ax.set_title("36-face objects: the paper's design and its variants")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "variants.png", dpi=120)
-    return groups
-
-
-def table(by_faces):
-    ks = sorted({k for pts in by_faces.values() for k, _ in pts})
-    faces = sorted(by_faces, key=int)
-    lines = ["| kpr | " + " | ".join(f"C{f} T (Mcycles) | x" for f in faces) + " |",
-             "|---|" + "---|---|" * len(faces)]
+def table(rows):
+    by_faces = {f: {int(r[KPR]): int(r["cycles"]) for r in m} for f, m in group(rows, FACES).items()}
+    ks = sorted({k for t in by_faces.values() for k in t})
+    lines = ["| kpr | " + " | ".join(f"C{f} T (Mcycles) | x" for f in by_faces) + " |",
+             "|---|" + "---|---|" * len(by_faces)]
     for k in ks:
         cells = []
-        for f in faces:
-            pts = dict(by_faces[f])
-            t = pts.get(k)
-            prev = pts.get(k // 2) if k > 1 else None
-            cells.append(f"{t / 1e6:.3f}" if t else "")
-            cells.append(f"{prev / t:.2f}" if t and prev else "")
+        for t in by_faces.values():
+            prev = t.get(k // 2) if k > 1 else None
+            cells.append(f"{t[k] / 1e6:.3f}" if t.get(k) else "")
+            cells.append(f"{prev / t[k]:.2f}" if t.get(k) and prev else "")
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -133,21 +69,37 @@ def main() -> int:
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = read(a.sweep_csv)
-    if not rows or FACES not in rows[0]:
-        sys.exit(f"error: {a.sweep_csv}: expected a sweep over {FACES} and kpr")
-    by_faces = curves(rows, FACES)
-    fig7(by_faces, out)
-    if a.faces in by_faces:
-        fig6(by_faces[a.faces], a.faces, out)
-    doubling(by_faces, out)
-    print(table(by_faces))
-    if a.variants:
-        groups = variants(read(a.variants), out)
-        print()
-        for name, pts in sorted(groups.items()):
-            pts = dict(pts)
-            print(f"{name}: " + ", ".join(f"kpr {k}: {pts[k] / 1e6:.3f}" for k in sorted(pts)))
+    try:
+        rows = read_rows(a.sweep_csv)
+        check_columns(rows, a.sweep_csv, [FACES, KPR, "cycles"])
+        plot(rows, out / "fig7.png", y=mcycles, series=FACES, label=lambda f: f"C{f}",
+             logy=True, per_series=ideal, title="Tracing time against kpr (dotted: ideal T(1)/kpr)",
+             grid="both", legend=True, legend_title="faces", **AXES)
+        one = [r for r in rows if r[FACES] == a.faces]
+        if one:
+            plot(one, out / "fig6.png", y=mcycles, figsize=(7, 4.5),
+                 title=f"Tracing time against kpr, {a.faces}-face objects", **AXES)
+        plot(speedups(rows), out / "doubling.png", y="speedup", series=FACES,
+             label=lambda f: f"C{f}", figsize=(7, 4.5), ylim=(0.9, 2.1), legend=True,
+             extra=lambda ax: ax.axhline(2.0, color="grey", linestyle="--", linewidth=1,
+                                         label="ideal 2x"),
+             title="What each doubling of kpr buys",
+             **dict(AXES, xlabel="kpr after doubling", ylabel="speed-up T(kpr/2) / T(kpr)"))
+        print(table(rows))
+        if a.variants:
+            variants = read_rows(a.variants)
+            check_columns(variants, a.variants, VARIANT_KEYS + [KPR, "cycles"])
+            plot(variants, out / "variants.png", y=mcycles, series=VARIANT_KEYS,
+                 label=lambda n: f"CR {n[0]}, comparator {n[1]}, width {n[2]}", markersize=3,
+                 logy=True, figsize=(8, 5.5), grid="both", legend=True, legend_fontsize=7,
+                 title="36-face objects: the paper's design and its variants", **AXES)
+            print()
+            for name, members in group(variants, VARIANT_KEYS).items():
+                t = sorted((int(r[KPR]), int(r["cycles"])) for r in members)
+                print(f"{name}: " + ", ".join(f"kpr {k}: {c / 1e6:.3f}" for k, c in t))
+    except PlotError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     return 0
 
 

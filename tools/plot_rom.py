@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Sin/cos ROM sizing from a sweep.csv of configs/sweeps/rom.yaml (docs/numerics.md).
+"""Sin/cos ROM sizing from a sweep.csv of configs/sweeps/rom.yaml (docs/numerics.md), drawn by
+tools/plot_sweep.py.
 
   rom_error_vs_bits.png  t_rel_max against the full architecture's ROM bits, one line per
                          read (nearest, linear) and word width, with the error laws
@@ -9,59 +10,41 @@ Also prints the points as a markdown table. The ROM bits are read from each poin
 
 usage: tools/plot_rom.py SWEEP_CSV --out DIR
 """
-import json
 import math
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_numerics import FLOOR, error_rows, finish, start  # noqa: E402
+from plot_numerics import ERROR_AXIS, datapath_t_rel, fmt, start, t_rel  # noqa: E402
+from plot_sweep import markdown_table, number, plot  # noqa: E402
+
+ROM_BITS = "stats:resources.full.rom_bits"
+READ, WORD = "rom.interpolation", "rom.word_frac_bits"
 
 
-def read(path):
-    points_dir = Path(path).parent / "points"
-    out = []
-    for r in error_rows(path):
-        stats = json.loads((points_dir / r["point"] / "stats.json").read_text())
-        out.append({
-            "read": r["rom.interpolation"], "word": int(r["rom.word_frac_bits"]),
-            "entries": int(r["rom.entries"]), "cycles": float(r["cycles_per_ray"]),
-            "t_rel": max(float(r["t_rel_max"]), FLOOR),
-            "datapath_t_rel": max(float(r["datapath_t_rel_max"] or 0), FLOOR),
-            "hit": float(r["hit_disagree_rate"]),
-            "rom_bits": stats["resources"]["full"]["rom_bits"],
-            "area": float(r["full_area_um2"]),
-        })
-    return out
+def step(row):
+    return 2 * math.pi / int(row["rom.entries"])
 
 
 def main() -> int:
-    points, out, _ = start(__doc__, read)
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    styles = {"nearest": "-", "linear": "--"}
-    words = sorted({p["word"] for p in points})
-    for read_kind, style in styles.items():
-        for i, w in enumerate(words):
-            line = sorted((p for p in points if p["read"] == read_kind and p["word"] == w),
-                          key=lambda p: p["rom_bits"])
-            if line:
-                ax.plot([p["rom_bits"] for p in line], [p["t_rel"] for p in line], style,
-                        marker="o", color=f"C{i}", label=f"{read_kind}, {w}-bit fraction")
-    finish(fig, ax, "ROM bits of the full architecture (every lane's copy)",
-           out / "rom_error_vs_bits.png")
-    print("| read | word fraction bits | entries | ROM kbit | cycles/ray | t_rel_max | "
-          "pi/N | (2 pi/N)^2/8 | datapath t_rel_max | hit flips | full area mm^2 |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for p in sorted(points, key=lambda p: (p["read"] != "nearest", p["word"], p["entries"])):
-        step = 2 * math.pi / p["entries"]
-        print(f"| {p['read']} | {p['word']} | {p['entries']} | {p['rom_bits'] / 1e3:.0f} | "
-              f"{p['cycles']:.0f} | {p['t_rel']:.2e} | {step / 2:.1e} | {step * step / 8:.1e} | "
-              f"{p['datapath_t_rel']:.1e} | {p['hit']:.4f} | {p['area'] / 1e6:.2f} |")
+    rows, out = start(__doc__)
+    words = sorted({int(r[WORD]) for r in rows})
+    plot(rows, out / "rom_error_vs_bits.png", ROM_BITS, t_rel, series=[READ, WORD],
+         sort=lambda k: (k[0] != "nearest", int(k[1])), label=lambda k: f"{k[0]}, {k[1]}-bit fraction",
+         linestyle_by=(READ, {"nearest": "-", "linear": "--"}),
+         color_by=(WORD, {str(w): f"C{i}" for i, w in enumerate(words)}), figsize=(7.5, 5),
+         xlabel="ROM bits of the full architecture (every lane's copy)",
+         **dict(ERROR_AXIS, scatter=False))
+    print(markdown_table(
+        sorted(rows, key=lambda r: (r[READ] != "nearest", int(r[WORD]), int(r["rom.entries"]))), [
+            ("read", lambda r: r[READ]), ("word fraction bits", lambda r: r[WORD]),
+            ("entries", lambda r: r["rom.entries"]), ("ROM kbit", fmt(ROM_BITS, ".0f", 1e3)),
+            ("cycles/ray", fmt("cycles_per_ray", ".0f")), ("t_rel_max", lambda r: f"{t_rel(r):.2e}"),
+            ("pi/N", lambda r: f"{step(r) / 2:.1e}"),
+            ("(2 pi/N)^2/8", lambda r: f"{step(r) ** 2 / 8:.1e}"),
+            ("datapath t_rel_max", lambda r: f"{datapath_t_rel(r):.1e}"),
+            ("hit flips", fmt("hit_disagree_rate", ".4f")),
+            ("full area mm^2", fmt("full_area_um2", ".2f", 1e6))]))
     return 0
 
 

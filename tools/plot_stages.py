@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Per-stage formats from a sweep.csv of configs/sweeps/stages.yaml (docs/numerics.md).
+"""Per-stage formats from a sweep.csv of configs/sweeps/stages.yaml (docs/numerics.md), drawn
+by tools/plot_sweep.py.
 
   stages_error_vs_cycles.png  t_rel_max against cycles per ray, each point labelled with its
                               datapath ("fp32, plane fp16"); the Pareto front joined
@@ -11,13 +12,9 @@ usage: tools/plot_stages.py SWEEP_CSV --out DIR
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_numerics import FLOOR, error_rows, finish, start  # noqa: E402
+from plot_numerics import ERROR_AXIS, FRONT, fmt, front, start, t_rel  # noqa: E402
+from plot_sweep import markdown_table, number, plot  # noqa: E402
 
 STAGES = ["matrix", "transform", "plane", "divider"]
 COLOURS = {"fp32": "C0", "fp16": "C1", "bf16": "C2", "fp64": "C3", "fixed": "C4"}
@@ -31,45 +28,24 @@ def label(row):
     return base + (", " + ", ".join(own) if own else "")
 
 
-def read(path):
-    out = []
-    for r in error_rows(path):
-        out.append({
-            "label": label(r), "base": r["arith.format"],
-            "cycles": float(r["cycles_per_ray"]),
-            "t_rel": max(float(r["t_rel_max"]), FLOOR),
-            "hit": float(r["hit_disagree_rate"]), "face": float(r["face_disagree_rate"]),
-            "area": float(r["area_um2"]), "energy": float(r["energy_per_ray_pj"]),
-        })
-    return out
-
-
-def scatter(points, x, xlabel, out, front=None):
-    fig, ax = plt.subplots(figsize=(8.5, 5.5))
-    for p in points:
-        ax.scatter(p[x], p["t_rel"], s=36, color=COLOURS.get(p["base"], "C5"))
-        ax.annotate(p["label"], (p[x], p["t_rel"]), fontsize=6, xytext=(4, 2),
-                    textcoords="offset points")
-    if front:
-        ax.plot([p[x] for p in front], [p["t_rel"] for p in front], "-", color="C3",
-                label="Pareto front", linewidth=1.2)
-    for fmt in sorted({p["base"] for p in points}):
-        ax.scatter([], [], color=COLOURS.get(fmt, "C5"), label=f"arith.format {fmt}")
-    finish(fig, ax, xlabel, out)
-
-
 def main() -> int:
-    points, out, front = start(__doc__, read)
-    scatter(points, "cycles", "cycles per ray", out / "stages_error_vs_cycles.png", front)
-    scatter(points, "area", "built area (um^2)", out / "stages_error_vs_area.png")
-    on_front = {id(p) for p in front}
-    print("| datapath | cycles/ray | t_rel_max | hit flips | face flips | area mm^2 | nJ/ray | "
-          "Pareto |")
-    print("|---|---|---|---|---|---|---|---|")
-    for p in sorted(points, key=lambda p: (p["cycles"], p["t_rel"])):
-        print(f"| {p['label']} | {p['cycles']:.0f} | {p['t_rel']:.2e} | {p['hit']:.4f} | "
-              f"{p['face']:.4f} | {p['area'] / 1e6:.2f} | {p['energy'] / 1e3:.1f} | "
-              f"{'yes' if id(p) in on_front else ''} |")
+    rows, out = start(__doc__)
+    style = dict(color_by=("arith.format", COLOURS, "C5"), size=36, annotate=label,
+                 figsize=(8.5, 5.5), **ERROR_AXIS,
+                 proxies=[{"color": COLOURS.get(f, "C5"), "label": f"arith.format {f}"}
+                          for f in sorted({r["arith.format"] for r in rows})])
+    plot(rows, out / "stages_error_vs_cycles.png", "cycles_per_ray", t_rel,
+         xlabel="cycles per ray", front=[("cycles_per_ray", "min"), (t_rel, "min")], **FRONT,
+         **style)
+    plot(rows, out / "stages_error_vs_area.png", "area_um2", t_rel, xlabel="built area (um^2)",
+         **style)
+    on_front = {id(r) for r in front(rows)}
+    print(markdown_table(sorted(rows, key=lambda r: (number(r, "cycles_per_ray"), t_rel(r))), [
+        ("datapath", label), ("cycles/ray", fmt("cycles_per_ray", ".0f")),
+        ("t_rel_max", lambda r: f"{t_rel(r):.2e}"), ("hit flips", fmt("hit_disagree_rate", ".4f")),
+        ("face flips", fmt("face_disagree_rate", ".4f")),
+        ("area mm^2", fmt("area_um2", ".2f", 1e6)), ("nJ/ray", fmt("energy_per_ray_pj", ".1f", 1e3)),
+        ("Pareto", lambda r: "yes" if id(r) in on_front else "")]))
     return 0
 
 

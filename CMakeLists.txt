@@ -98,13 +98,14 @@ raycross_layer(model
 raycross_layer(engine
   SOURCES sc_models/engine/fast_engine.cpp
   LINK raycross::model)
-# The commands: run, sweep, scene, import, stability.
+# The commands: run, sweep, scene, import, stability, diff, explore.
 raycross_layer(cli
   SOURCES sc_models/cli/run.cpp sc_models/cli/run_stats.cpp sc_models/cli/run_summary.cpp
           sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
           sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
           sc_models/cli/scene_command.cpp sc_models/cli/import_command.cpp
-          sc_models/cli/stability.cpp
+          sc_models/cli/stability.cpp sc_models/cli/diff_command.cpp
+          sc_models/cli/explore_space.cpp sc_models/cli/explore_command.cpp
   LINK raycross::engine raycross::import raycross::picture)
 
 add_executable(raycross sc_models/cli/main.cpp)
@@ -179,6 +180,19 @@ if(RAYCROSS_TESTS)
   raycross_test(cli test_paper_reproduction system cli)
   raycross_test(cli test_reference_docs system cli)
   raycross_test(cli test_stats_catalogue system cli)
+  raycross_test(cli test_derived_figures system cli)
+  raycross_test(cli test_diff system cli)
+  raycross_test(cli test_explore_space system cli)
+
+  # The Python tools' tests (plot_sweep, the explore search), with pytest in .venv, which
+  # tools/python-test.sh sets up from tools/requirements.txt when it is missing.
+  foreach(pytest test_plot_sweep test_explore)
+    add_test(NAME Python.${pytest}
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/python-test.sh tb/cli/${pytest}.py
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Python.${pytest} PROPERTIES TIMEOUT 900 LABELS system
+                         ENVIRONMENT "RAYCROSS_BINARY=$<TARGET_FILE:raycross>")
+  endforeach()
 
   # The layering itself: includes only point down (tb/layers/check_includes.cmake), and a
   # kernel-free source that includes <systemc> does not compile while the fixed-point types do.

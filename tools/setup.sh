@@ -34,8 +34,9 @@ for arg in "$@"; do
 done
 
 # Assimp reads mesh models, Qhull finds their hulls, libpng writes the pictures; Embree 3 is the
-# tests' independent ray-tracing oracle, and assimp-testmodels the real models they import.
-packages=(build-essential cmake ninja-build pkg-config libsystemc-dev libglm-dev
+# tests' independent ray-tracing oracle, and assimp-testmodels the real models they import;
+# python3-venv makes tools/setup-python.sh's .venv (the plots, the explore search).
+packages=(build-essential cmake ninja-build pkg-config libsystemc-dev libglm-dev python3-venv
           libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libboost-dev
           libassimp-dev libqhull-dev libpng-dev libembree-dev assimp-testmodels)
 # clang 14 is Debian 12's; libclang-rt-14-dev holds -fsanitize=fuzzer's runtime, llvm the

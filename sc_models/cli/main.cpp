@@ -1,4 +1,5 @@
-// raycross: the command line (docs/format.md): run, sweep, scene, import, stability, keys.
+// raycross: the command line (docs/format.md): run, sweep, scene, import, stability, diff,
+// explore, keys.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -12,6 +13,8 @@
 #include <systemc>
 
 #include "architecture/stats_catalogue.h"
+#include "cli/diff_command.h"
+#include "cli/explore_command.h"
 #include "cli/import_command.h"
 #include "cli/run.h"
 #include "cli/scene_command.h"
@@ -171,6 +174,38 @@ int sc_main(int argc, char* argv[]) {
           "bound); --out also writes it as CSV.\n") +
       kExitCodes + ", or a failure the catalogue does not allow.");
 
+  raycross::DiffOptions diff;
+  CLI::App* diff_cmd =
+      app.add_subcommand("diff", "compare two runs' --out directories ray by ray and stat by stat");
+  diff_cmd->add_option("run_a", diff.run_a, "the first run's --out directory")->required();
+  diff_cmd->add_option("run_b", diff.run_b, "the second run's --out directory")->required();
+  diff_cmd->add_option("--out", diff.out_csv,
+                       "write every difference as CSV (scope,key,field,a,b)");
+  diff_cmd->add_option("--show", diff.show, "differing rays and stats printed (default 10)")
+      ->check(CLI::Range(0, 1000000));
+  diff_cmd->footer(
+      "Prints the counts of differing rays (hit flips, objects, faces, t) and stats.json numbers\n"
+      "(times excepted) and the first of each; --out writes them all. See docs/diff.md.\n"
+      "Exit status: 0 the results are identical; 1 they differ; 2 invalid input (error:\n"
+      "FILE:LINE: reason).");
+
+  raycross::ExploreOptions explore;
+  CLI::App* explore_cmd = app.add_subcommand(
+      "explore", "search a design space for its Pareto set (Optuna), checked on the threads");
+  explore_cmd->add_option("space", explore.space_file, "space YAML (see docs/explore.md)")
+      ->required();
+  explore_cmd->add_option("--out", explore.out_dir, "output directory (the study resumes there)")
+      ->required();
+  explore_cmd->add_option("--trials", explore.trials, "the search's trials, instead of the file's")
+      ->check(CLI::Range(1, 100000));
+  explore_cmd->footer(
+      "Writes into --out: study.db (the Optuna study, which a rerun resumes), trials.csv,\n"
+      "pareto.csv and pareto.png, best/<objective>.yaml (configs ready to run), spot_check.csv\n"
+      "and trials/<n>/ (each trial's run). Needs tools/setup-python.sh's .venv (or\n"
+      "RAYCROSS_PYTHON).\n"
+      "Exit status: 0 done; 2 invalid input (error: FILE:LINE: reason); 3 a spot-checked point's\n"
+      "cycles differ on the SystemC threads, or the search failed.");
+
   CLI::App* keys_cmd = app.add_subcommand(
       "keys", "print every configuration key: its type and range, default, unit and meaning");
   bool stats_keys = false;
@@ -233,6 +268,17 @@ int sc_main(int argc, char* argv[]) {
         import.python = venv;
       return raycross::import_command(import, std::cout, std::cerr);
     }
+    if (*explore_cmd) {
+      if (const char* python = std::getenv("RAYCROSS_PYTHON"); python != nullptr && *python)
+        explore.python = python;
+      else
+        explore.python = data_path(".venv/bin/python");
+      explore.driver = data_path("tools/explore.py");
+      std::error_code ec;
+      explore.self_binary = std::filesystem::canonical("/proc/self/exe", ec).string();
+      return raycross::explore_command(explore, std::cout, std::cerr);
+    }
+    if (*diff_cmd) return raycross::diff_command(diff, std::cout, std::cerr);
     if (*stability_cmd) return raycross::stability_command(stability, std::cout, std::cerr);
     if (*keys_cmd) {
       std::cout << (stats_keys ? raycross::stats_reference_markdown()

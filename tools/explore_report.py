@@ -182,12 +182,23 @@ def plot_front(space, out, rows, objectives):
         v = [float(r[column]) for r in done]
         return min(v) > 0 and max(v) / min(v) > 100
 
+    def bounds(ax):
+        """The constraints on the plotted objectives, dashed."""
+        for c in space["constraints"]:
+            for side in ("min", "max"):
+                if c[side] is None or c["key"] not in (x, y):
+                    continue
+                line = ax.axvline if c["key"] == x else ax.axhline
+                line(c[side], color="0.4", linestyle="--", linewidth=1,
+                     label=f"{c['key']} {'>=' if side == 'min' else '<='} {c[side]:g}")
+
     path = out / "pareto.png"
-    plot_sweep.plot(done, path, x, y, scatter=True, logx=spread(x), logy=spread(y),
+    plot_sweep.plot(done, path, x, y, scatter=True, logx=spread(x), logy=spread(y), extra=bounds,
                     color_by=("feasible", {"1": "C0"}, "0.6"), fill_by=("feasible", {"1": True}),
                     front=[o for o in objectives if o[0] in (x, y)] if len(objectives) > 1 else
                     [("trial", "min"), objectives[0]], front_filter=lambda r: r["feasible"] == "1",
-                    front_line="-", front_style={"color": "C3", "linewidth": 1.0},
+                    front_line="-",
+                    front_style={"color": "C3", "linewidth": 1.0, "label": "Pareto front"},
                     legend=True, legend_fontsize=8, grid="both",
                     proxies=[{"color": "C0", "label": "meets the constraints"},
                              {"facecolors": "none", "edgecolors": "0.6",

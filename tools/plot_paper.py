@@ -46,7 +46,8 @@ def speedups(rows):
 
 
 def table(rows):
-    by_faces = {f: {int(r[KPR]): int(r["cycles"]) for r in m} for f, m in group(rows, FACES).items()}
+    by_faces = {f: {int(r[KPR]): int(r["cycles"]) for r in m}
+                for f, m in group(rows, FACES).items()}
     ks = sorted({k for t in by_faces.values() for k in t})
     lines = ["| kpr | " + " | ".join(f"C{f} T (Mcycles) | x" for f in by_faces) + " |",
              "|---|" + "---|---|" * len(by_faces)]

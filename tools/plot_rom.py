@@ -30,7 +30,8 @@ def main() -> int:
     rows, out = start(__doc__)
     words = sorted({int(r[WORD]) for r in rows})
     plot(rows, out / "rom_error_vs_bits.png", ROM_BITS, t_rel, series=[READ, WORD],
-         sort=lambda k: (k[0] != "nearest", int(k[1])), label=lambda k: f"{k[0]}, {k[1]}-bit fraction",
+         sort=lambda k: (k[0] != "nearest", int(k[1])),
+         label=lambda k: f"{k[0]}, {k[1]}-bit fraction",
          linestyle_by=(READ, {"nearest": "-", "linear": "--"}),
          color_by=(WORD, {str(w): f"C{i}" for i, w in enumerate(words)}), figsize=(7.5, 5),
          xlabel="ROM bits of the full architecture (every lane's copy)",
@@ -39,9 +40,10 @@ def main() -> int:
         sorted(rows, key=lambda r: (r[READ] != "nearest", int(r[WORD]), int(r["rom.entries"]))), [
             ("read", lambda r: r[READ]), ("word fraction bits", lambda r: r[WORD]),
             ("entries", lambda r: r["rom.entries"]), ("ROM kbit", fmt(ROM_BITS, ".0f", 1e3)),
-            ("cycles/ray", fmt("cycles_per_ray", ".0f")), ("t_rel_max", lambda r: f"{t_rel(r):.2e}"),
+            ("cycles/ray", fmt("cycles_per_ray", ".0f")),
+            ("t_rel_max", lambda r: f"{t_rel(r):.2e}"),
             ("pi/N", lambda r: f"{step(r) / 2:.1e}"),
-            ("(2 pi/N)^2/8", lambda r: f"{step(r) ** 2 / 8:.1e}"),
+            ("(2 pi/N)^2/8", lambda r: f"{step(r) * step(r) / 8:.1e}"),
             ("datapath t_rel_max", lambda r: f"{datapath_t_rel(r):.1e}"),
             ("hit flips", fmt("hit_disagree_rate", ".4f")),
             ("full area mm^2", fmt("full_area_um2", ".2f", 1e6))]))

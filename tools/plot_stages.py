@@ -44,7 +44,8 @@ def main() -> int:
         ("datapath", label), ("cycles/ray", fmt("cycles_per_ray", ".0f")),
         ("t_rel_max", lambda r: f"{t_rel(r):.2e}"), ("hit flips", fmt("hit_disagree_rate", ".4f")),
         ("face flips", fmt("face_disagree_rate", ".4f")),
-        ("area mm^2", fmt("area_um2", ".2f", 1e6)), ("nJ/ray", fmt("energy_per_ray_pj", ".1f", 1e3)),
+        ("area mm^2", fmt("area_um2", ".2f", 1e6)),
+        ("nJ/ray", fmt("energy_per_ray_pj", ".1f", 1e3)),
         ("Pareto", lambda r: "yes" if id(r) in on_front else "")]))
     return 0
 

@@ -132,13 +132,7 @@ def group(rows, series, sort=None):
     is a number, else text). series: a column, a list of columns (labels are tuples) or None."""
     out = OrderedDict()
     for r in rows:
-        if series is None:
-            key = ""
-        elif isinstance(series, str):
-            key = r.get(series, "")
-        else:
-            key = tuple(r.get(s, "") for s in series)
-        out.setdefault(key, []).append(r)
+        out.setdefault(_key(r, series), []).append(r)
     keys = list(out)
     if sort is not None:
         keys.sort(key=sort)
@@ -150,6 +144,14 @@ def group(rows, series, sort=None):
     else:
         keys.sort()
     return OrderedDict((k, out[k]) for k in keys)
+
+
+def _key(row, series):
+    if series is None:
+        return ""
+    if isinstance(series, str):
+        return row.get(series, "")
+    return tuple(row.get(s, "") for s in series)
 
 
 def plot(rows, out, x, y, series=None, sort=None, label=None, style="o-", scatter=False,
@@ -173,12 +175,14 @@ def plot(rows, out, x, y, series=None, sort=None, label=None, style="o-", scatte
     points = [(number(r, x), number(r, y), r) for r in rows]
     points = [p for p in points if p[0] is not None and p[1] is not None]
     if scatter:
+        # With a series, each of its values has a colour (and a legend entry).
+        colours = {k: f"C{i % 10}" for i, k in enumerate(group([p[2] for p in points], series))}
         for px, py, r in points:
             style_kw = {"s": size}
             marker = _lookup(marker_by, r)
             if marker is not None:
                 style_kw["marker"] = marker
-            colour = _lookup(color_by, r) or "C0"
+            colour = _lookup(color_by, r) or (colours[_key(r, series)] if series else "C0")
             filled = fill_by is None or _lookup(fill_by, r)
             if fill_by is None:
                 style_kw["color"] = colour
@@ -189,6 +193,9 @@ def plot(rows, out, x, y, series=None, sort=None, label=None, style="o-", scatte
             if annotate:
                 ax.annotate(annotate(r), (px, py), fontsize=6, xytext=(4, 2),
                             textcoords="offset points")
+        if series:
+            for k, colour in colours.items():
+                ax.scatter([], [], color=colour, label=label(k) if label else str(k))
     else:
         grouped = group([p[2] for p in points], series, sort)
         for key, members in grouped.items():

@@ -49,9 +49,9 @@ long long parse_integer(const std::string& s, long long min, const std::string& 
   errno = 0;
   const long long v = s.empty() ? 0 : std::strtoll(s.c_str(), &end, 10);
   if (s.empty() || *end != '\0' || errno == ERANGE || v < min)
-    throw InputError(file, line,
-                     std::string(field) + " must be an integer >= " + std::to_string(min) +
-                         ", not '" + s + "'");
+    throw InputError(
+        file, line,
+        std::string(field) + " must be an integer >= " + std::to_string(min) + ", not '" + s + "'");
   return v;
 }
 
@@ -67,9 +67,8 @@ std::vector<RayRow> read_results(const fs::path& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1) {
       if (line != kResultsHeader)
-        throw InputError(file, 1,
-                         "expected the header " + std::string(kResultsHeader) + ", not '" + line +
-                             "'");
+        throw InputError(
+            file, 1, "expected the header " + std::string(kResultsHeader) + ", not '" + line + "'");
       continue;
     }
     if (line.empty()) {
@@ -90,9 +89,9 @@ std::vector<RayRow> read_results(const fs::path& path) {
                            std::to_string(f.size()));
     const long long ray = parse_integer(f[0], 0, file, number, "ray");
     if (ray != static_cast<long long>(rows.size()))
-      throw InputError(file, number,
-                       "ray " + f[0] + " out of order: expected ray " +
-                           std::to_string(rows.size()));
+      throw InputError(
+          file, number,
+          "ray " + f[0] + " out of order: expected ray " + std::to_string(rows.size()));
     RayRow r;
     if (f[1] != "0" && f[1] != "1")
       throw InputError(file, number, "hit must be 0 or 1, not '" + f[1] + "'");
@@ -113,7 +112,8 @@ std::vector<RayRow> read_results(const fs::path& path) {
     for (int i = 0; i < 5; ++i) r.text[i] = f[static_cast<std::size_t>(i + 1)];
     rows.push_back(std::move(r));
   }
-  if (number == 0) throw InputError(file, 0, "empty; expected the header " + std::string(kResultsHeader));
+  if (number == 0)
+    throw InputError(file, 0, "empty; expected the header " + std::string(kResultsHeader));
   return rows;
 }
 
@@ -212,8 +212,8 @@ int diff_command(const DiffOptions& o, std::ostream& out, std::ostream& err) {
       field_differs[0] = ra->hit != rb->hit;
       field_differs[1] = ra->object != rb->object;
       field_differs[2] = ra->face != rb->face;
-      field_differs[3] = ra->hit && rb->hit ? std::memcmp(&ra->t, &rb->t, sizeof ra->t) != 0
-                                             : ra->hit != rb->hit;
+      field_differs[3] =
+          ra->hit && rb->hit ? std::memcmp(&ra->t, &rb->t, sizeof ra->t) != 0 : ra->hit != rb->hit;
       field_differs[4] = ra->hits != rb->hits;
       if (field_differs[0]) {
         ++(ra->hit ? hit_only_a : hit_only_b);

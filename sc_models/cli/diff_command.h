@@ -10,7 +10,7 @@ namespace raycross {
 
 struct DiffOptions {
   std::string run_a, run_b;
-  std::string out_csv;  // --out FILE.csv: every difference; empty: none written
+  std::string out_csv;    // --out FILE.csv: every difference; empty: none written
   std::size_t show = 10;  // differing rays and stats printed
 };
 

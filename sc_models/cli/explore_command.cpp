@@ -57,8 +57,7 @@ int explore_command(const ExploreOptions& o, std::ostream& out, std::ostream& er
         throw InputError(space_json.string(), 0, "cannot read this search's record");
       if ((*old)["definition_hash"] != j["definition_hash"])
         throw InputError(o.out_dir, 0,
-                         "holds another search (" +
-                             (*old).value("space_file", std::string("?")) +
+                         "holds another search (" + (*old).value("space_file", std::string("?")) +
                              "); give a new --out to start this one");
     }
     if (o.python.empty() || access(o.python.c_str(), X_OK) != 0)
@@ -78,8 +77,8 @@ int explore_command(const ExploreOptions& o, std::ostream& out, std::ostream& er
     return 2;
   }
   out.flush();
-  const int status = run_and_wait({o.python, o.driver, space_json.string(), "--raycross",
-                                   o.self_binary});
+  const int status =
+      run_and_wait({o.python, o.driver, space_json.string(), "--raycross", o.self_binary});
   if (status < 0) {
     err << "error: " << o.python << ": cannot run (" << std::strerror(errno) << ")\n";
     return 2;

@@ -96,8 +96,9 @@ void read_param(const YamlReader& r, const YAML::Node& key_node, const YAML::Nod
                 const std::string& path, ExploreParam& p) {
   if (!spec.IsMap())
     r.fail(key_node, path,
-           path + " must be a map: {int: [LOW, HIGH]}, {float: [LOW, HIGH]} or "
-                  "{choice: [A, B, ...]}");
+           path +
+               " must be a map: {int: [LOW, HIGH]}, {float: [LOW, HIGH]} or "
+               "{choice: [A, B, ...]}");
   r.require_map(spec, path, {"int", "float", "choice", "log", "step"});
   int kinds = 0;
   for (const char* k : {"int", "float", "choice"}) kinds += spec[k] ? 1 : 0;
@@ -159,8 +160,9 @@ ExploreSpace load_explore_space(const std::string& file) {
   const YamlReader r(file);
   ExploreSpace s;
   s.file_abs = fs::absolute(file).lexically_normal().string();
-  r.require_map(root, "", {"config", "scene", "set", "scene_set", "space", "objectives",
-                           "constraints", "search", "spot_check"});
+  r.require_map(root, "",
+                {"config", "scene", "set", "scene_set", "space", "objectives", "constraints",
+                 "search", "spot_check"});
   const std::string directory = path_directory(file);
   s.config_path = file_path(r, r.required(root, "", "config"), "config", directory);
   s.scene_path = file_path(r, r.required(root, "", "scene"), "scene", directory);
@@ -287,10 +289,8 @@ json explore_space_json(const ExploreSpace& s) {
     j["constraints"].push_back({{"key", c.key},
                                 {"min", c.min ? json(*c.min) : json(nullptr)},
                                 {"max", c.max ? json(*c.max) : json(nullptr)}});
-  j["search"] = {{"sampler", s.sampler},
-                 {"seed", s.seed},
-                 {"batch", s.batch},
-                 {"population", s.population}};
+  j["search"] = {
+      {"sampler", s.sampler}, {"seed", s.seed}, {"batch", s.batch}, {"population", s.population}};
   j["spot_check"] = s.spot_check;
   j["definition_hash"] = sweep_detail::hash_hex(json_text(j));
   j["search"]["trials"] = s.trials;

@@ -34,7 +34,7 @@ struct ExploreConstraint {
 
 struct ExploreSpace {
   std::string file_abs;
-  std::string config_path, scene_path;  // absolute
+  std::string config_path, scene_path;                     // absolute
   std::vector<std::pair<std::string, std::string>> fixed;  // set, then scene_set ("scene." keys)
   std::vector<ExploreParam> params;
   std::vector<ExploreObjective> objectives;

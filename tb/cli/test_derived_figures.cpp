@@ -15,8 +15,8 @@ using tb::source_path;
 using tb::TempDir;
 
 json run_stats(const TempDir& tmp, const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {"run", "--config", source_path("configs/default.yaml"),
-                                   "--out", (tmp / "out").string()};
+  std::vector<std::string> args = {"run", "--config", source_path("configs/default.yaml"), "--out",
+                                   (tmp / "out").string()};
   args.insert(args.end(), extra.begin(), extra.end());
   const tb::Outcome o = run_raycross(args, tmp);
   EXPECT_EQ(o.status, 0) << o.err;
@@ -26,10 +26,10 @@ json run_stats(const TempDir& tmp, const std::vector<std::string>& extra) {
 TEST(DerivedFigures, AreTheProductsAndRatiosTheyName) {
   TempDir tmp;
   // bf16 on the 50-object scene's 16 x 12 view, every ray compared: some hits flip.
-  const json s = run_stats(tmp, {"--scene", source_path("scenes/mixed50.yaml"), "--scene-set",
-                                 "camera.width=16", "--scene-set", "camera.height=12", "--set",
-                                 "clock_period_ns=2.5", "--set", "arith.format=bf16", "--set",
-                                 "error.rays=all"});
+  const json s = run_stats(
+      tmp, {"--scene", source_path("scenes/mixed50.yaml"), "--scene-set", "camera.width=16",
+            "--scene-set", "camera.height=12", "--set", "clock_period_ns=2.5", "--set",
+            "arith.format=bf16", "--set", "error.rays=all"});
   const json& built = s["resources"]["built"];
   const double cycles_per_ray = s["cycles"].get<double>() / 192.0;
   const double energy = built["energy_pj"].get<double>() / 192.0;

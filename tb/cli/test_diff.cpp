@@ -47,9 +47,8 @@ TEST(Diff, CountsTheHandMadePairAsWorkedOutByHand) {
   TempDir tmp;
   write_run(tmp / "a", std::string(kHeader) + kResultsA, kStatsA);
   write_run(tmp / "b", std::string(kHeader) + kResultsB, kStatsB);
-  const Outcome o = run_raycross({"diff", (tmp / "a").string(), (tmp / "b").string(), "--out",
-                                  (tmp / "d.csv").string()},
-                                 tmp);
+  const Outcome o = run_raycross(
+      {"diff", (tmp / "a").string(), (tmp / "b").string(), "--out", (tmp / "d.csv").string()}, tmp);
   EXPECT_EQ(o.status, 1) << o.err;
   EXPECT_NE(o.out.find("  rays: 6 of 8 differ: 2 hit flips (1 hit only in A, 1 only in B), 1 "
                        "objects, 1 faces, 1 t alone, 1 crossing counts alone\n"),
@@ -91,9 +90,8 @@ TEST(Diff, SameResultsExitZeroWhateverTheTimes) {
   // t written another way (3 and 3.0) is the same number.
   write_run(tmp / "a", std::string(kHeader) + "0,1,1,1,3,1\n", R"({"wall_seconds": 1})");
   write_run(tmp / "b", std::string(kHeader) + "0,1,1,1,3.0,1\n", R"({"wall_seconds": 2})");
-  const Outcome o = run_raycross({"diff", (tmp / "a").string(), (tmp / "b").string(), "--out",
-                                  (tmp / "d.csv").string()},
-                                 tmp);
+  const Outcome o = run_raycross(
+      {"diff", (tmp / "a").string(), (tmp / "b").string(), "--out", (tmp / "d.csv").string()}, tmp);
   EXPECT_EQ(o.status, 0) << o.out << o.err;
   EXPECT_NE(o.out.find("  rays: 0 of 1 differ"), std::string::npos) << o.out;
   EXPECT_EQ(tb::slurp(tmp / "d.csv"), "scope,key,field,a,b\n");
@@ -115,10 +113,17 @@ TEST(Diff, ARayOnlyOneRunHasDiffers) {
 // do, counted by hand here from their results.csv.
 TEST(Diff, RealRunsDifferAsTheirFiles) {
   TempDir tmp;
-  const std::vector<std::string> run = {"run", "--config", source_path("configs/default.yaml"),
-                                        "--scene", source_path("scenes/mixed50.yaml"),
-                                        "--scene-set", "camera.width=12", "--scene-set",
-                                        "camera.height=8", "--set", "rom.ports=0"};
+  const std::vector<std::string> run = {"run",
+                                        "--config",
+                                        source_path("configs/default.yaml"),
+                                        "--scene",
+                                        source_path("scenes/mixed50.yaml"),
+                                        "--scene-set",
+                                        "camera.width=12",
+                                        "--scene-set",
+                                        "camera.height=8",
+                                        "--set",
+                                        "rom.ports=0"};
   std::vector<std::string> a = run, b = run;
   a.insert(a.end(), {"--out", (tmp / "a").string()});
   b.insert(b.end(), {"--out", (tmp / "b").string(), "--set", "arith.format=bf16"});
@@ -168,19 +173,19 @@ TEST(Diff, BadInputIsAnErrorWithItsFileAndLine) {
        "results.csv:2: a miss has object and face -1 and no t"},
       {std::string(kHeader) + "0,1,1,1,2,-3\n", "{}",
        "results.csv:2: hits must be an integer >= 0, not '-3'"},
-      {std::string(kHeader) + "0,0,-1,-1,,0\n\n1,0,-1,-1,,0\n", "{}",
-       "results.csv:3: empty line"},
-      {std::string(kHeader), "{\n  \"cycles\": 1,\n  \"rays\" 2\n}", "stats.json:3: not valid JSON"},
+      {std::string(kHeader) + "0,0,-1,-1,,0\n\n1,0,-1,-1,,0\n", "{}", "results.csv:3: empty line"},
+      {std::string(kHeader), "{\n  \"cycles\": 1,\n  \"rays\" 2\n}",
+       "stats.json:3: not valid JSON"},
       {std::string(kHeader), "[1, 2]", "stats.json:1: expected a JSON object"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const tb::fs::path bad = tmp / ("bad" + std::to_string(i));
     write_run(bad, cases[i].results, cases[i].stats);
     for (const bool bad_first : {true, false}) {
-      const Outcome o = run_raycross({"diff", bad_first ? bad.string() : good,
-                                      bad_first ? good : bad.string(), "--out",
-                                      (tmp / "d.csv").string()},
-                                     tmp);
+      const Outcome o =
+          run_raycross({"diff", bad_first ? bad.string() : good, bad_first ? good : bad.string(),
+                        "--out", (tmp / "d.csv").string()},
+                       tmp);
       EXPECT_EQ(o.status, 2) << cases[i].expected;
       EXPECT_EQ(o.err.rfind("error: " + (bad / cases[i].expected).string(), 0), 0u)
           << cases[i].expected << "\n"

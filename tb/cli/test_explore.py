@@ -37,9 +37,9 @@ spot_check: 2
 """
 
 
-def explore(tmp, out, *args, raycross=RAYCROSS, **kw):
+def explore(tmp, out, *args, raycross=RAYCROSS, space_text=SPACE, **kw):
     space = tmp / "space.yaml"
-    space.write_text(SPACE)
+    space.write_text(space_text)
     return subprocess.run([raycross, "explore", str(space), "--out", str(out), *args],
                           capture_output=True, text=True, **kw)
 
@@ -75,6 +75,18 @@ def test_two_steps_give_the_study_of_one_run(one_run, tmp_path):
     for name in ("trials.csv", "pareto.csv"):
         assert (out / name).read_text() == (one_run / name).read_text(), name
     assert len(study_of(out)) == 8
+
+
+def test_tpe_in_two_steps_gives_the_study_of_one_run(tmp_path):
+    tpe = SPACE.replace("sampler: nsga2, population: 4,", "sampler: tpe,")
+    studies = []
+    for steps in (["4", "6"], ["6"]):
+        out = tmp_path / f"out{len(steps)}"
+        for trials in steps:
+            r = explore(tmp_path, out, "--trials", trials, space_text=tpe)
+            assert r.returncode == 0, r.stdout + r.stderr
+        studies.append(study_of(out))
+    assert len(studies[0]) == 6 and studies[0] == studies[1]
 
 
 def test_killed_search_resumes_to_the_study_of_one_run(one_run, tmp_path):

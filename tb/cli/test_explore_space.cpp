@@ -45,7 +45,7 @@ Outcome explore(const TempDir& tmp, const std::string& text, const std::string& 
   tb::write_file(tmp / "space.yaml", text);
   setenv("RAYCROSS_PYTHON", python.c_str(), 1);
   std::vector<std::string> args = {"explore", (tmp / "space.yaml").string(), "--out",
-                                    (tmp / "out").string()};
+                                   (tmp / "out").string()};
   args.insert(args.end(), extra.begin(), extra.end());
   const Outcome o = run_raycross(args, tmp);
   unsetenv("RAYCROSS_PYTHON");
@@ -118,8 +118,8 @@ TEST(ExploreSpace, ValidSpaceIsRecordedAndHandedToTheDriver) {
   const Outcome o = explore(tmp, space_text(), (tmp / "python").string(), {"--trials", "7"});
   EXPECT_EQ(o.status, 5) << o.err;
   const std::string args = tb::slurp(tmp / "args.txt");
-  EXPECT_EQ(args.rfind(source_path("tools/explore.py") + "\n" + (tmp / "out" / "space.json").string() +
-                           "\n--raycross\n",
+  EXPECT_EQ(args.rfind(source_path("tools/explore.py") + "\n" +
+                           (tmp / "out" / "space.json").string() + "\n--raycross\n",
                        0),
             0u)
       << args;

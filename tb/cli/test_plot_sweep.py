@@ -114,6 +114,10 @@ def test_series_and_a_front_of_other_columns(tmp_path):
     # (cycles, area): p14 (4000, 10), p24 (2000, 20), p44 (1000, 40) trade one for the other;
     # each 12-face point has its kpr's area and more cycles than the 4-face one.
     assert [p["point"] for p in csv.DictReader(io.StringIO(r.stdout))] == ["p14", "p24", "p44"]
+    scatter = run(tmp_path, "sweep.csv", "--x", "kpr", "--y", "cycles", "--series", "faces",
+                  "--scatter", "--logy", "--out", "scatter.png")
+    assert scatter.returncode == 0, scatter.stderr
+    assert png_size(tmp_path / "scatter.png") == (840, 600)
 
 
 def test_stats_columns_come_from_the_points(tmp_path):

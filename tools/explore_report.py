@@ -31,14 +31,15 @@ def rows_of(study, space):
         if t.state == COMPLETE:
             stats = json.loads((d / "stats.json").read_text())
         for o in space["objectives"]:
-            r[o["key"]] = repr(float(runs.lookup(stats, o["key"]))) if stats else ""
+            r[o["key"]] = repr(runs.lookup(stats, o["key"])) if stats else ""
         for c in space["constraints"]:
             v = runs.lookup(stats, c["key"]) if stats else None
             r[f"constraint:{c['key']}"] = "" if v is None else repr(v)
         met = t.state == COMPLETE and all(v <= 0 for v in runs.constraints_of(t))
         r["feasible"] = "1" if met else "0"
-        r["engine"] = str(t.user_attrs.get("engine") or "")
-        r["cycles"] = str(t.user_attrs.get("cycles") or "")
+        # sim_: not stats.json keys, so that no objective's column has their names.
+        r["sim_engine"] = str(t.user_attrs.get("engine") or "")
+        r["sim_cycles"] = str(t.user_attrs.get("cycles") or "")
         r["error"] = t.user_attrs.get("error", "")
         r["__dir__"] = d
         rows.append(r)
@@ -60,12 +61,13 @@ def write_csv(path, rows):
     tmp.replace(path)
 
 
-def best_points(space, feasible):
-    """{objective key: the feasible row best in it}, the lowest trial on a tie."""
+def best_points(space, front):
+    """{objective key: the row of the front best in it}: of the feasible trials best in it, one
+    the others do not beat in another objective; the lowest trial on a tie."""
     out = {}
     for o in space["objectives"]:
         sign = -1.0 if o["sense"] == "max" else 1.0
-        ranked = sorted(feasible, key=lambda r: (sign * float(r[o["key"]]), int(r["trial"])))
+        ranked = sorted(front, key=lambda r: (sign * float(r[o["key"]]), int(r["trial"])))
         if ranked:
             out[o["key"]] = ranked[0]
     return out
@@ -130,7 +132,7 @@ def spot_sample(space, best, front):
         order += [front[i] for i in range(0, n, step)]
     seen, sample = set(), []
     for r in order:
-        if r["trial"] not in seen and r["engine"] == "fast":
+        if r["trial"] not in seen and r["sim_engine"] == "fast":
             seen.add(r["trial"])
             sample.append(r)
     return sorted(sample[:wanted], key=lambda r: int(r["trial"]))
@@ -154,15 +156,16 @@ def spot_check(space, out, raycross, sample):
             log.close()
             if status != 0:
                 failed += 1
-                rows.append({"trial": r["trial"], "fast_cycles": r["cycles"], "threads_cycles": "",
+                rows.append({"trial": r["trial"], "fast_cycles": r["sim_cycles"],
+                             "threads_cycles": "",
                              "results": "", "verdict": f"FAILED: {runs.first_error(d)}"})
                 continue
         threads = json.loads((d / "stats.json").read_text())
         same = subprocess.run([raycross, "diff", str(r["__dir__"]), str(d)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
-        ok = str(threads["cycles"]) == r["cycles"] and same == 0
+        ok = str(threads["cycles"]) == r["sim_cycles"] and same == 0
         failed += 0 if ok else 1
-        rows.append({"trial": r["trial"], "fast_cycles": r["cycles"],
+        rows.append({"trial": r["trial"], "fast_cycles": r["sim_cycles"],
                      "threads_cycles": str(threads["cycles"]),
                      "results": "identical" if same == 0 else "differ",
                      "verdict": "ok" if ok else "DIFFERS"})
@@ -217,7 +220,7 @@ def report(study, space, out, raycross):
     front = plot_sweep.pareto(feasible, objectives) if feasible else []
     write_csv(out / "pareto.csv", front)
     png = plot_front(space, out, rows, objectives)
-    best = best_points(space, feasible)
+    best = best_points(space, front)
     configs = {k: write_best(space, out, k, r) for k, r in best.items()}
     sample = spot_sample(space, best, front)
     checked, failed = spot_check(space, out, raycross, sample)
@@ -237,6 +240,9 @@ def report(study, space, out, raycross):
               f"(fast {c['fast_cycles']}), results {c['results']}: {c['verdict']}")
     print(f"  wrote {out / 'trials.csv'}, {out / 'pareto.csv'}"
           + (f", {png}" if png else "") + f", {out / 'spot_check.csv'}")
+    if not states.count("complete"):
+        print(f"error: no trial finished (their errors: {out / 'trials.csv'})", file=sys.stderr)
+        return 3
     if failed:
         print(f"error: {failed} of {len(checked)} spot-checked points differ between the fast "
               f"engine and the SystemC threads (see {out / 'spot_check.csv'})", file=sys.stderr)

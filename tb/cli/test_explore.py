@@ -134,7 +134,8 @@ def test_outputs_follow_the_trials_stats(one_run):
         area = stats["resources"]["built"]["area_um2"]
         assert float(r["resources.built.area_um2"]) == area
         assert r["feasible"] == ("1" if area <= AREA_MAX else "0")
-        assert stats["engine"] == "fast"
+        assert stats["engine"] == "fast" and r["sim_engine"] == "fast"
+        assert r["sim_cycles"] == str(stats["cycles"])
     assert {r["feasible"] for r in rows} == {"0", "1"}, "the constraint should split the trials"
     assert [r["trial"] for r in table(one_run / "pareto.csv")] == pareto_by_hand(rows)
     assert (one_run / "pareto.png").read_bytes()[:4] == b"\x89PNG"
@@ -155,8 +156,8 @@ def test_best_config_reruns_its_trial(one_run, tmp_path):
                         "--scene-set", "camera.height=3", "--out", str(tmp_path / "best")],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert json.loads((tmp_path / "best" / "stats.json").read_text())["cycles"] == \
-        int(rows[trial]["cycles"])
+    rerun = json.loads((tmp_path / "best" / "stats.json").read_text())
+    assert str(rerun["cycles"]) == rows[trial]["cycles"]
 
 
 # Runs raycross, but adds one to the cycles of every run on the SystemC threads: what a fast
@@ -189,6 +190,7 @@ def test_spot_check_fails_when_the_threads_count_other_cycles(one_run, tmp_path)
     checked = table(out / "spot_check.csv")
     assert checked and all(c["verdict"] == "DIFFERS" for c in checked)
     assert all(int(c["threads_cycles"]) == int(c["fast_cycles"]) + 1 for c in checked)
+    assert "trial" in r.stdout and "DIFFERS" in r.stdout
     # The study itself is untouched: no trial ran again.
     assert study_of(out) == study_of(one_run)
 
@@ -202,6 +204,16 @@ def test_another_search_in_the_same_directory_is_refused(one_run, tmp_path):
                        text=True)
     assert r.returncode == 2
     assert r.stderr.startswith(f"error: {out}: holds another search"), r.stderr
+
+
+def test_a_search_whose_every_trial_fails_fails(tmp_path):
+    # The fast engine forced on shared ROM ports: every run refuses it.
+    failing = SPACE.replace("set: {rom.ports: 0,", "set: {rom.ports: 3, sim.engine: fast,")
+    r = explore(tmp_path, tmp_path / "out", "--trials", "2", space_text=failing)
+    assert r.returncode == 3, r.stdout + r.stderr
+    assert "FAILED (exit 2: error: " in r.stdout and "sim.engine is fast" in r.stdout
+    assert r.stderr.startswith("error: no trial finished"), r.stderr
+    assert [t["state"] for t in table(tmp_path / "out" / "trials.csv")] == ["fail", "fail"]
 
 
 def test_space_file_is_checked_before_anything_runs(tmp_path):

@@ -33,8 +33,8 @@ std::uint64_t buffer_bursts(const MemoryConfig& m) {
 }
 }  // namespace
 
-FetchTimes::FetchTimes(const MemoryConfig& memory, const RecordStream& stream,
-                       std::uint64_t passes, MemoryTrace* trace)
+FetchTimes::FetchTimes(const MemoryConfig& memory, const RecordStream& stream, std::uint64_t passes,
+                       MemoryTrace* trace)
     : m_stream(stream),
       m_trace(trace),
       m_dram(memory),
@@ -44,8 +44,8 @@ FetchTimes::FetchTimes(const MemoryConfig& memory, const RecordStream& stream,
       m_buffer_binds(buffer_bursts(memory) < stream.bursts_per_pass() * passes),
       m_complete(m_outstanding, 0),
       m_freed(m_buffer_binds ? m_buffer_bursts : 1, 0),
-      m_done_upto(static_cast<std::size_t>(
-                      std::min<std::uint64_t>(m_buffer_bursts, 1u << 20) + m_outstanding + 2),
+      m_done_upto(static_cast<std::size_t>(std::min<std::uint64_t>(m_buffer_bursts, 1u << 20) +
+                                           m_outstanding + 2),
                   0) {}
 
 void FetchTimes::issue_next() {
@@ -53,8 +53,7 @@ void FetchTimes::issue_next() {
   Cycles at = g == 0 ? 0 : m_last_issue + 1;
   if (g >= m_outstanding) at = std::max(at, m_complete[g % m_outstanding]);
   if (m_buffer_binds && g >= m_buffer_bursts) at = std::max(at, m_freed[g % m_buffer_bursts]);
-  const std::uint64_t address =
-      (g % m_stream.bursts_per_pass()) * m_stream.burst_bytes();
+  const std::uint64_t address = (g % m_stream.bursts_per_pass()) * m_stream.burst_bytes();
   if (m_trace) m_trace->request(at, address, m_stream.burst_bytes());
   const Cycles done = m_dram.respond(at, address);
   m_complete[g % m_outstanding] = done;

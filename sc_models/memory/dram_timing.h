@@ -41,7 +41,7 @@ class DramTiming {
 struct FetchStats {
   std::uint64_t requests = 0;
   std::uint64_t bytes_read = 0;
-  std::uint64_t records = 0;      // records fetched
+  std::uint64_t records = 0;       // records fetched
   std::uint64_t stall_cycles = 0;  // cycles the distributor waited for a record
   Cycles last_response = 0;
 };
@@ -81,12 +81,12 @@ class FetchTimes {
   MemoryTrace* m_trace;
   DramTiming m_dram;
   std::uint64_t m_outstanding, m_buffer_bursts;
-  bool m_buffer_binds;  // false when the buffer holds every burst of the run
-  std::uint64_t m_issued = 0;             // requests issued so far (global burst index)
+  bool m_buffer_binds;         // false when the buffer holds every burst of the run
+  std::uint64_t m_issued = 0;  // requests issued so far (global burst index)
   Cycles m_last_issue = 0;
-  std::vector<Cycles> m_complete;         // ring of max_outstanding
-  std::vector<Cycles> m_freed;            // ring of buffer bursts
-  std::vector<Cycles> m_done_upto;        // ring: max completion of bursts <= g
+  std::vector<Cycles> m_complete;   // ring of max_outstanding
+  std::vector<Cycles> m_freed;      // ring of buffer bursts
+  std::vector<Cycles> m_done_upto;  // ring: max completion of bursts <= g
   Cycles m_done_max = 0;
 };
 

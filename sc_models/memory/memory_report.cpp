@@ -31,10 +31,9 @@ nlohmann::json memory_report(const Config& config, const Scene& scene, const Rec
   nlohmann::json j = {
       {"kind", kind_name(config.memory.kind)},
       {"geometry", geometry_name(config.memory.geometry)},
-      {"record_bytes", scene.objects.empty()
-                           ? 0.0
-                           : static_cast<double>(pass_bytes) /
-                                 static_cast<double>(scene.objects.size())},
+      {"record_bytes", scene.objects.empty() ? 0.0
+                                             : static_cast<double>(pass_bytes) /
+                                                   static_cast<double>(scene.objects.size())},
       {"record_bytes_max", widest},
       {"record_bits",
        {{"position", 3 * layout.position_bits},
@@ -47,7 +46,8 @@ nlohmann::json memory_report(const Config& config, const Scene& scene, const Rec
       {"requests", fetch.requests},
       {"bytes_read", bytes},
       {"bytes_per_ray", static_cast<double>(bytes) / rays},
-      {"bandwidth_bytes_per_cycle", dram ? nlohmann::json(config.memory.bandwidth) : nlohmann::json(nullptr)},
+      {"bandwidth_bytes_per_cycle",
+       dram ? nlohmann::json(config.memory.bandwidth) : nlohmann::json(nullptr)},
       {"bandwidth_utilisation",
        dram ? static_cast<double>(bytes) / (config.memory.bandwidth * c) : 0.0},
       {"gigabytes_per_second", static_cast<double>(bytes) / (c * config.clock_period_ns)},
@@ -65,7 +65,8 @@ std::vector<ResourceBound> memory_bounds(const Config& config, std::uint64_t req
   const double one = static_cast<double>(m.latency) + transfer * m.channels;  // one request alone
   const auto windows = (requests + static_cast<std::uint64_t>(m.max_outstanding) - 1) /
                        static_cast<std::uint64_t>(m.max_outstanding);
-  const auto latency_cycles = static_cast<std::uint64_t>(std::floor(static_cast<double>(windows) * one));
+  const auto latency_cycles =
+      static_cast<std::uint64_t>(std::floor(static_cast<double>(windows) * one));
   return {{"memory bandwidth", "top.memory", bandwidth_cycles},
           {"memory latency", "top.fetch", latency_cycles}};
 }

@@ -84,18 +84,18 @@ void check_record_buffer(const Config& config, const Scene& scene, const RecordL
   if (config.memory.kind != MemoryKind::dram) return;
   const std::uint64_t burst = static_cast<std::uint64_t>(config.memory.burst);
   std::uint64_t widest = 0;
-  for (const Prototype& p : scene.prototypes) widest = std::max(widest, layout.bytes(p.faces.size()));
+  for (const Prototype& p : scene.prototypes)
+    widest = std::max(widest, layout.bytes(p.faces.size()));
   // A record may straddle one burst boundary more than its length needs.
   const std::uint64_t spans = (widest + burst - 1) / burst + 1;
   const std::uint64_t bursts = static_cast<std::uint64_t>(config.memory.buffer) / burst;
   if (bursts > spans) return;
   std::ostringstream msg;
-  msg << "memory.buffer " << config.memory.buffer << " holds " << bursts << " bursts of "
-      << burst << " bytes, but this scene's largest record (" << widest << " bytes) can span "
-      << spans << ": the buffer must hold at least " << (spans + 1) * burst << " bytes";
-  const InputLocation at = config.memory.buffer_at.file.empty()
-                               ? InputLocation{config.file, 0}
-                               : config.memory.buffer_at;
+  msg << "memory.buffer " << config.memory.buffer << " holds " << bursts << " bursts of " << burst
+      << " bytes, but this scene's largest record (" << widest << " bytes) can span " << spans
+      << ": the buffer must hold at least " << (spans + 1) * burst << " bytes";
+  const InputLocation at = config.memory.buffer_at.file.empty() ? InputLocation{config.file, 0}
+                                                                : config.memory.buffer_at;
   throw InputError(at, msg.str());
 }
 

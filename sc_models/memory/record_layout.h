@@ -13,8 +13,8 @@
 namespace raycross {
 
 struct RecordLayout {
-  int position_bits = 0;   // per coordinate; 0 when TO reads no position (all zero)
-  int angle_bits = 0;      // per angle; 0 without MTR2 (one constant matrix)
+  int position_bits = 0;  // per coordinate; 0 when TO reads no position (all zero)
+  int angle_bits = 0;     // per angle; 0 without MTR2 (one constant matrix)
   bool angles_as_rom_index = false;
   int prototype_bits = 0;  // 0 with one prototype
   int plane_bits = 0;      // per plane value (normal x, y, z and d); 0 in instanced geometry

@@ -56,7 +56,10 @@ inline const std::vector<std::string> kStatColumns = {"cycles",
                                                       "rays_per_second",
                                                       "power_w",
                                                       "bottleneck_limiting",
-                                                      "lane_imbalance"};
+                                                      "lane_imbalance",
+                                                      "cycles_x_area",
+                                                      "energy_x_delay",
+                                                      "rays_per_joule"};
 
 inline std::string fnv1a64_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;

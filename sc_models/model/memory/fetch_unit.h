@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <vector>
 
+#include <tlm_utils/simple_initiator_socket.h>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "memory/dram_timing.h"
 #include "model/memory/record_source.h"
@@ -44,17 +44,17 @@ class FetchUnit : public sc_core::sc_module, public RecordSource, private tlm::t
   const ModelContext& m_ctx;
   const RecordStream& m_stream;
   MemoryTrace* m_trace;
-  std::uint64_t m_total;          // bursts over all passes
+  std::uint64_t m_total;  // bursts over all passes
   std::uint64_t m_outstanding_max, m_buffer_bursts;
   bool m_buffer_binds;
-  std::uint64_t m_done_prefix = 0;   // bursts 0 .. m_done_prefix - 1 have all returned
-  std::uint64_t m_emptied = 0;       // bursts 0 .. m_emptied - 1 hold no record any more
-  std::vector<char> m_done;          // ring: burst returned (out of order across channels)
+  std::uint64_t m_done_prefix = 0;  // bursts 0 .. m_done_prefix - 1 have all returned
+  std::uint64_t m_emptied = 0;      // bursts 0 .. m_emptied - 1 hold no record any more
+  std::vector<char> m_done;         // ring: burst returned (out of order across channels)
   std::vector<tlm::tlm_generic_payload> m_payloads;  // ring of max_outstanding
   std::vector<std::uint64_t> m_burst_of;             // the burst each payload carries
   std::vector<char> m_slot_busy;                     // its request has not returned yet
   std::vector<unsigned char> m_data;                 // the payloads' data, burst bytes each
-  bool m_request_open = false;       // BEGIN_REQ sent, END_REQ not yet seen
+  bool m_request_open = false;                       // BEGIN_REQ sent, END_REQ not yet seen
   sc_core::sc_event m_returned, m_emptied_more, m_end_req;
 };
 

@@ -5,10 +5,10 @@
 // socket (docs/memory.md, "Another memory model").
 #pragma once
 
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/peq_with_get.h>
 #include <tlm_utils/simple_target_socket.h>
+#include <systemc>
+#include <tlm>
 
 #include "memory/dram_timing.h"
 #include "model/model_context.h"

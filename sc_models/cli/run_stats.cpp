@@ -9,6 +9,7 @@
 #include "architecture/dispatch_order.h"
 #include "architecture/resources.h"
 #include "memory/memory_report.h"
+#include "memory/record_layout.h"
 
 namespace raycross {
 
@@ -177,7 +178,9 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["lanes"] = lanes;
   j["fifos"] = {{"depth", config.fifo_depth}, {"high_water", high_water}};
   json elided = json::array();
-  for (const Elision& e : plan.elided)
+  std::vector<Elision> elisions = plan.elided;
+  for (const Elision& e : record_elisions(config, plan)) elisions.push_back(e);
+  for (const Elision& e : elisions)
     elided.push_back({{"block", e.block}, {"rule", e.rule}, {"reason", e.reason}});
   j["elaboration"] = {{"pruned", plan.pruned},
                       {"lanes", plan.lanes},

@@ -50,6 +50,22 @@ RecordLayout record_layout(const Config& config, const ElaborationPlan& plan) {
   return l;
 }
 
+std::vector<Elision> record_elisions(const Config& config, const ElaborationPlan& plan) {
+  std::vector<Elision> out;
+  if (config.memory.kind != MemoryKind::dram || !plan.pruned) return out;
+  const std::string record = "top.fetch.record";
+  if (!plan.mtr2)
+    out.push_back({record + ".angles", "record",
+                   "every object's matrix is the same constant: the record carries no angles"});
+  if (plan.to == ToForm::none)
+    out.push_back(
+        {record + ".position", "record", "every position is zero: the record carries no position"});
+  if (plan.prototypes <= 1)
+    out.push_back(
+        {record + ".prototype", "record", "one prototype: the record carries no prototype index"});
+  return out;
+}
+
 std::vector<std::uint64_t> record_offsets(const RecordLayout& layout, const Scene& scene) {
   std::vector<std::uint64_t> offset(scene.objects.size() + 1, 0);
   for (std::size_t k = 0; k < scene.objects.size(); ++k)

@@ -32,6 +32,10 @@ struct RecordLayout {
 // The fields the built architecture reads (the full one's with --no-prune).
 RecordLayout record_layout(const Config& config, const ElaborationPlan& plan);
 
+// The record fields the scene lets the elaboration leave out (with memory.kind dram), in the
+// form of stats.json's `elided`; none with --no-prune.
+std::vector<Elision> record_elisions(const Config& config, const ElaborationPlan& plan);
+
 // Byte offset of every object's record in one pass, and the pass's length at the back.
 std::vector<std::uint64_t> record_offsets(const RecordLayout& layout, const Scene& scene);
 

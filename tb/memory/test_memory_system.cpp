@@ -20,10 +20,11 @@ struct RunResult {
 };
 
 RunResult run(const TempDir& tmp, const std::string& name, const std::string& config,
-        const std::string& scene, const std::vector<std::string>& sets,
-        const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"run",     "--config", source_path(config), "--scene",
-                                   source_path(scene), "--out", (tmp / name).string()};
+              const std::string& scene, const std::vector<std::string>& sets,
+              const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {
+      "run",   "--config",           source_path(config), "--scene", source_path(scene),
+      "--out", (tmp / name).string()};
   for (const std::string& s : sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -77,7 +78,8 @@ TEST(MemorySystem, ThreadsAndFastEngineAgreeCycleForCycleAndResultsNeverChange) 
     sets.push_back("sim.engine=fast");
     const RunResult fast = run(tmp, "fast" + std::to_string(i), "configs/paper.yaml", scene, sets);
     sets.back() = "sim.engine=threads";
-    const RunResult threads = run(tmp, "threads" + std::to_string(i), "configs/paper.yaml", scene, sets);
+    const RunResult threads =
+        run(tmp, "threads" + std::to_string(i), "configs/paper.yaml", scene, sets);
     ASSERT_EQ(fast.status, 0) << fast.err;
     ASSERT_EQ(threads.status, 0) << threads.err;
     EXPECT_EQ(threads.stats["cycles"], fast.stats["cycles"]);
@@ -110,10 +112,14 @@ TEST(MemorySystem, IdealMemoryIsTheDefaultAndMovesTheRecordsBytesOnly) {
 // (the first record's latency, the last group's trip through a lane and the comparator).
 TEST(MemorySystem, AMemoryBoundRunTakesItsBytesOverTheBandwidthPlusTheFill) {
   TempDir tmp;
-  const std::vector<std::string> fast_lanes = {"kpr=64", "cr.timing=pipelined",
-                                               "mtr2.pipelined=true", "to.pipelined=true",
-                                               "cross.comparator=tree", "cross.distribution_width=64"};
-  const RunResult ideal = run(tmp, "ideal", "configs/paper.yaml", "scenes/mixed50.yaml", fast_lanes);
+  const std::vector<std::string> fast_lanes = {"kpr=64",
+                                               "cr.timing=pipelined",
+                                               "mtr2.pipelined=true",
+                                               "to.pipelined=true",
+                                               "cross.comparator=tree",
+                                               "cross.distribution_width=64"};
+  const RunResult ideal =
+      run(tmp, "ideal", "configs/paper.yaml", "scenes/mixed50.yaml", fast_lanes);
   std::vector<std::string> sets = fast_lanes;
   for (const char* s : {"memory.kind=dram", "memory.bandwidth=0.5", "memory.latency=40",
                         "memory.burst=64", "memory.max_outstanding=64", "memory.buffer=1000000"})
@@ -159,14 +165,14 @@ TEST(MemorySystem, TheMemoryTraceListsEveryRequestInDramsysFormat) {
   TempDir tmp;
   const std::string trace = (tmp / "mem.stl").string();
   const RunResult r = run(tmp, "r", "configs/paper.yaml", "scenes/faces36.yaml",
-                    {"memory.kind=dram", "memory.burst=32"}, {"--memory-trace", trace});
+                          {"memory.kind=dram", "memory.burst=32"}, {"--memory-trace", trace});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string text = slurp(trace);
   const std::regex line("([0-9]+):\tread\t0x([0-9a-f]+)\n");
   std::size_t n = 0;
   unsigned long long last = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line);
-       it != std::sregex_iterator(); ++it, ++n) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator();
+       ++it, ++n) {
     const unsigned long long cycle = std::stoull((*it)[1]);
     EXPECT_GE(cycle, last);  // in issue order
     last = cycle;
@@ -179,8 +185,8 @@ TEST(MemorySystem, TheMemoryTraceListsEveryRequestInDramsysFormat) {
 TEST(MemorySystem, AStorageFormatRoundsWhatTheDatapathReadsAndTheErrorReportShowsIt) {
   TempDir tmp;
   const RunResult exact = run(tmp, "exact", "configs/paper.yaml", "scenes/mixed50.yaml", {});
-  const RunResult fp16 = run(tmp, "fp16", "configs/paper.yaml", "scenes/mixed50.yaml",
-                       {"memory.record_format=fp16"});
+  const RunResult fp16 =
+      run(tmp, "fp16", "configs/paper.yaml", "scenes/mixed50.yaml", {"memory.record_format=fp16"});
   ASSERT_EQ(exact.status, 0) << exact.err;
   ASSERT_EQ(fp16.status, 0) << fp16.err;
   EXPECT_EQ(fp16.stats["scoreboard"]["mismatches"], 0);  // the reference model reads it so too
@@ -192,7 +198,8 @@ TEST(MemorySystem, AStorageFormatRoundsWhatTheDatapathReadsAndTheErrorReportShow
 
 TEST(MemorySystem, BadMemorySettingsAreRefusedWithTheirLine) {
   TempDir tmp;
-  RunResult r = run(tmp, "a", "configs/paper.yaml", "scenes/cube.yaml", {}, {"--memory-trace", "x"});
+  RunResult r =
+      run(tmp, "a", "configs/paper.yaml", "scenes/cube.yaml", {}, {"--memory-trace", "x"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--memory-trace needs memory.kind: dram"), std::string::npos) << r.err;
   r = run(tmp, "b", "configs/paper.yaml", "scenes/faces36.yaml",
@@ -215,7 +222,7 @@ TEST(MemorySystem, BadMemorySettingsAreRefusedWithTheirLine) {
 TEST(MemorySystem, APresetGivesItsBandwidthAtTheClock) {
   TempDir tmp;
   const RunResult r = run(tmp, "a", "configs/paper.yaml", "scenes/cube.yaml",
-                    {"memory.kind=dram", "memory.preset=ddr4_3200", "clock_period_ns=2"});
+                          {"memory.kind=dram", "memory.preset=ddr4_3200", "clock_period_ns=2"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_DOUBLE_EQ(r.stats["config"]["memory"]["bandwidth"].get<double>(), 51.2);
   EXPECT_EQ(r.stats["config"]["memory"]["channels"], 1);

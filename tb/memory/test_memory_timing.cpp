@@ -117,7 +117,8 @@ TEST(DispatchOrder, ObjectStationaryVisitsEachGroupForEveryRayOfTheBatch) {
   c.dataflow.ray_batch = 2;
   DispatchOrder order(c, 3, 2);  // rays 0, 1 | 2; groups 0, 1
   std::vector<std::tuple<std::uint32_t, std::uint64_t, std::uint64_t, bool, bool>> got;
-  for (GroupVisit v; order.next(v);) got.emplace_back(v.ray, v.group, v.pass, v.fetch, v.last_of_ray);
+  for (GroupVisit v; order.next(v);)
+    got.emplace_back(v.ray, v.group, v.pass, v.fetch, v.last_of_ray);
   const decltype(got) want = {{0, 0, 0, true, false}, {1, 0, 0, false, false},
                               {0, 1, 0, true, true},  {1, 1, 0, false, true},
                               {2, 0, 1, true, false}, {2, 1, 1, true, true}};

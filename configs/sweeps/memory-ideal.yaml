@@ -1,0 +1,8 @@
+# The same grid as memory-kpr.yaml with ideal memory: the compute-bound rate it is measured
+# against (docs/memory.md).
+config: ../paper.yaml
+scene: ../../scenes/paper/fig7.yaml
+scene_set: {objects.generate.count: 1000000}
+grid:
+  scene.objects.generate.faces: [4, 36]
+  kpr: [1, 4, 16, 64, 256, 1024]

@@ -64,7 +64,8 @@ raycross_layer(datapath KERNEL_FREE
   LINK raycross::util PkgConfig::SystemC)
 # The configuration, the scene, built-in prototypes, object tables and the generator.
 raycross_layer(input KERNEL_FREE
-  SOURCES sc_models/input/config.cpp sc_models/input/config_schema.cpp sc_models/input/scene.cpp
+  SOURCES sc_models/input/config.cpp sc_models/input/config_schema.cpp
+          sc_models/input/config_schema_system.cpp sc_models/input/scene.cpp
           sc_models/input/scene_prototypes.cpp sc_models/input/object_table.cpp
           sc_models/input/scene_generator.cpp sc_models/input/scene_writer.cpp
           sc_models/input/builtin_prototypes.cpp

@@ -106,7 +106,8 @@ memory:                 # where the objects' records come from (docs/memory.md)
   kind: ideal           # ideal: at the distributor when wanted (no fetch unit); dram: fetched
                         # through a TLM-2.0 socket from a memory with the figures below
   preset: none          # ddr4_3200 (25.6 GB/s, 1 channel), gddr6 (448 GB/s, 8), hbm2e (460.8
-                        # GB/s, 8): bandwidth and channels at clock_period_ns; none: as below
+                        # GB/s, 8): replaces bandwidth and channels at clock_period_ns;
+                        # none: the two below
   bandwidth: 32.0       # bytes per cycle over all channels
   latency: 100          # cycles from a request to its data on an idle channel
   burst: 64             # bytes one request reads

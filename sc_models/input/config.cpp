@@ -99,22 +99,14 @@ void finish_format(const YamlReader& r, const YAML::Node& root, const std::strin
   r.fail(n, path, path + ": int_bits + frac_bits must be at most 53 (a word is held in a double)");
 }
 
-// A memory preset's bandwidth at the clock and its channels, unless the file gives them; a
-// bandwidth that disagrees with the preset is refused (the resolved config, which lists both,
-// reloads).
-void resolve_preset(const YamlReader& r, const YAML::Node& root, Config& c) {
+// A memory preset sets the bandwidth (at the clock) and the channels, whatever memory.bandwidth
+// and memory.channels say: a file may list both (configs/default.yaml does), and the resolved
+// config, which lists both, reloads to itself.
+void resolve_preset(Config& c) {
   if (c.memory.preset == MemoryPreset::none) return;
   const MemoryPresetValues p = memory_preset_values(c.memory.preset);
-  const double bandwidth = p.gigabytes_per_second * c.clock_period_ns;  // bytes per cycle
-  if (c.memory.bandwidth_given && c.memory.bandwidth != bandwidth) {
-    std::ostringstream msg;
-    msg << "memory.preset " << p.name << " is " << p.gigabytes_per_second << " GB/s, " << bandwidth
-        << " bytes per cycle at clock_period_ns " << c.clock_period_ns
-        << ", but memory.bandwidth is " << c.memory.bandwidth << ": give one of them";
-    r.fail(root["memory"]["preset"], "memory.preset", msg.str());
-  }
-  c.memory.bandwidth = bandwidth;
-  if (!c.memory.channels_given) c.memory.channels = p.channels;
+  c.memory.bandwidth = p.gigabytes_per_second * c.clock_period_ns;  // bytes per cycle
+  c.memory.channels = p.channels;
 }
 
 // The rules that tie keys together, once every key is read.
@@ -147,7 +139,7 @@ void resolve_config(const YamlReader& r, const YAML::Node& root, Config& c,
            "divider.kind newton_raphson in fixed point needs the divider stage's int_bits >= 3 "
            "(it holds 2)");
   if (const YAML::Node n = root["capacity"]) c.capacity.line = yaml_line(n);
-  resolve_preset(r, root, c);
+  resolve_preset(c);
 }
 
 Config read_config(const YamlReader& r, const YAML::Node& root, const std::string& file) {

@@ -106,8 +106,7 @@ struct MemoryConfig {
   int buffer = 4096;         // bytes of on-chip record buffer in front of the distributor
   GeometryMode geometry = GeometryMode::instanced;
   FormatKind record_format = FormatKind::fp64;  // positions, angles and owned planes as stored
-  bool bandwidth_given = false, channels_given = false;  // (the preset fills the others)
-  InputLocation preset_at, buffer_at;
+  InputLocation buffer_at;  // where memory.buffer was given, for the scene's check
 };
 
 struct DataflowConfig {

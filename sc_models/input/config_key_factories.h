@@ -21,7 +21,7 @@ constexpr std::int64_t kMaxCycle = std::numeric_limits<std::int64_t>::max();
 
 inline const std::vector<std::string> kFormatWords = {"fp64", "fp32", "fp16", "bf16", "fixed"};
 inline const std::vector<std::string> kRoundingWords = {"nearest_even", "nearest", "truncate",
-                                                 "truncate_zero"};
+                                                        "truncate_zero"};
 inline const std::vector<std::string> kOverflowWords = {"saturate", "wrap"};
 inline const char* const kUnits[] = {"mul", "add", "div", "cmp"};
 

@@ -64,23 +64,16 @@ void memory_keys(std::vector<ConfigKey>& s) {
       "(no fetch unit); dram: a fetch unit reads them from memory through a "
       "TLM-2.0 socket (docs/memory.md)",
       [](auto& c) -> auto& { return c.memory.kind; }));
-  s.push_back(locating(
-      choice_key(
-          "memory.preset", {"none", "ddr4_3200", "gddr6", "hbm2e"},
-          "a memory system's bandwidth and channels at clock_period_ns instead of "
-          "memory.bandwidth: ddr4_3200 25.6 GB/s in 1 channel, gddr6 448 GB/s in 8, "
-          "hbm2e 460.8 GB/s in 8 (docs/memory.md gives the sources)",
-          [](auto& c) -> auto& { return c.memory.preset; }),
-      [](Config & c) -> auto& { return c.memory.preset_at; }));
+  s.push_back(choice_key(
+      "memory.preset", {"none", "ddr4_3200", "gddr6", "hbm2e"},
+      "a memory system's bandwidth at clock_period_ns and its channels, replacing "
+      "memory.bandwidth and memory.channels: ddr4_3200 25.6 GB/s in 1 channel, gddr6 448 GB/s "
+      "in 8, hbm2e 460.8 GB/s in 8 (docs/memory.md gives the sources)",
+      [](auto& c) -> auto& { return c.memory.preset; }));
   {
     ConfigKey k = number_key(
         "memory.bandwidth", 0.0, false, "bytes per cycle", "peak bandwidth over all channels",
         [](auto& c) -> auto& { return c.memory.bandwidth; });
-    k.read = [read = k.read](const YamlReader& r, const YAML::Node& n, Config& c,
-                             ConfigReading& reading) {
-      read(r, n, c, reading);
-      c.memory.bandwidth_given = true;
-    };
     s.push_back(k);
   }
   s.push_back(integer_key(
@@ -95,11 +88,6 @@ void memory_keys(std::vector<ConfigKey>& s) {
         "channels the bursts are interleaved over by address, each with "
         "bandwidth / channels",
         [](auto& c) -> auto& { return c.memory.channels; });
-    k.read = [read = k.read](const YamlReader& r, const YAML::Node& n, Config& c,
-                             ConfigReading& reading) {
-      read(r, n, c, reading);
-      c.memory.channels_given = true;
-    };
     s.push_back(k);
   }
   s.push_back(integer_key(

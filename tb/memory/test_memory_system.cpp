@@ -208,10 +208,6 @@ TEST(MemorySystem, BadMemorySettingsAreRefusedWithTheirLine) {
   EXPECT_NE(r.err.find("error: --set memory.buffer=64: memory.buffer 64 holds 1 bursts"),
             std::string::npos)
       << r.err;
-  r = run(tmp, "c", "configs/paper.yaml", "scenes/cube.yaml",
-          {"memory.preset=gddr6", "memory.bandwidth=3"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("memory.preset gddr6 is 448 GB/s"), std::string::npos) << r.err;
   r = run(tmp, "d", "configs/paper.yaml", "scenes/cube.yaml", {"dataflow.kind=batched"});
   EXPECT_EQ(r.status, 2);
   r = run(tmp, "e", "configs/paper.yaml", "scenes/cube.yaml", {"memory.bandwidth=0"});

@@ -11,7 +11,8 @@ if ! command -v clang-format-14 >/dev/null; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends clang-format-14 >/dev/null
 fi
 # tb/layers holds sources that exist to be compiled, or to fail to, as they are.
-mapfile -t files < <(git ls-files 'sc_models/*.h' 'sc_models/*.cpp' 'tb/*.h' 'tb/*.cpp' |
+# Files not yet added count too: a new file is checked before its first commit.
+mapfile -t files < <(git ls-files --cached --others --exclude-standard 'sc_models/*.h' 'sc_models/*.cpp' 'tb/*.h' 'tb/*.cpp' |
                      grep -v '^tb/layers/')
 if [ "${1:-}" = "--fix" ]; then
   clang-format-14 -i "${files[@]}"

@@ -1,5 +1,5 @@
 // The fast engine: the same model as the thread-per-block SystemC blocks (same kernels, same
-// timing contract as lane_stage.h, distributor.h and comparator.h), evaluated as exact
+// timing contract as lane_block.h, distributor.h and comparator.h), evaluated as exact
 // recurrences over the objects in dispatch order instead of as communicating threads.
 //
 // Why it is exact. Every block takes its transactions in order, and every time in the model is

@@ -1,4 +1,4 @@
-// The fast engine's recurrences of one FIFO and one lane block (lane_stage.h's contract), each
+// The fast engine's recurrences of one FIFO and one lane block (lane_block.h's contract), each
 // a few max-plus steps per item in order (fast_engine.h says why that is exact). The engine
 // chains them along a lane; a test bench can chain them around a paced source and sink.
 #pragma once
@@ -48,7 +48,7 @@ class FifoTimes {
   std::deque<Cycles> m_pending_reads;
 };
 
-// One lane block (lane_stage.h's contract): sequential, or pipelined with `slots` in flight.
+// One lane block (lane_block.h's contract): sequential, or pipelined with `slots` in flight.
 class StageTimes {
  public:
   StageTimes(bool pipelined, std::size_t slots)

@@ -58,7 +58,8 @@ struct ErrorConfig {
   std::uint64_t max_pairs = 20000;  // at most this many ray-object pairs (fewer rays)
 };
 
-struct StageConfig {
+// A lane block's timing (MTR2, TO): one object at a time or one a cycle.
+struct PipelineConfig {
   bool pipelined = false;  // true: accepts one object per cycle; false: one at a time
 };
 
@@ -173,8 +174,8 @@ struct Config {
   ErrorConfig error;
   LatencyConfig latency;
   RomConfig rom;
-  StageConfig mtr2;
-  StageConfig to;
+  PipelineConfig mtr2;
+  PipelineConfig to;
   CrConfig cr;
   CrossConfig cross;
   int fifo_depth = 2;  // every FIFO between blocks

@@ -14,7 +14,7 @@ namespace raycross::tb {
 
 struct PacedStage {
   bool pipelined = false;
-  std::size_t slots = 1;  // a pipelined block's capacity (lane_stage.h)
+  std::size_t slots = 1;  // a pipelined block's capacity (lane_block.h)
   Cycles latency = 1, interval = 1;
   int in_depth = 1, out_depth = 1;  // the FIFOs around it
 };

@@ -13,7 +13,7 @@
 
 #include <algorithm>
 
-#include "model/blocks/lane_stage.h"
+#include "model/blocks/lane_block.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
 
@@ -23,8 +23,8 @@ namespace raycross {
 std::size_t cr_pipeline_slots(const ModelContext& ctx);
 
 template <class In>
-class CrBlock : public LaneStage<In, ObjectResult>, public ResourceReporter {
-  using Base = LaneStage<In, ObjectResult>;
+class CrBlock : public LaneBlock<In, ObjectResult>, public ResourceReporter {
+  using Base = LaneBlock<In, ObjectResult>;
 
  public:
   CrBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)

@@ -12,7 +12,7 @@ std::size_t mtr2_slots(const ModelContext& ctx) {
 }  // namespace
 
 Mtr2::Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced)
-    : LaneStage(name, ctx, ctx.config.mtr2.pipelined, mtr2_slots(ctx), traced),
+    : LaneBlock(name, ctx, ctx.config.mtr2.pipelined, mtr2_slots(ctx), traced),
       rom("rom"),
       m_lane(lane) {}
 

@@ -9,14 +9,14 @@
 // ray of its batch) reuses the matrix in one cycle.
 #pragma once
 
-#include "model/blocks/lane_stage.h"
+#include "model/blocks/lane_block.h"
 #include "model/blocks/rom.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
 
 namespace raycross {
 
-class Mtr2 : public LaneStage<ObjectJob, MatrixJob>, public ResourceReporter {
+class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
  public:
   Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced);
   ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }

@@ -9,15 +9,15 @@
 // (In = ObjectJob); or, when that D is the identity, as O - P alone (latency A1).
 #pragma once
 
-#include "model/blocks/lane_stage.h"
+#include "model/blocks/lane_block.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
 
 namespace raycross {
 
 template <class In>
-class ToBlock : public LaneStage<In, LocalRayJob>, public ResourceReporter {
-  using Base = LaneStage<In, LocalRayJob>;
+class ToBlock : public LaneBlock<In, LocalRayJob>, public ResourceReporter {
+  using Base = LaneBlock<In, LocalRayJob>;
 
  public:
   ToBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)

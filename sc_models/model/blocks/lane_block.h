@@ -26,7 +26,7 @@
 namespace raycross {
 
 template <class In, class Out>
-class LaneStage : public sc_core::sc_module {
+class LaneBlock : public sc_core::sc_module {
  public:
   sc_core::sc_fifo_in<In> in;
   sc_core::sc_fifo_out<Out> out;
@@ -40,7 +40,7 @@ class LaneStage : public sc_core::sc_module {
   };
 
  protected:
-  LaneStage(sc_core::sc_module_name name, const ModelContext& ctx, bool pipelined,
+  LaneBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool pipelined,
             std::size_t pipeline_slots, bool traced)
       : sc_core::sc_module(name),
         in("in"),
@@ -49,10 +49,10 @@ class LaneStage : public sc_core::sc_module {
         m_pipelined(pipelined),
         m_in_flight(pipelined ? static_cast<int>(pipeline_slots) : 1) {
     if (pipelined) {
-      RAYCROSS_THREAD(LaneStage, accept_thread);
-      RAYCROSS_THREAD(LaneStage, emit_thread);
+      RAYCROSS_THREAD(LaneBlock, accept_thread);
+      RAYCROSS_THREAD(LaneBlock, emit_thread);
     } else {
-      RAYCROSS_THREAD(LaneStage, sequential_thread);
+      RAYCROSS_THREAD(LaneBlock, sequential_thread);
     }
     if (traced) {
       m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");

@@ -262,6 +262,10 @@ const StatDescription* describe_stat(const std::string& path) {
   return nullptr;
 }
 
+bool stat_pattern_matches(const std::string& pattern, const std::string& path) {
+  return std::regex_match(path, pattern_regex(pattern));
+}
+
 std::string stats_reference_markdown() {
   std::ostringstream o;
   o << "| key | unit | meaning |\n|---|---|---|\n";

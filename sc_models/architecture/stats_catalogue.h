@@ -27,6 +27,9 @@ const std::vector<StatDescription>& stats_catalogue();
 // (`config.*`) is the configuration schema's (config_schema.h), not this catalogue's.
 const StatDescription* describe_stat(const std::string& path);
 
+// Whether `path` is a key `pattern` stands for (the syntax above).
+bool stat_pattern_matches(const std::string& pattern, const std::string& path);
+
 // The catalogue as a Markdown table (key, unit, meaning).
 std::string stats_reference_markdown();
 

@@ -4,18 +4,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "architecture/resources.h"
 #include "datapath/number_format.h"
 #include "util/input_error.h"
 
 namespace raycross {
 
 namespace {
-
-int index_bits(std::uint64_t values) {
-  int bits = 0;
-  while (bits < 64 && (std::uint64_t{1} << bits) < values) ++bits;
-  return bits;
-}
 
 bool rom_index_angles(const Config& c) {
   // A nearest-node table reads only its nodes: the index is all the ROM needs.
@@ -41,11 +36,13 @@ RecordLayout record_layout(const Config& config, const ElaborationPlan& plan) {
   l.position_bits = plan.to == ToForm::none ? 0 : value_bits;
   if (plan.mtr2) {
     l.angles_as_rom_index = rom_index_angles(config);
-    l.angle_bits = l.angles_as_rom_index
-                       ? index_bits(static_cast<std::uint64_t>(config.rom.entries))
-                       : value_bits;
+    l.angle_bits =
+        l.angles_as_rom_index
+            ? static_cast<int>(index_bits(static_cast<std::uint64_t>(config.rom.entries)))
+            : value_bits;
   }
-  l.prototype_bits = index_bits(plan.prototypes);
+  // One prototype needs no index at all (index_bits counts at least one bit).
+  l.prototype_bits = plan.prototypes <= 1 ? 0 : static_cast<int>(index_bits(plan.prototypes));
   l.plane_bits = config.memory.geometry == GeometryMode::owned ? value_bits : 0;
   return l;
 }

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 
 #include "architecture/stats_catalogue.h"
@@ -46,21 +45,6 @@ std::vector<std::string> expand(const std::string& pattern) {
   return out;
 }
 
-bool matches(const std::string& concrete_pattern, const std::string& path) {
-  std::string re;
-  for (std::size_t i = 0; i < concrete_pattern.size(); ++i) {
-    const char ch = concrete_pattern[i];
-    if (ch == '<') {
-      re += "[^.]+";
-      i = concrete_pattern.find('>', i);
-      continue;
-    }
-    if (std::string("\\^$.|?*+()[]{}").find(ch) != std::string::npos) re += '\\';
-    re += ch;
-  }
-  return std::regex_match(path, std::regex(re));
-}
-
 TEST(StatsCatalogue, EveryKeyWrittenIsDescribedAndEveryDescribedKeyIsWritten) {
   TempDir tmp;
   const std::string cfg = source_path("configs/default.yaml"),
@@ -97,7 +81,7 @@ TEST(StatsCatalogue, EveryKeyWrittenIsDescribedAndEveryDescribedKeyIsWritten) {
     if (d.sometimes) continue;
     for (const std::string& p : expand(d.pattern)) {
       bool seen = false;
-      for (const std::string& path : written) seen = seen || matches(p, path);
+      for (const std::string& path : written) seen = seen || stat_pattern_matches(p, path);
       EXPECT_TRUE(seen) << p << " is described but no run wrote it";
     }
   }

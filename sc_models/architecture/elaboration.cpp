@@ -97,7 +97,7 @@ std::uint64_t rom_nodes_read(const Config& config, const Scene& scene) {
   return static_cast<std::uint64_t>(std::count(read.begin(), read.end(), true));
 }
 
-// The datapath with every result's magnitude recorded: the kernels are templates over the
+// The datapath with every result's magnitude recorded: the cores are templates over the
 // arithmetic, so these members are the ones they call.
 class RangeArith : public DividerArith {
  public:
@@ -128,7 +128,7 @@ std::array<int, kStageCount> integer_bits_needed(const Config& config, const Sce
                              stage(Stage::divider)};
   for (const Ray& ray : scene.rays)
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
-      object_result(a, scene, lookups[i], i, ray);
+      crossing_of(a, scene, lookups[i], i, ray);
   for (const PoseSinCos& l : lookups)
     for (double v : {l.psi.sin, l.psi.cos, l.theta.sin, l.theta.cos, l.gamma.sin, l.gamma.cos})
       a.matrix.in(v);

@@ -255,7 +255,7 @@ ResourceCount cr_resources(const Config& config, const ElaborationPlan& plan) {
 
 ResourceCount lane_fifo_resources(const Config& config, const ElaborationPlan& plan) {
   const TransactionBits t = transaction_bits(config, plan);
-  std::uint64_t width = t.object_job + t.object_result;
+  std::uint64_t width = t.object_job + t.crossing_job;
   if (plan.mtr2) width += t.matrix_job;
   if (plan.to != ToForm::none) width += t.local_ray_job;
   ResourceCount r;
@@ -375,7 +375,7 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
     divider.cmp += pairs;
   }
   const TransactionBits t = transaction_bits(config, plan);
-  std::uint64_t per_object = t.object_job + t.object_result;
+  std::uint64_t per_object = t.object_job + t.crossing_job;
   if (plan.mtr2) per_object += t.matrix_job;
   if (plan.to != ToForm::none) per_object += t.local_ray_job;
   a.fifo_bits_moved = 2 * pairs * per_object;

@@ -57,7 +57,7 @@ unsigned index_bits(std::uint64_t n);
 
 // Transaction widths in bits (transactions.h), for the FIFOs that carry them.
 struct TransactionBits {
-  unsigned object_job, matrix_job, local_ray_job, object_result;
+  unsigned object_job, matrix_job, local_ray_job, crossing_job;
 };
 TransactionBits transaction_bits(const Config& config, const ElaborationPlan& plan);
 

@@ -44,8 +44,8 @@ BlockTiming::BlockTiming(const Config& c, const ElaborationPlan& plan) : BlockTi
 }
 
 Cycles BlockTiming::cr_latency(std::uint32_t faces) const {
-  if (cr_pipelined) return cr_face() + (faces - 1) + cr_decide();
-  return faces * cr_face() + cr_decide();
+  if (cr_pipelined) return cr_face() + (faces - 1) + cr_decision();
+  return faces * cr_face() + cr_decision();
 }
 
 Cycles BlockTiming::cr_interval(std::uint32_t faces) const {

@@ -38,7 +38,7 @@ struct BlockTiming {
   }
   // CR's final decision (t_in < t_out and t_in >= 0, two compares in parallel); with
   // cross-multiplication its products first and the one division of t0 after.
-  Cycles cr_decide() const {
+  Cycles cr_decision() const {
     return cross_multiply ? divider.mul + divider.cmp + divider.div : divider.cmp;
   }
   // Cycles from an object entering CR to its result leaving.

@@ -86,7 +86,7 @@ double unit(const NumberFormat& f) {
   return f.is_float() ? unit_roundoff(f) : std::ldexp(1.0, -f.frac_bits);
 }
 
-std::string describe(std::size_t ray, const NearestHit& got, const ExactRayResult& want,
+std::string describe(std::size_t ray, const NearestHit& got, const ExactNearestHit& want,
                      const char* what) {
   std::ostringstream os;
   os << "ray " << ray << ": " << what << " (datapath hit " << got.hit << " object " << got.object
@@ -133,7 +133,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
   o.rays = scene.rays.size();
   for (std::size_t r = 0; r < scene.rays.size(); ++r) {
     const NearestHit got = trace_in_datapath(a, scene, sincos, scene.rays[r]);
-    const ExactRayResult want = exact->trace(scene.rays[r]);
+    const ExactNearestHit want = exact->trace(scene.rays[r]);
     std::string failure;
     if (got.hit != want.hit) {
       failure = describe(r, got, want, got.hit ? "false hit" : "false miss");

@@ -1,5 +1,5 @@
-// Kernel of block CROSS's comparator and of D1: the nearest crossed object over a stream of
-// per-object results, lowest object index winning equal t0, and the hit count.
+// Arithmetic core of block CROSS's comparator and of D1: the nearest crossed object over a stream
+// of per-object results, lowest object index winning equal t0, and the hit count.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +24,7 @@ struct NearestHit {
 
 // Offers object `index` to the running minimum. Callers offer objects in increasing index
 // order within a candidate set, so strict < keeps the lowest index on a tie.
-inline void offer(NearestHit& best, std::int64_t index, const CrResult& r) {
+inline void offer(NearestHit& best, std::int64_t index, const Crossing& r) {
   if (r.inside) ++best.inside;
   if (!r.cross) return;
   ++best.hits;

@@ -1,5 +1,6 @@
-// Kernel of block CR: ray (in object coordinates) against one convex polyhedron, face by face
-// in the prototype's order (docs/format.md §1; Haines' test with the paper's P0BL dot products).
+// Arithmetic core of block CR: ray (in object coordinates) against one convex polyhedron, face by
+// face in the prototype's order (docs/format.md §1; Haines' test with the paper's P0BL dot
+// products).
 //
 // Generic over the datapath arithmetic (number_format.h): the face's normal and first vertex are
 // rounded into the format, d = -(n . p0) is a P0BL as in the block (timing.h), then
@@ -17,7 +18,7 @@
 
 namespace raycross {
 
-struct CrResult {
+struct Crossing {
   bool cross = false;   // t_in < t_out and t_in >= 0, no NaN seen
   bool inside = false;  // origin inside: t_in < 0 < t_out (not a hit)
   int gin = -1;         // entry face, -1 when not crossed
@@ -61,8 +62,8 @@ inline bool divider_operands(const P& p, const Q& q, const Face& face, const Loc
 
 // The interval state after the faces and the decision of docs/format.md §1 on it (shared by the CR
 // variants so that they decide alike).
-inline CrResult cr_decide(bool missed, double t_in, double t_out, int gin) {
-  CrResult r;
+inline Crossing cr_decide(bool missed, double t_in, double t_out, int gin) {
+  Crossing r;
   if (missed) return r;
   if (t_in < t_out) {
     if (t_in >= 0.0) {
@@ -97,7 +98,7 @@ inline bool each_face_plane(const P& p, const Q& q, const Prototype& proto, cons
 // local ray enters p's format and dev, div enter q's. Every decision after the plane sums is on
 // q's values, as the divider and its compare unit see them.
 template <class P, class Q>
-inline CrResult cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
+inline Crossing cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
   double t_in = -std::numeric_limits<double>::infinity();
   double t_out = std::numeric_limits<double>::infinity();
   int gin = -1;
@@ -120,10 +121,10 @@ inline CrResult cr_test(const P& p, const Q& q, const Prototype& proto, const Lo
 }
 // One format for both.
 template <class A>
-inline CrResult cr_test(const A& a, const Prototype& proto, const LocalRay& ray) {
+inline Crossing cr_test(const A& a, const Prototype& proto, const LocalRay& ray) {
   return cr_test(a, a, proto, ray);
 }
-inline CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
+inline Crossing cr_test(const Prototype& proto, const LocalRay& ray) {
   return cr_test(Fp64Arith{}, proto, ray);
 }
 

@@ -62,7 +62,7 @@ auto with_datapath(const Datapath& d, F&& f) {
 // CR as the datapath asks: with divider.cross_multiply the division-free variant, otherwise
 // the per-face division of cr_test; dev and div in `plane`, the quotient in `divider`.
 template <class P, class Q>
-inline CrResult cr_in_datapath(const P& plane, const Q& divider, const Prototype& proto,
+inline Crossing cr_in_datapath(const P& plane, const Q& divider, const Prototype& proto,
                                const LocalRay& ray) {
   if constexpr (std::is_base_of_v<DividerArith, Q>) {
     if (divider.divider().cross_multiply) return cr_test_cross_multiply(plane, divider, proto, ray);
@@ -72,8 +72,8 @@ inline CrResult cr_in_datapath(const P& plane, const Q& divider, const Prototype
 
 // The result of one object for one ray, through MTR2, TO and CR in the stages `s`.
 template <class S>
-CrResult object_result(const S& s, const Scene& scene, const PoseSinCos& pose, std::size_t object,
-                       const Ray& ray) {
+Crossing crossing_of(const S& s, const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                     const Ray& ray) {
   const Object& obj = scene.objects[object];
   const RotationMatrix d = mtr2_matrix(s.matrix, pose);
   const LocalRay local = to_transform(s.transform, d, ray.origin, ray.direction, obj.position);

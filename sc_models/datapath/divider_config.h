@@ -1,5 +1,5 @@
 // The divider model's parameters (divider_core.h has the models), apart so that the config can
-// hold them without the kernels.
+// hold them without the cores.
 #pragma once
 
 #include <string>

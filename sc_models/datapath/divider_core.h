@@ -41,7 +41,7 @@ double nr_seed(int seed_bits, double m);
 double divide(const DividerConfig& config, const Arith& a, double x, double y);
 
 // A datapath whose division goes through a divider model; everything else is Arith's. The
-// kernels are templates over the arithmetic type, so cr_test(DividerArith, ...) uses it.
+// cores are templates over the arithmetic type, so cr_test(DividerArith, ...) uses it.
 class DividerArith : public Arith {
  public:
   DividerArith(const NumberFormat& format, const DividerConfig& divider);
@@ -76,7 +76,7 @@ bool fraction_greater(double n1, double d1, double n2, double d2);
 // (cr_test hits at t = 0, this variant calls the origin inside). In a reduced format a quotient
 // that overflows or underflows also merges values; the cross-multiplication never does.
 template <class P, class Q>
-inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& proto,
+inline Crossing cr_test_cross_multiply(const P& p, const Q& q, const Prototype& proto,
                                        const LocalRay& ray) {
   bool has_in = false, has_out = false;
   double n_in = 0, d_in = 0, n_out = 0, d_out = 0;  // t_in = n_in / d_in, t_out = n_out / d_out
@@ -104,7 +104,7 @@ inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& 
   // No entering face: t_in = -inf; no exiting face: t_out = +inf.
   const bool interval = !has_in || !has_out || fraction_greater(n_out, d_out, n_in, d_in);
   if (!interval) return {};
-  CrResult res;
+  Crossing res;
   // d_in < 0, so t_in >= 0 exactly when -dev <= 0 (and t_out > 0 when -dev > 0 for d_out > 0).
   if (has_in && n_in <= 0.0) {
     res.cross = true;
@@ -117,7 +117,7 @@ inline CrResult cr_test_cross_multiply(const P& p, const Q& q, const Prototype& 
 }
 // One format for both.
 template <class A>
-inline CrResult cr_test_cross_multiply(const A& a, const Prototype& proto, const LocalRay& ray) {
+inline Crossing cr_test_cross_multiply(const A& a, const Prototype& proto, const LocalRay& ray) {
   return cr_test_cross_multiply(a, a, proto, ray);
 }
 

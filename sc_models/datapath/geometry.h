@@ -63,7 +63,7 @@ struct Scene {
 };
 
 // d = -(n . p0), with the dot product evaluated in the P0BL order ((x + y) + z) that the CR
-// kernel uses, so the reference and the model see the same bits.
+// core uses, so the reference and the model see the same bits.
 inline double plane_offset(const glm::dvec3& normal, const glm::dvec3& p0) {
   return -((normal.x * p0.x + normal.y * p0.y) + normal.z * p0.z);
 }

@@ -1,8 +1,8 @@
-// Kernel of block MTR2: the global-to-object rotation matrix D of docs/format.md §1 from the six
-// ROM outputs. Products of three factors are evaluated left to right ((a*b)*c), as the block's two
-// multiplier levels do; FMA contraction is disabled for the whole build.
+// Arithmetic core of block MTR2: the global-to-object rotation matrix D of docs/format.md §1 from
+// the six ROM outputs. Products of three factors are evaluated left to right ((a*b)*c), as the
+// block's two multiplier levels do; FMA contraction is disabled for the whole build.
 //
-// The kernel is generic over the datapath arithmetic (number_format.h): `a` rounds the ROM
+// The core is generic over the datapath arithmetic (number_format.h): `a` rounds the ROM
 // words into the format and every product and sum after it is computed. The one-argument
 // overload is the fp64 datapath and gives plain double results bit for bit.
 #pragma once

@@ -5,7 +5,7 @@
 // bits, quantised and overflowed by SystemC's own sc_fix.
 //
 // Every value of every format is held in a double (a fixed word has at most 53 bits), so the
-// kernels keep their double-typed interfaces and a format is an arithmetic policy:
+// cores keep their double-typed interfaces and a format is an arithmetic policy:
 // Fp64Arith is plain double (the shipped datapath, no overhead), Arith is any format chosen at
 // run time, with an inline fp64 fast path.
 #pragma once
@@ -86,7 +86,7 @@ const char* to_string(FixedOverflow o);
 
 // The format value nearest x under the format's rounding: exact for fp64 (identity, NaN and -0
 // kept); NaN stays NaN in the float formats. A fixed word has no NaN or infinity: +-inf
-// saturates (or wraps to 0) and NaN gives 0 -- neither can arise in the kernels, which test
+// saturates (or wraps to 0) and NaN gives 0 -- neither can arise in the cores, which test
 // div == 0 before dividing.
 double round_to(const NumberFormat& format, double x);
 
@@ -107,7 +107,7 @@ double ulp(const NumberFormat& format, double x);
 // a format value (an exact t). NaN if either is NaN, +inf if exactly one is infinite.
 double ulps_between(const NumberFormat& format, double a, double b);
 
-// The identity datapath: plain double, every call inlined away. The shipped kernels instantiate
+// The identity datapath: plain double, every call inlined away. The shipped cores instantiate
 // their templates with it, so their results are bit for bit those of plain double code.
 struct Fp64Arith {
   double in(double x) const { return x; }  // a stored input (scene value, ROM word) entering
@@ -133,7 +133,7 @@ struct Fp64Arith {
 // exactly in integers (quotient plus a sticky bit); the exact result is then quantised and
 // overflowed once by an sc_fix with the format's parameters, as a hardware unit with a wide
 // internal result would. x / 0 saturates to the largest word with the sign of x (0 / 0 gives 0);
-// the kernels never divide by zero.
+// the cores never divide by zero.
 class Arith {
  public:
   explicit Arith(const NumberFormat& format = NumberFormat{});

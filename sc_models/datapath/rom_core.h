@@ -1,7 +1,7 @@
-// Kernel of block ROM: the sin/cos source that MTR2 reads. Either ideal (sin/cos of the angle in
-// degrees, exact to double precision, with exact values at multiples of 90 degrees) or a table
-// of `entries` words over the full circle, an angle reading its nearest node, each word rounded
-// to `word_frac_bits` fractional bits with SystemC's sc_fix.
+// Arithmetic core of block ROM: the sin/cos source that MTR2 reads. Either ideal (sin/cos of the
+// angle in degrees, exact to double precision, with exact values at multiples of 90 degrees) or a
+// table of `entries` words over the full circle, an angle reading its nearest node, each word
+// rounded to `word_frac_bits` fractional bits with SystemC's sc_fix.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
-// Kernel of block TO (CC + CCV1): the ray in object coordinates, o = D (O - P) and v = D V.
-// Every dot product is a P0BL: three products, then ((p0 + p1) + p2).
+// Arithmetic core of block TO (CC + CCV1): the ray in object coordinates, o = D (O - P) and v = D
+// V. Every dot product is a P0BL: three products, then ((p0 + p1) + p2).
 //
 // Generic over the datapath arithmetic (number_format.h): the scene's O, P and V and MTR2's D are
 // rounded into the format on entry (D is already in it when MTR2 computes in the same format).

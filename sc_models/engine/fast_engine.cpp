@@ -205,8 +205,8 @@ Measurements run_in(const ModelContext& ctx, const A& arith) {
         const Cycles taken = std::max(cmp_time, r.wrote);
         lane.result.read(taken);
         ++out.comparator.items;
-        const CrResult result =
-            object_result(arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
+        const Crossing result =
+            crossing_of(arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
         if (tree) {
           cmp_time = taken;
           offer(group_best, static_cast<std::int64_t>(object), result);

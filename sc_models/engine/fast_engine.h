@@ -1,4 +1,4 @@
-// The fast engine: the same model as the thread-per-block SystemC blocks (same kernels, same
+// The fast engine: the same model as the thread-per-block SystemC blocks (same block cores, same
 // timing contract as lane_block.h, distributor.h and comparator.h), evaluated as exact
 // recurrences over the objects in dispatch order instead of as communicating threads.
 //

@@ -1,6 +1,19 @@
 #include "model/lane.h"
 
 namespace raycross {
+namespace {
+
+// A lane block of type B between the FIFOs it reads and writes.
+template <class B, class InFifo, class OutFifo>
+std::unique_ptr<LaneBlockBase> built(const char* name, const ModelContext& ctx, bool traced,
+                                     InFifo& in, OutFifo& out) {
+  auto block = std::make_unique<B>(name, ctx, traced);
+  block->in(in);
+  block->out(out);
+  return block;
+}
+
+}  // namespace
 
 Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelContext& ctx, Rom* rom)
     : sc_core::sc_module(name),
@@ -21,21 +34,13 @@ Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelCont
   if (ctx.plan.to != ToForm::none) {
     local_ray_fifo = std::make_unique<StatFifo<LocalRayJob>>("local_ray_fifo", depth);
     if (mtr2) {
-      to = std::make_unique<To>("to", ctx, traced);
-      to->in(*matrix_fifo);
-      to->out(*local_ray_fifo);
+      to = built<To>("to", ctx, traced, *matrix_fifo, *local_ray_fifo);
     } else {
-      to_constant = std::make_unique<ToConstant>("to", ctx, traced);
-      to_constant->in(job_fifo);
-      to_constant->out(*local_ray_fifo);
+      to = built<ToConstant>("to", ctx, traced, job_fifo, *local_ray_fifo);
     }
-    cr = std::make_unique<Cr>("cr", ctx, traced);
-    cr->in(*local_ray_fifo);
-    cr->out(result_fifo);
+    cr = built<Cr>("cr", ctx, traced, *local_ray_fifo, result_fifo);
   } else {
-    cr_direct = std::make_unique<CrDirect>("cr", ctx, traced);
-    cr_direct->in(job_fifo);
-    cr_direct->out(result_fifo);
+    cr = built<CrDirect>("cr", ctx, traced, job_fifo, result_fifo);
   }
   if (traced) {
     job_fifo.trace_fill(*ctx.tracer);
@@ -43,12 +48,6 @@ Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelCont
     if (local_ray_fifo) local_ray_fifo->trace_fill(*ctx.tracer);
     result_fifo.trace_fill(*ctx.tracer);
   }
-}
-
-BlockStats Lane::to_stats() const {
-  if (to) return to->stats;
-  if (to_constant) return to_constant->stats;
-  return {};
 }
 
 ResourceCount Lane::resources() const { return lane_fifo_resources(m_ctx.config, m_ctx.plan); }

@@ -21,19 +21,17 @@ class Lane : public sc_core::sc_module, public ResourceReporter {
   StatFifo<ObjectJob> job_fifo;
   std::unique_ptr<Mtr2> mtr2;
   std::unique_ptr<StatFifo<MatrixJob>> matrix_fifo;
-  std::unique_ptr<To> to;                   // after MTR2
-  std::unique_ptr<ToConstant> to_constant;  // MTR2 elided: the scene's constant D
+  std::unique_ptr<LaneBlockBase> to;  // To after MTR2, ToConstant when MTR2 is elided
   std::unique_ptr<StatFifo<LocalRayJob>> local_ray_fifo;
-  std::unique_ptr<Cr> cr;               // after TO
-  std::unique_ptr<CrDirect> cr_direct;  // TO elided
-  StatFifo<ObjectResult> result_fifo;
+  std::unique_ptr<LaneBlockBase> cr;  // Cr after TO, CrDirect when TO is elided
+  StatFifo<CrossingJob> result_fifo;
 
   const std::size_t index;
 
   // Statistics of the blocks as built (zero for an elided block).
   BlockStats mtr2_stats() const { return mtr2 ? mtr2->stats : BlockStats{}; }
-  BlockStats to_stats() const;
-  BlockStats cr_stats() const { return cr ? cr->stats : cr_direct->stats; }
+  BlockStats to_stats() const { return to ? to->stats : BlockStats{}; }
+  BlockStats cr_stats() const { return cr->stats; }
   int matrix_fifo_high_water() const { return matrix_fifo ? matrix_fifo->high_water() : 0; }
   int local_ray_fifo_high_water() const {
     return local_ray_fifo ? local_ray_fifo->high_water() : 0;

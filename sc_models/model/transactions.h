@@ -32,9 +32,9 @@ struct LocalRayJob {
 };
 
 // CR -> comparator.
-struct ObjectResult {
+struct CrossingJob {
   ObjectJob job;
-  CrResult result;
+  Crossing result;
 };
 
 // sc_fifo<T> needs operator<< (its print() and dump()).
@@ -43,7 +43,7 @@ inline std::ostream& operator<<(std::ostream& os, const ObjectJob& j) {
 }
 inline std::ostream& operator<<(std::ostream& os, const MatrixJob& m) { return os << m.job; }
 inline std::ostream& operator<<(std::ostream& os, const LocalRayJob& l) { return os << l.job; }
-inline std::ostream& operator<<(std::ostream& os, const ObjectResult& r) {
+inline std::ostream& operator<<(std::ostream& os, const CrossingJob& r) {
   return os << r.job << (r.result.cross ? " cross" : " miss");
 }
 

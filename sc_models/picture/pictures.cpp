@@ -104,7 +104,7 @@ json write_pictures(const std::filesystem::path& dir, const Config& config, cons
                   tie_differs = 0;
     for (std::uint64_t i = 0; i < sample.rays; ++i) {
       const std::size_t p = static_cast<std::size_t>(i * scene.rays.size() / sample.rays);
-      const ExactRayResult e = exact.trace(scene.rays[p]);
+      const ExactNearestHit e = exact.trace(scene.rays[p]);
       const NearestHit& m = results[p];
       const std::uint8_t dim = byte(0.12 + 0.3 * brightness[p]);
       if (m.hit && !e.hit) {

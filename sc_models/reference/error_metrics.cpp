@@ -80,7 +80,7 @@ nlohmann::json RotationMetrics::to_json() const {
 ErrorMetrics::ErrorMetrics(const NumberFormat& format)
     : m_format(format), m_bin_rays(kMarginBins, 0), m_bin_flips(kMarginBins, 0) {}
 
-void ErrorMetrics::add(const NearestHit& model, const ExactRayResult& exact) {
+void ErrorMetrics::add(const NearestHit& model, const ExactNearestHit& exact) {
   ++m_rays;
   const int bin = bin_of(exact.margin);
   ++m_bin_rays[static_cast<std::size_t>(bin)];

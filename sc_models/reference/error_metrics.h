@@ -51,7 +51,7 @@ NearestHit trace_in_datapath(const S& s, const Scene& scene, const std::vector<P
                              const Ray& ray) {
   NearestHit best;
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    offer(best, static_cast<std::int64_t>(i), object_result(s, scene, sincos[i], i, ray));
+    offer(best, static_cast<std::int64_t>(i), crossing_of(s, scene, sincos[i], i, ray));
   return best;
 }
 
@@ -81,7 +81,7 @@ class ErrorMetrics {
 
   explicit ErrorMetrics(const NumberFormat& format = NumberFormat{});
 
-  void add(const NearestHit& model, const ExactRayResult& exact);
+  void add(const NearestHit& model, const ExactNearestHit& exact);
   // Adds another accumulator's rays (same format), e.g. from another shard of the rays.
   void merge(const ErrorMetrics& other);
 

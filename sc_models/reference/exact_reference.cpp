@@ -192,7 +192,7 @@ ObjectData make_object(const Object& obj, const ExactSinCos& psi, const ExactSin
 
 // The per-object result with its exact entry t, for the comparator.
 struct PairResult {
-  ExactObjectResult r;
+  ExactCrossing r;
   Frac t_in;
 };
 
@@ -272,7 +272,7 @@ struct ExactReference::Impl {
     }
 
     PairResult out;
-    ExactObjectResult& r = out.r;
+    ExactCrossing& r = out.r;
     if (has_in) r.t_in = ratio_to_double(t_in.num, t_in.den);
     if (has_out) r.t_out = ratio_to_double(t_out.num, t_out.den);
     const bool interval = !has_in || !has_out || compare(t_in, t_out) < 0;
@@ -310,7 +310,7 @@ struct ExactReference::Impl {
   }
 };
 
-NearestHit ExactRayResult::nearest() const {
+NearestHit ExactNearestHit::nearest() const {
   NearestHit h;
   h.hit = hit;
   h.object = object;
@@ -345,18 +345,18 @@ ExactReference::ExactReference(const Scene& scene) : m_impl(std::make_unique<Imp
 
 ExactReference::~ExactReference() = default;
 
-ExactObjectResult ExactReference::object(std::size_t object, const Ray& ray) const {
+ExactCrossing ExactReference::object(std::size_t object, const Ray& ray) const {
   Dy o[3], v[3];
   Impl::convert(ray.origin, o);
   Impl::convert(ray.direction, v);
   return m_impl->pair(object, o, v).r;
 }
 
-ExactRayResult ExactReference::trace(const Ray& ray) const {
+ExactNearestHit ExactReference::trace(const Ray& ray) const {
   Dy o[3], v[3];
   Impl::convert(ray.origin, o);
   Impl::convert(ray.direction, v);
-  ExactRayResult best;
+  ExactNearestHit best;
   Frac best_t;
   double miss_margin = kInf, hit_margin = 0.0;
   for (std::size_t i = 0; i < m_impl->objects.size(); ++i) {
@@ -386,8 +386,8 @@ ExactRayResult ExactReference::trace(const Ray& ray) const {
   return best;
 }
 
-std::vector<ExactRayResult> ExactReference::trace_all() const {
-  std::vector<ExactRayResult> out;
+std::vector<ExactNearestHit> ExactReference::trace_all() const {
+  std::vector<ExactNearestHit> out;
   out.reserve(m_impl->scene.rays.size());
   for (const Ray& ray : m_impl->scene.rays) out.push_back(trace(ray));
   return out;

@@ -31,7 +31,7 @@
 namespace raycross {
 
 // One ray against one object, exactly.
-struct ExactObjectResult {
+struct ExactCrossing {
   bool cross = false;   // t_in < t_out and t_in >= 0
   bool inside = false;  // t_in < 0 < t_out
   int gin = -1;         // entry face (first face in order on an exact tie), -1 when not crossed
@@ -52,7 +52,7 @@ struct ExactObjectResult {
 };
 
 // One ray against the scene, exactly: docs/format.md §1's CROSS on the exact per-object results.
-struct ExactRayResult {
+struct ExactNearestHit {
   bool hit = false;
   std::int64_t object = -1;  // lowest index among exactly equal t0
   int face = -1;
@@ -81,9 +81,9 @@ class ExactReference {
   ExactReference(const ExactReference&) = delete;
   ExactReference& operator=(const ExactReference&) = delete;
 
-  ExactObjectResult object(std::size_t object, const Ray& ray) const;
-  ExactRayResult trace(const Ray& ray) const;
-  std::vector<ExactRayResult> trace_all() const;
+  ExactCrossing object(std::size_t object, const Ray& ray) const;
+  ExactNearestHit trace(const Ray& ray) const;
+  std::vector<ExactNearestHit> trace_all() const;
 
  private:
   struct Impl;

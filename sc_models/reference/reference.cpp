@@ -15,9 +15,9 @@ std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
   return out;
 }
 
-CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
-                       const Ray& ray) {
-  return object_result(Stages<Fp64Arith>{}, scene, pose, object, ray);
+Crossing crossing_of(const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                     const Ray& ray) {
+  return crossing_of(Stages<Fp64Arith>{}, scene, pose, object, ray);
 }
 
 ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom)
@@ -38,7 +38,7 @@ NearestHit ReferenceModel::trace(const Ray& ray) const {
     NearestHit best;
     for (std::size_t i = 0; i < m_scene.objects.size(); ++i) {
       // D is recomputed per ray, as MTR2 does: caching it would cost 72 bytes per object.
-      offer(best, static_cast<std::int64_t>(i), object_result(a, m_scene, m_lookups[i], i, ray));
+      offer(best, static_cast<std::int64_t>(i), crossing_of(a, m_scene, m_lookups[i], i, ray));
     }
     return best;
   });

@@ -1,5 +1,5 @@
 // The golden reference model: docs/format.md §1 computed directly, without a simulation kernel,
-// from the same block kernels the SystemC modules call (ROM, MTR2, TO, CR, comparator). The model
+// from the same block cores the SystemC modules call (ROM, MTR2, TO, CR, comparator). The model
 // and the reference differ only where the modelled datapath differs, so in fp64 any mismatch is a
 // modelling bug (a lost, duplicated or misrouted transaction), which the scoreboard reports.
 #pragma once
@@ -18,8 +18,8 @@ namespace raycross {
 std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom);
 
 // Result of one object for one ray in the fp64 datapath.
-CrResult object_result(const Scene& scene, const PoseSinCos& pose, std::size_t object,
-                       const Ray& ray);
+Crossing crossing_of(const Scene& scene, const PoseSinCos& pose, std::size_t object,
+                     const Ray& ray);
 
 class ReferenceModel {
  public:

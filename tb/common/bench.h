@@ -53,7 +53,7 @@ inline Prototype padded_box(std::size_t faces) {
 
 // `count` unit cubes along +z at z = 10, 20, ..., and one ray from the origin along +z.
 // A random convex polyhedron: the box with its corners cut by random planes (convex by
-// construction; the kernels need no closed loop, only planes).
+// construction; the cores need no closed loop, only planes).
 inline Prototype random_polyhedron(std::mt19937_64& rng) {
   Prototype p = box_prototype("cut", 1, 1.5, 0.75);
   std::normal_distribution<double> g(0.0, 1.0);

@@ -166,14 +166,14 @@ TEST(DatapathTiming, CrossMultiplicationDividesOncePerObject) {
   c.divider.cross_multiply = true;
   const BlockTiming t(c);
   EXPECT_EQ(t.cr_face(), BlockTiming::p0bl(t.plane) + t.plane.add + t.divider.mul + t.cmp);
-  EXPECT_EQ(t.cr_decide(), t.divider.mul + t.cmp + t.divider.div);
+  EXPECT_EQ(t.cr_decision(), t.divider.mul + t.cmp + t.divider.div);
   const Scene s = tb::cube_row_scene(5);
   const SinCosRom rom(c.rom);
   const ModelContext ctx(c, s, rom, tb::period());
   const Cycles lane_fill = t.rom_latency + t.mtr2_compute() + t.to();
   EXPECT_EQ(run_fast_engine(ctx).outcomes.last_cycle,
             static_cast<Cycles>(c.cross.d1_latency) + lane_fill + 5 * t.cr_latency(6) + t.cmp);
-  EXPECT_EQ(t.cr_latency(6), 6 * t.cr_face() + t.cr_decide());
+  EXPECT_EQ(t.cr_latency(6), 6 * t.cr_face() + t.cr_decision());
 }
 
 TEST(DatapathResults, CrossMultiplicationAgreesWithTheExactReference) {

@@ -140,7 +140,7 @@ TEST(Divider, ProductDifferenceSignIsExact) {
   EXPECT_TRUE(fraction_greater(1.0, 3.0, 0x1.5555555555555p-2, 1.0));  // 1/3 > fl(1/3)
 }
 
-void expect_same(const CrResult& a, const CrResult& b) {
+void expect_same(const Crossing& a, const Crossing& b) {
   ASSERT_EQ(a.cross, b.cross);
   ASSERT_EQ(a.inside, b.inside);
   ASSERT_EQ(a.gin, b.gin);
@@ -157,7 +157,7 @@ TEST(CrossMultiply, SameAsCrTestInFp64OnRandomRays) {
     const glm::dvec3 o{pos(rng), pos(rng), pos(rng)};
     const glm::dvec3 v = glm::dvec3{jitter(rng), jitter(rng), jitter(rng)} - o * 0.3;
     const LocalRay ray{o, v};
-    const CrResult want = cr_test(proto, ray);
+    const Crossing want = cr_test(proto, ray);
     expect_same(cr_test_cross_multiply(Fp64Arith{}, proto, ray), want);
     hits += want.cross;
     inside += want.inside;
@@ -212,8 +212,8 @@ Prototype tie_prototype(bool entering_tie) {
 TEST(CrossMultiply, DiffersOnlyWhereTheDivisionRoundsToATie) {
   const LocalRay ray{{0, 0, 0}, {3, 1, 0}};
   // Entering faces: cr_test sees two equal t and keeps the first; the exact order picks -x.
-  const CrResult div_entry = cr_test(tie_prototype(true), ray);
-  const CrResult mul_entry = cr_test_cross_multiply(Fp64Arith{}, tie_prototype(true), ray);
+  const Crossing div_entry = cr_test(tie_prototype(true), ray);
+  const Crossing mul_entry = cr_test_cross_multiply(Fp64Arith{}, tie_prototype(true), ray);
   EXPECT_TRUE(div_entry.cross && mul_entry.cross);
   EXPECT_EQ(div_entry.gin, 0);
   EXPECT_EQ(mul_entry.gin, 1);
@@ -227,14 +227,14 @@ TEST(CrossMultiply, DividesOnceThroughTheConfiguredDivider) {
   const Prototype cube = tb::box_prototype("cube", 1, 1, 1);
   const LocalRay ray{{-5, 0.2, 0.1}, {3, 0.1, 0.05}};
   const DividerArith rough(NumberFormat::fp32(), nr(8, 0));
-  const CrResult exact = cr_test(Arith(NumberFormat::fp32()), cube, ray);
-  const CrResult r = cr_test_cross_multiply(rough, cube, ray);
+  const Crossing exact = cr_test(Arith(NumberFormat::fp32()), cube, ray);
+  const Crossing r = cr_test_cross_multiply(rough, cube, ray);
   ASSERT_TRUE(exact.cross && r.cross);
   EXPECT_EQ(r.gin, exact.gin);
   EXPECT_NE(r.t0, exact.t0);
   EXPECT_NEAR(r.t0, exact.t0, exact.t0 * std::ldexp(1.0, -8));
   // The same divider inside cr_test's face loop.
-  const CrResult in_loop = cr_test(rough, cube, ray);
+  const Crossing in_loop = cr_test(rough, cube, ray);
   EXPECT_EQ(in_loop.gin, exact.gin);
   EXPECT_EQ(in_loop.t0, r.t0);
 }

@@ -303,8 +303,8 @@ TEST(NumberFormat, ParseNamesAndRejectBadLayouts) {
   EXPECT_NE(NumberFormat::fixed(20, 16), NumberFormat::fixed(20, 17));
 }
 
-// The kernels as they were written for plain double, kept here verbatim as the fixed point the
-// generic kernels must reproduce in fp64.
+// The cores as they were written for plain double, kept here verbatim as the fixed point the
+// generic cores must reproduce in fp64.
 namespace plain {
 
 RotationMatrix mtr2_matrix(const PoseSinCos& a) {
@@ -329,7 +329,7 @@ LocalRay to_transform(const RotationMatrix& d, const glm::dvec3& origin,
           {p0bl(d.row[0], direction), p0bl(d.row[1], direction), p0bl(d.row[2], direction)}};
 }
 
-CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
+Crossing cr_test(const Prototype& proto, const LocalRay& ray) {
   double t_in = -std::numeric_limits<double>::infinity();
   double t_out = std::numeric_limits<double>::infinity();
   int gin = -1;
@@ -357,7 +357,7 @@ CrResult cr_test(const Prototype& proto, const LocalRay& ray) {
       }
     }
   }
-  CrResult r;
+  Crossing r;
   if (missed) return r;
   if (t_in < t_out) {
     if (t_in >= 0.0) {
@@ -379,7 +379,7 @@ void expect_same_bits(const glm::dvec3& a, const glm::dvec3& b) {
   ASSERT_EQ(bits(a.z), bits(b.z));
 }
 
-TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
+TEST(GenericCores, Fp64IsBitIdenticalToThePlainDoubleCores) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> angle(-720.0, 720.0), pos(-20.0, 20.0), dir(-1.0, 1.0);
   const Arith runtime_fp64(NumberFormat::fp64());
@@ -405,8 +405,8 @@ TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
     expect_same_bits(l_rt.origin, lw.origin);
     expect_same_bits(l_rt.direction, lw.direction);
     const Prototype proto = tb::random_polyhedron(rng);
-    const CrResult cw = plain::cr_test(proto, lw);
-    for (const CrResult& c : {cr_test(proto, l), cr_test(runtime_fp64, proto, l_rt),
+    const Crossing cw = plain::cr_test(proto, lw);
+    for (const Crossing& c : {cr_test(proto, l), cr_test(runtime_fp64, proto, l_rt),
                               cr_test(Arith(NumberFormat::fp64()), proto, lw)}) {
       ASSERT_EQ(c.cross, cw.cross);
       ASSERT_EQ(c.inside, cw.inside);
@@ -420,7 +420,7 @@ TEST(GenericKernels, Fp64IsBitIdenticalToThePlainDoubleKernels) {
 
 const Prototype kCube = tb::box_prototype("cube", 1, 1, 1);  // +x -x +y -y +z -z
 
-CrResult local_test(const NumberFormat& f, glm::dvec3 o, glm::dvec3 v,
+Crossing local_test(const NumberFormat& f, glm::dvec3 o, glm::dvec3 v,
                     const Prototype& proto = kCube) {
   const Arith a(f);
   const RotationMatrix d =
@@ -428,10 +428,10 @@ CrResult local_test(const NumberFormat& f, glm::dvec3 o, glm::dvec3 v,
   return cr_test(a, proto, to_transform(a, d, o, v, {0, 0, 0}));
 }
 
-TEST(GenericKernels, ReducedFormatsKeepExactCasesExact) {
+TEST(GenericCores, ReducedFormatsKeepExactCasesExact) {
   for (const NumberFormat& f : {NumberFormat::fp32(), NumberFormat::fp16(), NumberFormat::bf16(),
                                 NumberFormat::fixed(20, 16)}) {
-    const CrResult r = local_test(f, {-5, 0, 0}, {1, 0, 0});
+    const Crossing r = local_test(f, {-5, 0, 0}, {1, 0, 0});
     EXPECT_TRUE(r.cross) << f.name();
     EXPECT_EQ(r.gin, 1) << f.name();
     EXPECT_EQ(r.t0, 4.0) << f.name();
@@ -439,19 +439,19 @@ TEST(GenericKernels, ReducedFormatsKeepExactCasesExact) {
   }
 }
 
-TEST(GenericKernels, OverflowInAReducedFormatIsAMissNeverAHit) {
+TEST(GenericCores, OverflowInAReducedFormatIsAMissNeverAHit) {
   // o = (-1e7, 0, 0) overflows fp16 to -inf; 0 * inf in the transform is NaN: a miss.
   EXPECT_FALSE(local_test(NumberFormat::fp16(), {-1e7, 0, 0}, {1, 0, 0}).cross);
   EXPECT_FALSE(local_test(NumberFormat::fp16(), {-1e7, 0, 0}, {1, 0, 0}).inside);
   EXPECT_TRUE(local_test(NumberFormat::fp32(), {-1e7, 0, 0}, {1, 0, 0}).cross);
   // Saturating fixed point has no NaN: the origin clamps to -2^19, n . o = 2^19 clamps to the
   // largest word, and t comes out wrong but as a hit.
-  const CrResult q = local_test(NumberFormat::fixed(20, 16), {-1e7, 0, 0}, {1, 0, 0});
+  const Crossing q = local_test(NumberFormat::fixed(20, 16), {-1e7, 0, 0}, {1, 0, 0});
   EXPECT_TRUE(q.cross);
   EXPECT_EQ(q.t0, 524287.0 - std::ldexp(1.0, -16));
 }
 
-TEST(GenericKernels, Fp32MissesAThinSlabFarAway) {
+TEST(GenericCores, Fp32MissesAThinSlabFarAway) {
   // Slab 2e-6 thick seen from 1000 units: fp32 rounds both planes' t to 1000 (t_in == t_out).
   const Prototype slab = tb::box_prototype("slab", 1e-6, 1, 1);
   EXPECT_TRUE(local_test(NumberFormat::fp64(), {-1e3, 0.3, 0.2}, {1, 0, 0}, slab).cross);

@@ -26,9 +26,9 @@ glm::dvec3 rounded(const NumberFormat& f, const glm::dvec3& v) {
   return {round_to(f, v.x), round_to(f, v.y), round_to(f, v.z)};
 }
 
-// ---- kernels ---------------------------------------------------------------------------------
+// ---- cores -----------------------------------------------------------------------------------
 
-TEST(StageKernels, EachStageRoundsWhatEntersIt) {
+TEST(StageCores, EachStageRoundsWhatEntersIt) {
   const Arith fp16(NumberFormat::fp16()), fp64(NumberFormat::fp64());
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -39,12 +39,12 @@ TEST(StageKernels, EachStageRoundsWhatEntersIt) {
     // CR rounds the local ray into its format on entry.
     const LocalRay pre{rounded(NumberFormat::fp16(), ray.origin),
                        rounded(NumberFormat::fp16(), ray.direction)};
-    const CrResult a = cr_test(fp16, fp16, proto, ray), b = cr_test(fp16, fp16, proto, pre);
+    const Crossing a = cr_test(fp16, fp16, proto, ray), b = cr_test(fp16, fp16, proto, pre);
     EXPECT_EQ(a.cross, b.cross);
     EXPECT_TRUE(same_bits(a.t0, b.t0));
     // A divider stage in fp16 after fp64 sums: every t it gives is an fp16 value, within three
     // roundings (-dev, div and the quotient) of the fp64 datapath's t.
-    const CrResult mixed = cr_test(fp64, fp16, proto, ray), wide = cr_test(fp64, fp64, proto, ray);
+    const Crossing mixed = cr_test(fp64, fp16, proto, ray), wide = cr_test(fp64, fp64, proto, ray);
     if (mixed.cross && wide.cross) {
       ++crossed;
       EXPECT_EQ(round_to(NumberFormat::fp16(), mixed.t0), mixed.t0);

@@ -14,8 +14,8 @@
 namespace raycross {
 namespace {
 
-ExactRayResult exact_hit(std::int64_t object, int face, double t, double margin = 0.5) {
-  ExactRayResult e;
+ExactNearestHit exact_hit(std::int64_t object, int face, double t, double margin = 0.5) {
+  ExactNearestHit e;
   e.hit = true;
   e.object = object;
   e.face = face;
@@ -25,8 +25,8 @@ ExactRayResult exact_hit(std::int64_t object, int face, double t, double margin 
   return e;
 }
 
-ExactRayResult exact_miss(double margin = 1.0) {
-  ExactRayResult e;
+ExactNearestHit exact_miss(double margin = 1.0) {
+  ExactNearestHit e;
   e.margin = margin;
   return e;
 }
@@ -72,15 +72,15 @@ TEST(ErrorMetrics, SyntheticRaysWithKnownAnswers) {
   for (int i = 0; i < 9; ++i) m.add(model_hit(1, 2, two), exact_hit(1, 2, two));  // exact t
   m.add(model_hit(1, 2, two + 4 * off), exact_hit(1, 2, two));                    // 8 ulps
   m.add(model_hit(1, 3, two), exact_hit(1, 2, two));                              // face
-  ExactRayResult tie = exact_hit(1, 2, two);
+  ExactNearestHit tie = exact_hit(1, 2, two);
   tie.entry_tie = true;
   m.add(model_hit(1, 4, two), tie);  // a face differing at an exact tie: not an error
   m.add(model_hit(2, 0, two), exact_hit(1, 2, two));  // object
-  ExactRayResult otie = exact_hit(1, 2, two);
+  ExactNearestHit otie = exact_hit(1, 2, two);
   otie.object_tie = true;
   m.add(model_hit(3, 0, two), otie);
   // t carried as t + t_lo: the model's 2 against an exact 2 + 2^-22 is 1 ulp.
-  ExactRayResult lo = exact_hit(1, 2, two);
+  ExactNearestHit lo = exact_hit(1, 2, two);
   lo.t_lo = std::ldexp(1.0, -22);
   m.add(model_hit(1, 2, two), lo);
 
@@ -136,7 +136,7 @@ TEST(ErrorMetrics, MergeEqualsOneAccumulator) {
   ErrorMetrics all(NumberFormat::fp16()), a(NumberFormat::fp16()), b(NumberFormat::fp16());
   for (int i = 0; i < 50; ++i) {
     const NearestHit h = model_hit(0, i % 3, 1.0 + i * std::ldexp(1.0, -10));
-    const ExactRayResult e = i % 7 ? exact_hit(0, 0, 1.0) : exact_miss(1e-3);
+    const ExactNearestHit e = i % 7 ? exact_hit(0, 0, 1.0) : exact_miss(1e-3);
     all.add(h, e);
     (i < 20 ? a : b).add(h, e);
   }
@@ -153,7 +153,7 @@ TEST(ErrorMetrics, EndToEndOnTheMixedScene) {
                  a16 = uniform_datapath(NumberFormat::fp16()),
                  ab16 = uniform_datapath(NumberFormat::bf16());
   for (std::size_t k = 0; k < s.rays.size(); k += 3) {
-    const ExactRayResult e = exact.trace(s.rays[k]);
+    const ExactNearestHit e = exact.trace(s.rays[k]);
     fp64.add(trace_in_datapath(a64, s, poses, s.rays[k]), e);
     fp16.add(trace_in_datapath(a16, s, poses, s.rays[k]), e);
     bf16.add(trace_in_datapath(ab16, s, poses, s.rays[k]), e);

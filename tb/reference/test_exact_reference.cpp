@@ -42,7 +42,7 @@ TEST_P(ShippedScene, SameObjectFaceAndTWithinUlpsOfTheDoubleReference) {
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < scene.rays.size(); ++k) {
     const NearestHit d = reference.trace(scene.rays[k]);
-    const ExactRayResult e = exact.trace(scene.rays[k]);
+    const ExactNearestHit e = exact.trace(scene.rays[k]);
     ASSERT_EQ(d.hit, e.hit) << "ray " << k;
     ASSERT_EQ(d.hits, e.hits) << "ray " << k;
     ASSERT_EQ(d.inside, e.inside) << "ray " << k;
@@ -165,7 +165,7 @@ TEST(ExactReference, AgreesWithAPlainRationalEvaluation) {
   for (const Ray& ray : s.rays) {
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
       const RationalResult want = rational_cr(s.prototypes[0], s.objects[i], lookups[i], ray);
-      const ExactObjectResult got = exact.object(i, ray);
+      const ExactCrossing got = exact.object(i, ray);
       ASSERT_EQ(got.cross, want.cross);
       ASSERT_EQ(got.inside, want.inside);
       ASSERT_EQ(got.gin, want.gin);
@@ -223,7 +223,7 @@ TEST(ExactReference, EntryFaceWhereTheDoubleDivisionTies) {
   const Scene s = one_object(rounding_tie(true), {0, 0, 0}, {3, 1, 0});
   const std::vector<PoseSinCos> poses = identity_poses(s);
   const NearestHit d = ReferenceModel(s, poses).trace(s.rays[0]);
-  const ExactRayResult e = ExactReference(s, poses).trace(s.rays[0]);
+  const ExactNearestHit e = ExactReference(s, poses).trace(s.rays[0]);
   ASSERT_TRUE(d.hit && e.hit);
   EXPECT_EQ(d.face, 0);  // the double model sees a tie and keeps the first face
   EXPECT_EQ(e.face, 1);  // exactly, 1/3 > fl(1/3)
@@ -238,7 +238,7 @@ TEST(ExactReference, HitWhereTheDoubleIntervalCloses) {
   const std::vector<PoseSinCos> poses = identity_poses(s);
   EXPECT_FALSE(ReferenceModel(s, poses).trace(s.rays[0]).hit);  // t_in == t_out after rounding
   const ExactReference exact(s, poses);
-  const ExactRayResult e = exact.trace(s.rays[0]);
+  const ExactNearestHit e = exact.trace(s.rays[0]);
   EXPECT_TRUE(e.hit);
   EXPECT_LT(e.margin, 1e-16);  // the interval is 1.85e-17 wide
   EXPECT_GT(e.margin, 1e-17);
@@ -250,7 +250,7 @@ TEST(ExactReference, PlaneOffsetIsExactNotTheRoundedStoredOne) {
   Prototype p = tb::box_prototype("box", 1, 1, 1);
   p.faces[1] = face({-0.6, -0.8, 0}, {-0.7, -0.3, 0.1});
   const Scene s = one_object(p, {-5, -0.1, 0.2}, {1, 0.01, 0});
-  const ExactRayResult e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
+  const ExactNearestHit e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
   const NearestHit d = ReferenceModel(s, identity_poses(s)).trace(s.rays[0]);
   ASSERT_TRUE(e.hit && d.hit);
   EXPECT_EQ(e.face, 1);
@@ -261,7 +261,7 @@ TEST(ExactReference, ExactTiesAndTheirRules) {
   const Prototype cube = tb::box_prototype("cube", 1, 1, 1);  // +x -x +y -y +z -z
   {
     const Scene s = one_object(cube, {-5, -5, -5}, {1, 1, 1});
-    const ExactRayResult e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
+    const ExactNearestHit e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
     EXPECT_TRUE(e.hit);
     EXPECT_EQ(e.face, 1);  // three-way vertex tie: -x is first in order
     EXPECT_TRUE(e.entry_tie);
@@ -270,20 +270,20 @@ TEST(ExactReference, ExactTiesAndTheirRules) {
   }
   {
     const Scene s = one_object(cube, {-5, 0, 0}, {1, 0, 0}, 3);  // three identical objects
-    const ExactRayResult e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
+    const ExactNearestHit e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
     EXPECT_EQ(e.object, 0);
     EXPECT_TRUE(e.object_tie);
     EXPECT_EQ(e.hits, 3u);
   }
   {
     const Scene s = one_object(cube, {-3, -1, 0}, {1, 1, 0});  // grazing an edge
-    const ExactRayResult e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
+    const ExactNearestHit e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
     EXPECT_FALSE(e.hit);
     EXPECT_EQ(e.margin, 0.0);
   }
   {
     const Scene s = one_object(cube, {0, 0, 0}, {1, 0, 0});  // origin inside
-    const ExactRayResult e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
+    const ExactNearestHit e = ExactReference(s, identity_poses(s)).trace(s.rays[0]);
     EXPECT_FALSE(e.hit);
     EXPECT_EQ(e.inside, 1u);
   }
@@ -325,7 +325,7 @@ TEST(ExactReference, HighPrecisionSinCos) {
   const ExactReference total(s);
   const ExactReference datapath(s, rom_lookups(s, SinCosRom{RomConfig{}}));
   for (const Ray& ray : s.rays) {
-    const ExactRayResult a = total.trace(ray), b = datapath.trace(ray);
+    const ExactNearestHit a = total.trace(ray), b = datapath.trace(ray);
     EXPECT_EQ(a.hit, b.hit);
     EXPECT_EQ(a.object, b.object);
     EXPECT_EQ(a.face, b.face);

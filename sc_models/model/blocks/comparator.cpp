@@ -33,8 +33,8 @@ Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
   m_best_object.set(-1);
 }
 
-ObjectResult Comparator::take(std::size_t lane, std::uint32_t ray, std::uint64_t object) {
-  const ObjectResult r = result_in[lane]->read();
+CrossingJob Comparator::take(std::size_t lane, std::uint32_t ray, std::uint64_t object) {
+  const CrossingJob r = result_in[lane]->read();
   if (r.job.ray != ray || r.job.object != object) {
     std::ostringstream msg;
     msg << "lane " << lane << " delivered " << r.job << ", expected ray " << ray << " object "
@@ -88,7 +88,7 @@ void Comparator::sequential_thread() {
     const std::uint64_t first = visit.group * kpr;
     const std::uint64_t n = std::min(kpr, objects - first);
     for (std::uint64_t j = 0; j < n; ++j) {
-      const ObjectResult r = take(static_cast<std::size_t>(j), visit.ray, first + j);
+      const CrossingJob r = take(static_cast<std::size_t>(j), visit.ray, first + j);
       wait(m_ctx.until(cmp));
       stats.busy += cmp;
       ++stats.items;
@@ -114,7 +114,7 @@ void Comparator::tree_collect_thread() {
     // The tree's result does not depend on arrival order; offering in index order gives
     // the same lowest-index tie-break as the tree's strict compares.
     for (std::uint64_t j = 0; j < n; ++j) {
-      const ObjectResult r = take(static_cast<std::size_t>(j), visit.ray, first + j);
+      const CrossingJob r = take(static_cast<std::size_t>(j), visit.ray, first + j);
       offer(group.best, static_cast<std::int64_t>(first + j), r.result);
       ++stats.items;
     }

@@ -37,7 +37,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
              sc_core::sc_semaphore* group_slots, RayOutcomes& outcomes);
 
-  sc_core::sc_vector<sc_core::sc_fifo_in<ObjectResult>> result_in;
+  sc_core::sc_vector<sc_core::sc_fifo_in<CrossingJob>> result_in;
   BlockStats stats;
   ResourceCount resources() const override {
     return comparator_resources(m_ctx.config, m_ctx.plan);
@@ -55,7 +55,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   void sequential_thread();
   void tree_collect_thread();
   void tree_merge_thread();
-  ObjectResult take(std::size_t lane, std::uint32_t ray, std::uint64_t object);
+  CrossingJob take(std::size_t lane, std::uint32_t ray, std::uint64_t object);
   void group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best);
   void resolve_without_groups();
   void show(const NearestHit& best);

@@ -23,8 +23,8 @@ namespace raycross {
 std::size_t cr_pipeline_slots(const ModelContext& ctx);
 
 template <class In>
-class CrBlock : public LaneBlock<In, ObjectResult>, public ResourceReporter {
-  using Base = LaneBlock<In, ObjectResult>;
+class CrBlock : public LaneBlock<In, CrossingJob>, public ResourceReporter {
+  using Base = LaneBlock<In, CrossingJob>;
 
  public:
   CrBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)

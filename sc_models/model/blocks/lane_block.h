@@ -1,7 +1,7 @@
 // The shared clocked wrapper of the lane blocks (MTR2, TO, CR): take a transaction from the
-// input FIFO, call the block's kernel, spend the block's cycles, push the result.
+// input FIFO, call the block's arithmetic core, spend the block's cycles, push the result.
 //
-// Timing contract. process() returns the kernel's result with its latency L (cycles from
+// Timing contract. process() returns the core's result with its latency L (cycles from
 // acceptance to the result) and initiation interval II (cycles before the next acceptance).
 // - Not pipelined (II == L): one transaction at a time; the block is busy for L cycles, then
 //   stalls while its output FIFO is full. Of L, the first `wait` cycles (MTR2 waiting for shared
@@ -25,12 +25,21 @@
 
 namespace raycross {
 
+// What every lane block has whatever it reads and writes: a lane holds each of its blocks
+// through this, one pointer per block however the elaboration built it.
+class LaneBlockBase : public sc_core::sc_module {
+ public:
+  BlockStats stats;
+
+ protected:
+  explicit LaneBlockBase(sc_core::sc_module_name name) : sc_core::sc_module(name) {}
+};
+
 template <class In, class Out>
-class LaneBlock : public sc_core::sc_module {
+class LaneBlock : public LaneBlockBase {
  public:
   sc_core::sc_fifo_in<In> in;
   sc_core::sc_fifo_out<Out> out;
-  BlockStats stats;
 
   struct Timed {
     Out value;
@@ -42,7 +51,7 @@ class LaneBlock : public sc_core::sc_module {
  protected:
   LaneBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool pipelined,
             std::size_t pipeline_slots, bool traced)
-      : sc_core::sc_module(name),
+      : LaneBlockBase(name),
         in("in"),
         out("out"),
         m_ctx(ctx),

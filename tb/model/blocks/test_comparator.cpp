@@ -1,20 +1,20 @@
-// CROSS's comparator: nearest-hit rules (kernel) and the sequential and tree timings, fed by
-// one source per lane.
+// CROSS's comparator: nearest-hit rules (arithmetic core) and the sequential and tree timings, fed
+// by one source per lane.
 #include "common/bench.h"
 #include "model/blocks/comparator.h"
 
 namespace raycross {
 namespace {
 
-CrResult hit(double t, int face = 0) {
-  CrResult r;
+Crossing hit(double t, int face = 0) {
+  Crossing r;
   r.cross = true;
   r.t0 = t;
   r.gin = face;
   return r;
 }
 
-TEST(ComparatorKernel, KeepsTheSmallestT) {
+TEST(ComparatorCore, KeepsTheSmallestT) {
   NearestHit best;
   offer(best, 0, hit(5));
   offer(best, 1, hit(3, 2));
@@ -26,7 +26,7 @@ TEST(ComparatorKernel, KeepsTheSmallestT) {
   EXPECT_EQ(best.hits, 3u);
 }
 
-TEST(ComparatorKernel, EqualTKeepsTheLowestIndex) {
+TEST(ComparatorCore, EqualTKeepsTheLowestIndex) {
   NearestHit best;
   offer(best, 4, hit(2));
   offer(best, 5, hit(2));
@@ -38,12 +38,12 @@ TEST(ComparatorKernel, EqualTKeepsTheLowestIndex) {
   EXPECT_EQ(best.hits, 3u);
 }
 
-TEST(ComparatorKernel, MissesAndInsideAreCountedButNeverWin) {
+TEST(ComparatorCore, MissesAndInsideAreCountedButNeverWin) {
   NearestHit best;
-  CrResult inside;
+  Crossing inside;
   inside.inside = true;
   offer(best, 0, inside);
-  offer(best, 1, CrResult{});
+  offer(best, 1, Crossing{});
   EXPECT_FALSE(best.hit);
   EXPECT_EQ(best.object, -1);
   EXPECT_EQ(best.inside, 1u);
@@ -52,7 +52,7 @@ TEST(ComparatorKernel, MissesAndInsideAreCountedButNeverWin) {
   EXPECT_EQ(best.object, 2);
 }
 
-TEST(ComparatorKernel, GroupCount) {
+TEST(ComparatorCore, GroupCount) {
   EXPECT_EQ(group_count(10, 4), 3u);
   EXPECT_EQ(group_count(12, 4), 3u);
   EXPECT_EQ(group_count(3, 8), 1u);
@@ -74,11 +74,11 @@ struct ComparatorHarness {
     outcomes.resolved_at.resize(1);
     comparator = std::make_unique<Comparator>("comparator", *ctx, nullptr, outcomes);
     for (int j = 0; j < kpr; ++j) {
-      std::vector<ObjectResult> items;
+      std::vector<CrossingJob> items;
       for (std::size_t o = static_cast<std::size_t>(j); o < objects;
            o += static_cast<std::size_t>(kpr)) {
         // Object 5 and object 2 tie at t = 1; every other object is farther or a miss.
-        ObjectResult r;
+        CrossingJob r;
         r.job = {0, static_cast<std::uint32_t>(o), 0};
         if (o == 2 || o == 5)
           r.result = hit(1.0, static_cast<int>(o));
@@ -86,10 +86,10 @@ struct ComparatorHarness {
           r.result = hit(10.0 + static_cast<double>(o));
         items.push_back(r);
       }
-      fifos.push_back(std::make_unique<sc_core::sc_fifo<ObjectResult>>(1));
+      fifos.push_back(std::make_unique<sc_core::sc_fifo<CrossingJob>>(1));
       // Without gaps every result is available at once and the comparator's pace alone sets
       // the timing; with gaps each lane delivers late by its own random amounts.
-      sources.push_back(std::make_unique<tb::Source<ObjectResult>>(
+      sources.push_back(std::make_unique<tb::Source<CrossingJob>>(
           ("src_" + std::to_string(j)).c_str(), *ctx, items,
           tb::Pacer(static_cast<unsigned>(j) + 1, max_gap)));
       sources.back()->out(*fifos.back());
@@ -102,8 +102,8 @@ struct ComparatorHarness {
   std::unique_ptr<ModelContext> ctx;
   RayOutcomes outcomes;
   std::unique_ptr<Comparator> comparator;
-  std::vector<std::unique_ptr<sc_core::sc_fifo<ObjectResult>>> fifos;
-  std::vector<std::unique_ptr<tb::Source<ObjectResult>>> sources;
+  std::vector<std::unique_ptr<sc_core::sc_fifo<CrossingJob>>> fifos;
+  std::vector<std::unique_ptr<tb::Source<CrossingJob>>> sources;
 };
 
 void expect_nearest(const RayOutcomes& o, std::size_t objects) {

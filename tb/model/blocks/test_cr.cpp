@@ -1,4 +1,4 @@
-// Block CR: the per-face plane test (kernel) and the module's timing (sequential and
+// Block CR: the per-face plane test (arithmetic core) and the module's timing (sequential and
 // pipelined), with random back-pressure changing only timing.
 #include <cmath>
 #include <limits>
@@ -14,89 +14,89 @@ using tb::box_prototype;
 
 const Prototype kCube = box_prototype("cube", 1, 1, 1);  // faces +x -x +y -y +z -z
 
-CrResult test(glm::dvec3 o, glm::dvec3 v) { return cr_test(kCube, LocalRay{o, v}); }
+Crossing test(glm::dvec3 o, glm::dvec3 v) { return cr_test(kCube, LocalRay{o, v}); }
 
-TEST(CrKernel, AxisAlignedHitEntersThroughMinusX) {
-  const CrResult r = test({-5, 0, 0}, {1, 0, 0});
+TEST(CrCore, AxisAlignedHitEntersThroughMinusX) {
+  const Crossing r = test({-5, 0, 0}, {1, 0, 0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.gin, 1);
   EXPECT_EQ(r.t0, 4.0);
   EXPECT_FALSE(r.inside);
 }
 
-TEST(CrKernel, ParallelOutsideSlabMisses) { EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross); }
+TEST(CrCore, ParallelOutsideSlabMisses) { EXPECT_FALSE(test({-5, 2, 0}, {1, 0, 0}).cross); }
 
-TEST(CrKernel, RayInFacePlaneCountsAsInside) {
-  const CrResult r = test({-5, 1, 0}, {1, 0, 0});
+TEST(CrCore, RayInFacePlaneCountsAsInside) {
+  const Crossing r = test({-5, 1, 0}, {1, 0, 0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 4.0);
   EXPECT_EQ(r.gin, 1);
   // Variant where the face giving dev = 0, div = 0 is the last one tested (-z).
-  const CrResult b = test({-5, 0, -1}, {1, 0, 0});
+  const Crossing b = test({-5, 0, -1}, {1, 0, 0});
   EXPECT_TRUE(b.cross);
   EXPECT_EQ(b.t0, 4.0);
 }
 
-TEST(CrKernel, RayAlongEdgeHits) {
-  const CrResult r = test({-5, 1, 1}, {1, 0, 0});
+TEST(CrCore, RayAlongEdgeHits) {
+  const Crossing r = test({-5, 1, 1}, {1, 0, 0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 4.0);
 }
 
-TEST(CrKernel, VertexTieKeepsFirstFaceInOrder) {
-  const CrResult r = test({-5, -5, -5}, {1, 1, 1});
+TEST(CrCore, VertexTieKeepsFirstFaceInOrder) {
+  const Crossing r = test({-5, -5, -5}, {1, 1, 1});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 4.0);
   EXPECT_EQ(r.gin, 1);                                     // -x comes before -y and -z
-  const CrResult y_first = test({-5, -5, -6}, {1, 1, 1});  // -x and -y tie, -z is later
+  const Crossing y_first = test({-5, -5, -6}, {1, 1, 1});  // -x and -y tie, -z is later
   EXPECT_EQ(y_first.gin, 5);                               // t = 5 through -z wins
 }
 
-TEST(CrKernel, GrazingAnEdgeIsAMiss) {
+TEST(CrCore, GrazingAnEdgeIsAMiss) {
   // t_in = t_out = 2 exactly: strict t_in < t_out rejects it.
   EXPECT_FALSE(test({-3, -1, 0}, {1, 1, 0}).cross);
 }
 
-TEST(CrKernel, OriginOnEntryFaceHitsAtZero) {
-  const CrResult r = test({-1, 0, 0}, {1, 0, 0});
+TEST(CrCore, OriginOnEntryFaceHitsAtZero) {
+  const Crossing r = test({-1, 0, 0}, {1, 0, 0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 0.0);
   EXPECT_EQ(r.gin, 1);
 }
 
-TEST(CrKernel, OriginInsideIsNotAHit) {
-  const CrResult r = test({0, 0, 0}, {1, 0, 0});
+TEST(CrCore, OriginInsideIsNotAHit) {
+  const Crossing r = test({0, 0, 0}, {1, 0, 0});
   EXPECT_FALSE(r.cross);
   EXPECT_TRUE(r.inside);
   EXPECT_EQ(r.gin, -1);
 }
 
-TEST(CrKernel, ObjectBehindTheRayMisses) {
-  const CrResult r = test({5, 0, 0}, {1, 0, 0});
+TEST(CrCore, ObjectBehindTheRayMisses) {
+  const Crossing r = test({5, 0, 0}, {1, 0, 0});
   EXPECT_FALSE(r.cross);
   EXPECT_FALSE(r.inside);
 }
 
-TEST(CrKernel, NegativeZeroDirectionComponentsBehaveAsZero) {
-  const CrResult r = test({-5, 0, 0}, {1, -0.0, -0.0});
+TEST(CrCore, NegativeZeroDirectionComponentsBehaveAsZero) {
+  const Crossing r = test({-5, 0, 0}, {1, -0.0, -0.0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 4.0);
   EXPECT_EQ(r.gin, 1);
 }
 
-TEST(CrKernel, UnnormalisedDirectionScalesT) {
-  const CrResult r = test({-5, 0, 0}, {4, 0, 0});
+TEST(CrCore, UnnormalisedDirectionScalesT) {
+  const Crossing r = test({-5, 0, 0}, {4, 0, 0});
   EXPECT_TRUE(r.cross);
   EXPECT_EQ(r.t0, 1.0);
 }
 
-TEST(CrKernel, NanInTheRayIsAMiss) {
+TEST(CrCore, NanInTheRayIsAMiss) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(test({-5, nan, 0}, {1, 0, 0}).cross);
   EXPECT_FALSE(test({-5, 0, 0}, {1, nan, 0}).cross);
 }
 
-TEST(CrKernel, InfiniteOriginGivesNoHit) {
+TEST(CrCore, InfiniteOriginGivesNoHit) {
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(test({-inf, 0, 0}, {1, 0, 0}).cross);  // t = inf - inf style NaN or inf bounds
 }
@@ -159,9 +159,9 @@ struct CrHarness {
   ModelContext ctx;
   tb::Source<LocalRayJob> src;
   sc_core::sc_fifo<LocalRayJob> in_fifo;
-  sc_core::sc_fifo<ObjectResult> out_fifo;
+  sc_core::sc_fifo<CrossingJob> out_fifo;
   Cr cr;
-  tb::Sink<ObjectResult> sink;
+  tb::Sink<CrossingJob> sink;
 };
 
 TEST(CrModule, SequentialTakesFacesTimesFaceLatencyPlusDecision) {

@@ -1,5 +1,5 @@
-// Block MTR2: the rotation matrix (kernel) and the module's timing with the ROM's latency and
-// port contention, plain and pipelined, under random back-pressure.
+// Block MTR2: the rotation matrix (arithmetic core) and the module's timing with the ROM's latency
+// and port contention, plain and pipelined, under random back-pressure.
 #include <random>
 
 #include <glm/mat3x3.hpp>
@@ -28,13 +28,13 @@ glm::dmat3 composed(double psi, double theta, double gamma) {
   return rx * ry * rz;
 }
 
-TEST(Mtr2Kernel, IdentityForZeroAngles) {
+TEST(Mtr2Core, IdentityForZeroAngles) {
   const RotationMatrix d = mtr2_matrix(pose(0, 0, 0));
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) EXPECT_EQ(d.row[r][c], r == c ? 1.0 : 0.0) << r << c;
 }
 
-TEST(Mtr2Kernel, MatchesComposedAxisRotations) {
+TEST(Mtr2Core, MatchesComposedAxisRotations) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> angle(-360, 360);
   for (int i = 0; i < 200; ++i) {
@@ -46,7 +46,7 @@ TEST(Mtr2Kernel, MatchesComposedAxisRotations) {
   }
 }
 
-TEST(Mtr2Kernel, RowsAreOrthonormal) {
+TEST(Mtr2Core, RowsAreOrthonormal) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-180, 180);
   for (int i = 0; i < 200; ++i) {
@@ -58,7 +58,7 @@ TEST(Mtr2Kernel, RowsAreOrthonormal) {
   }
 }
 
-TEST(Mtr2Kernel, QuarterTurnYawIsExact) {
+TEST(Mtr2Core, QuarterTurnYawIsExact) {
   const RotationMatrix d = mtr2_matrix(pose(90, 0, 0));
   // Yaw 90: the world +y axis becomes the object's +x.
   EXPECT_EQ(d.row[0], glm::dvec3(0, 1, 0));
@@ -66,7 +66,7 @@ TEST(Mtr2Kernel, QuarterTurnYawIsExact) {
   EXPECT_EQ(d.row[2], glm::dvec3(0, 0, 1));
 }
 
-TEST(Mtr2Kernel, GimbalLockEquivalentTriplesGiveTheSameMatrix) {
+TEST(Mtr2Core, GimbalLockEquivalentTriplesGiveTheSameMatrix) {
   // At theta = +90 only psi - gamma matters.
   const RotationMatrix a = mtr2_matrix(pose(30, 90, 10));
   const RotationMatrix b = mtr2_matrix(pose(50, 90, 30));

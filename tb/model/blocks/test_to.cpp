@@ -1,4 +1,5 @@
-// Block TO (CC + CCV1): the transform into object coordinates (kernel) and the module's timing.
+// Block TO (CC + CCV1): the transform into object coordinates (arithmetic core) and the module's
+// timing.
 #include <random>
 
 #include "common/bench.h"
@@ -8,7 +9,7 @@
 namespace raycross {
 namespace {
 
-TEST(ToKernel, TranslatesThenRotates) {
+TEST(ToCore, TranslatesThenRotates) {
   const RotationMatrix yaw90 =
       mtr2_matrix({sincos_degrees(90), sincos_degrees(0), sincos_degrees(0)});
   const LocalRay l = to_transform(yaw90, {1, 2, 3}, {0, 1, 0}, {1, 0, 0});
@@ -16,7 +17,7 @@ TEST(ToKernel, TranslatesThenRotates) {
   EXPECT_EQ(l.direction, glm::dvec3(1, 0, 0));  // world +y is the object's +x
 }
 
-TEST(ToKernel, PreservesLengthsAndTheRayParameter) {
+TEST(ToCore, PreservesLengthsAndTheRayParameter) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-100, 100), angle(-180, 180);
   for (int i = 0; i < 100; ++i) {

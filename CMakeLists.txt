@@ -55,7 +55,7 @@ endfunction()
 
 # Atomic files, input errors, strict YAML reading, key overrides.
 raycross_layer(util KERNEL_FREE
-  SOURCES sc_models/util/yaml_input.cpp
+  SOURCES sc_models/util/yaml_input.cpp sc_models/util/line_reader.cpp
   LINK yaml-cpp nlohmann_json::nlohmann_json glm::glm)
 # Number formats, dividers, the ROM's tables and the MTR2/TO/CR/comparator arithmetic.
 raycross_layer(datapath KERNEL_FREE
@@ -149,6 +149,7 @@ if(RAYCROSS_TESTS)
                          PROPERTIES TIMEOUT 120 LABELS ${label})
   endfunction()
 
+  raycross_test(util test_line_reader unit util)
   raycross_test(datapath test_number_format unit datapath)
   raycross_test(datapath test_divider unit input)
   raycross_test(datapath test_datapath system cli)

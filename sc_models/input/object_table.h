@@ -15,5 +15,9 @@ namespace raycross::scene_detail {
 // throws InputError naming `path` and the row's line.
 void load_object_table(const std::string& path, const std::string& text, PrototypeCatalog& catalog,
                        std::vector<Object>& out);
+// The same, read from the file `path` line by line (a pipe: whole); a file that cannot be
+// opened is an InputError with line 0, which the caller words.
+void load_object_table_file(const std::string& path, PrototypeCatalog& catalog,
+                            std::vector<Object>& out);
 
 }  // namespace raycross::scene_detail

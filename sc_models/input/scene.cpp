@@ -22,7 +22,7 @@ namespace {
 using scene_detail::dot3;
 using scene_detail::fmt;
 using scene_detail::generate_objects;
-using scene_detail::load_object_table;
+using scene_detail::load_object_table_file;
 using scene_detail::parse_prototypes;
 using scene_detail::PrototypeCatalog;
 using scene_detail::read_coordinates;
@@ -43,13 +43,13 @@ void parse_objects(const YamlReader& r, const YAML::Node& node, PrototypeCatalog
     const std::string name = r.string(file_node, "objects.file");
     if (name.empty()) r.fail(file_node, "objects.file", "objects.file is empty");
     const std::string path = path_join(scene_dir, name);
-    std::string text;
     try {
-      text = read_text_file(path);
+      load_object_table_file(path, catalog, scene.objects);
     } catch (const InputError& e) {
+      // A table that cannot be opened or read is the scene's error; a bad row is the table's.
+      if (e.line() != 0) throw;
       r.fail(file_node, "objects.file", "objects.file: " + e.reason());
     }
-    load_object_table(path, normalise_line_ends(std::move(text)), catalog, scene.objects);
     return;
   }
   if (!node.IsSequence())

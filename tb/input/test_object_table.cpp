@@ -172,6 +172,28 @@ TEST(SceneTable, ManyRowsLoadExactly) {
   EXPECT_EQ(last.position, glm::dvec3(i + 0.25, i % 97, -(i % 13 + 0.5)));
   EXPECT_EQ(last.angles_deg, glm::dvec3(i % 360, i % 180 - 90, i % 7));
   EXPECT_EQ(scene.objects[0].prototype, 1u);
+  // Counted before it is read: allocated once at its size, never grown by doubling.
+  EXPECT_LE(scene.objects.capacity(), static_cast<std::size_t>(kRows) + 1);
+
+  // Read in blocks: the same objects with CRLF line ends, and a bad row several blocks in is
+  // reported at its own line.
+  std::string crlf;
+  for (char c : csv) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  put(dir, "crlf.csv", crlf);
+  const Scene again = load_scene(put(dir, "crlf.yaml", table_scene("crlf.csv")));
+  ASSERT_EQ(again.objects.size(), scene.objects.size());
+  for (std::size_t k = 0; k < again.objects.size(); k += 997) {
+    EXPECT_EQ(again.objects[k].position, scene.objects[k].position) << k;
+    EXPECT_EQ(again.objects[k].angles_deg, scene.objects[k].angles_deg) << k;
+  }
+  put(dir, "bad.csv", crlf + "p,1,2,3,0,0,zero\r\n");
+  try {
+    load_scene(put(dir, "bad.yaml", table_scene("bad.csv")));
+    ADD_FAILURE() << "accepted a bad last row";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), kRows + 2) << e.message();
+    EXPECT_NE(e.reason().find("column gamma"), std::string::npos) << e.message();
+  }
 }
 
 }  // namespace

@@ -122,6 +122,10 @@ target_link_libraries(raycross PRIVATE raycross::cli CLI11::CLI11)
 # The shipped data's last fallback when the executable has left its build tree (cli/main.cpp).
 target_compile_definitions(raycross PRIVATE RAYCROSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The plain C++ program tools/bench.py measures raycross against: the same job, none of raycross.
+add_executable(raycross_plain tools/bench/plain_nearest_hit.cpp)
+target_link_libraries(raycross_plain PRIVATE yaml-cpp)
+
 if(RAYCROSS_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
@@ -151,6 +155,7 @@ if(RAYCROSS_TESTS)
 
   raycross_test(util test_line_reader unit util)
   raycross_test(datapath test_number_format unit datapath)
+  raycross_test(datapath test_rom_lookups unit datapath)
   raycross_test(datapath test_divider unit input)
   raycross_test(datapath test_datapath system cli)
   raycross_test(datapath test_stages system cli)

@@ -122,16 +122,18 @@ class RangeArith : public DividerArith {
 // there at the widest word: nothing saturates or wraps, so nothing does with these bits either,
 // and the rounding (which depends on frac_bits only) is the same: identical results.
 std::array<int, kStageCount> integer_bits_needed(const Config& config, const Scene& scene,
-                                                 const std::vector<PoseSinCos>& lookups) {
+                                                 const RomLookups& lookups) {
   const auto stage = [&](Stage s) { return RangeArith(config.format(s), config.divider); };
   const Stages<RangeArith> a{stage(Stage::matrix), stage(Stage::transform), stage(Stage::plane),
                              stage(Stage::divider)};
   for (const Ray& ray : scene.rays)
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
       crossing_of(a, scene, lookups[i], i, ray);
-  for (const PoseSinCos& l : lookups)
+  for (std::size_t i = 0; i < lookups.size(); ++i) {
+    const PoseSinCos l = lookups[i];
     for (double v : {l.psi.sin, l.psi.cos, l.theta.sin, l.theta.cos, l.gamma.sin, l.gamma.cos})
       a.matrix.in(v);
+  }
   std::array<int, kStageCount> out{};
   for (Stage s : kStages) {
     const RangeArith& r = stage_of(a, s);
@@ -186,7 +188,7 @@ ElaborationPlan full_architecture(const Config& config) {
 }
 
 ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
-                                 const std::vector<PoseSinCos>& lookups) {
+                                 const RomLookups& lookups) {
   ElaborationPlan p = full_architecture(config);
   if (!config.prune) return p;
   p.pruned = true;
@@ -194,14 +196,14 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   const std::uint64_t kpr = static_cast<std::uint64_t>(config.kpr);
 
   // rom+mtr2: one pose for the whole scene.
-  const bool constant_pose =
-      !lookups.empty() && std::all_of(lookups.begin(), lookups.end(), [&](const PoseSinCos& l) {
-        return same_bits(l, lookups.front());
-      });
+  bool constant_pose = !lookups.empty();
+  const PoseSinCos first = constant_pose ? lookups[0] : PoseSinCos{};
+  for (std::size_t i = 1; constant_pose && i < lookups.size(); ++i)
+    constant_pose = same_bits(lookups[i], first);
   if (constant_pose) {
     p.rom = false;
     p.mtr2 = false;
-    p.constant_matrix = mtr2_matrix(datapath(config).matrix, lookups.front());
+    p.constant_matrix = mtr2_matrix(datapath(config).matrix, first);
     const std::string why =
         "every object reads the same sin/cos (one pose for the whole scene): "
         "D is a constant register";

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "datapath/mtr2_core.h"
+#include "datapath/rom_lookups.h"
 #include "input/config.h"
 #include "input/scene.h"
 
@@ -68,10 +69,10 @@ struct ElaborationPlan {
   std::vector<Elision> elided;
 };
 
-// `lookups` are the ROM's values for each object (rom_lookups()). With config.prune false,
+// `lookups` are the ROM's values for each object (RomLookups). With config.prune false,
 // the plan is the full architecture sized by `capacity`.
 ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
-                                 const std::vector<PoseSinCos>& lookups);
+                                 const RomLookups& lookups);
 
 // The scene must fit the full architecture (config.capacity); InputError otherwise.
 void check_capacity(const Config& config, const Scene& scene);

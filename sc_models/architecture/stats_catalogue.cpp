@@ -216,9 +216,15 @@ std::vector<StatDescription> make_catalogue() {
   add("pictures.error.{false_hits,false_misses,object_differs,face_differs,tie_differs}", "count",
       "rays error.png colours by kind (docs/format.md, Pictures)", true);
   add("wall_seconds", "s",
-      "the whole run up to writing its outputs: loading, simulation, reference model, error "
-      "report");
-  add("{scene_load_seconds,simulation_seconds,reference_seconds,error_seconds}", "s", "its parts");
+      "the whole run up to writing its outputs: loading, simulation (the reference model beside "
+      "it), error report");
+  add("scene_load_seconds", "s",
+      "loading the scene; 0 when a sweep loaded it once for the points sharing it");
+  add("simulation_seconds", "s", "building the model and simulating");
+  add("reference_seconds", "s",
+      "the reference model, on a second thread beside the simulation (after it when the datapath "
+      "uses SystemC's fixed-point types)");
+  add("error_seconds", "s", "the error report against the exact reference");
   return c;
 }
 

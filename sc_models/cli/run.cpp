@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -31,6 +32,16 @@ using nlohmann::json;
 
 namespace {
 
+// SystemC's fixed-point types share one allocator and one context between all their values, so
+// they are not safe in two threads at once: a datapath that uses them (a fixed-point stage, or
+// an interpolating ROM that rounds its words when read) runs its reference after the simulation.
+bool reference_beside_simulation(const Config& config) {
+  for (Stage s : kStages)
+    if (!config.format(s).is_float()) return false;
+  return !(config.rom.values == RomValues::table && config.rom.linear &&
+           config.rom.word_frac_bits > 0);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -58,8 +69,9 @@ std::string results_csv(const std::vector<NearestHit>& results) {
 int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
   Config config;
-  Scene scene;
-  double load_seconds = 0.0;
+  Scene own_scene;
+  const Scene* scene_read = o.loaded_scene != nullptr ? o.loaded_scene : &own_scene;
+  double load_seconds = 0.0;  // 0 when the scene came loaded
   try {
     std::vector<ConfigOverride> overrides;
     for (const std::string& s : o.overrides) overrides.push_back(parse_override(s));
@@ -70,15 +82,18 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     std::vector<KeyOverride> scene_overrides;
     for (const std::string& s : o.scene_overrides)
       scene_overrides.push_back(parse_override(s, "--scene-set"));
-    const auto load_start = std::chrono::steady_clock::now();
-    scene = load_scene(o.scene_path, scene_overrides);
-    check_capacity(config, scene);
-    load_seconds = seconds_since(load_start);
+    if (o.loaded_scene == nullptr) {
+      const auto load_start = std::chrono::steady_clock::now();
+      own_scene = load_scene(o.scene_path, scene_overrides);
+      load_seconds = seconds_since(load_start);
+    }
+    check_capacity(config, *scene_read);
   } catch (const InputError& e) {
     err << e.message() << "\n";
     return 2;
   }
 
+  const Scene& scene = *scene_read;
   const fs::path dir(o.out_dir);
   {
     std::error_code ec;
@@ -122,22 +137,33 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
       rom_values = std::make_unique<SinCosRom>(config.rom);
       fast_ctx = std::make_unique<ModelContext>(config, stored, *rom_values, simulation_period());
       fast_ctx->memory_trace = memory_trace.get();
-      measured = run_fast_engine(*fast_ctx);
     } else {
       top = std::make_unique<Top>(block_names::kTop, config, stored,
                                   TopOptions{vcd, memory_trace.get()});
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
+    }
+    const ModelContext& ctx = fast ? *fast_ctx : top->context();
+    // The reference model on the second core, beside the simulation: it reads only the scene
+    // and the lookups, never the simulation's state, so the results are the same either way.
+    double reference_seconds = 0.0;
+    std::future<std::vector<NearestHit>> expected =
+        std::async(reference_beside_simulation(config) ? std::launch::async : std::launch::deferred,
+                   [&stored, &ctx, &reference_seconds] {
+                     const auto ref_start = std::chrono::steady_clock::now();
+                     std::vector<NearestHit> out =
+                         ReferenceModel(stored, ctx.lookups, ctx.datapath).trace_all();
+                     reference_seconds = seconds_since(ref_start);
+                     return out;
+                   });
+    if (fast) {
+      measured = run_fast_engine(*fast_ctx);
+    } else {
       top->simulate();
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
       measured = top->measurements();
     }
     const double sim_seconds = seconds_since(sim_start);
-    const ModelContext& ctx = fast ? *fast_ctx : top->context();
-
-    const auto ref_start = std::chrono::steady_clock::now();
-    const ReferenceModel reference(stored, ctx.lookups, ctx.datapath);
-    const Scoreboard sb = check_against_reference(measured.outcomes.results, reference.trace_all());
-    const double reference_seconds = seconds_since(ref_start);
+    const Scoreboard sb = check_against_reference(measured.outcomes.results, expected.get());
 
     const auto error_start = std::chrono::steady_clock::now();
     json error = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);

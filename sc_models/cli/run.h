@@ -8,6 +8,7 @@
 
 #include "datapath/comparator_core.h"
 #include "input/config.h"
+#include "input/scene.h"
 
 namespace raycross {
 
@@ -23,6 +24,9 @@ struct RunOptions {
   bool strict_exact = false;  // so does any hit, object or face that differs from the
                               // exact reference on the rays the error report compares
   bool no_prune = false;      // build the full architecture (elaboration.prune: false)
+  // The scene scene_path and scene_overrides give, already loaded (a sweep loads it once for
+  // the points that share it); null: run_command loads it.
+  const Scene* loaded_scene = nullptr;
 };
 
 // results.csv of docs/format.md §3: header, then one row per ray; t with 17 significant digits.

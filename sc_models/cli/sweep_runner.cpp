@@ -11,18 +11,23 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <ostream>
 #include <thread>
 #include <vector>
 
+#include "cli/run.h"
 #include "cli/sweep_table.h"
+#include "input/scene.h"
 #include "util/atomic_file.h"
 #include "util/input_error.h"
 #include "util/json_text.h"
+#include "util/key_override.h"
 
 namespace raycross::sweep_detail {
 
@@ -118,6 +123,34 @@ std::vector<std::string> point_args(const Sweep& s, const Point& p, const std::s
   return args;
 }
 
+// The point's own run, as `raycross run` with point_args() would do it, on a scene already
+// loaded: its scene-scope settings must be the ones the scene was loaded with.
+RunOptions point_options(const Sweep& s, const Point& p, const fs::path& out, const Scene& scene) {
+  RunOptions o;
+  o.config_path = s.config_path;
+  o.scene_path = s.scene_path;
+  o.out_dir = out.string();
+  const auto add = [&o](const Setting& st) {
+    if (starts_with(st.key, kSceneScope))
+      o.scene_overrides.push_back(st.key.substr(std::strlen(kSceneScope)) + "=" + st.value);
+    else
+      o.overrides.push_back(st.key + "=" + st.value);
+  };
+  for (const Setting& st : s.fixed) add(st);
+  for (const Setting& st : p.settings) add(st);
+  o.loaded_scene = &scene;
+  return o;
+}
+
+// The scene-scope settings of a point, in order: points with equal keys run on the same scene.
+std::vector<std::string> scene_key(const Sweep& s, const Point& p) {
+  std::vector<std::string> key;
+  for (const std::vector<Setting>* list : {&s.fixed, &p.settings})
+    for (const Setting& st : *list)
+      if (starts_with(st.key, kSceneScope)) key.push_back(st.key + "=" + st.value);
+  return key;
+}
+
 struct Child {
   pid_t pid = -1;
   std::size_t slot = 0;  // index into the shard's point list
@@ -146,6 +179,34 @@ pid_t spawn(const std::vector<std::string>& args, int log_fd, int null_fd,
   ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
   (void)ignored;
   _exit(127);
+}
+
+// Runs `options` in a child process, as spawn() runs `raycross run`, but without exec: the child
+// starts with the parent's loaded scene (copy-on-write, so neither time nor memory is spent on a
+// second copy). The sweep is single-threaded, so the child may run any code after fork.
+pid_t fork_run(const RunOptions& options, int log_fd, int null_fd, const sigset_t& child_mask) {
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  if (dup2(null_fd, STDIN_FILENO) < 0 || dup2(log_fd, STDOUT_FILENO) < 0 ||
+      dup2(log_fd, STDERR_FILENO) < 0)
+    _exit(127);
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);
+  // exec would have reset the sweep's handlers; without it they are reset here.
+  for (int sig : {SIGCHLD, SIGINT, SIGTERM}) std::signal(sig, SIG_DFL);
+  sigprocmask(SIG_SETMASK, &child_mask, nullptr);
+  int status = 3;
+  try {
+    status = run_command(options, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  _exit(status);
 }
 
 void noop_handler(int) {}
@@ -318,10 +379,40 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
   std::size_t next = 0;
   int stop_signal = 0;
   Clock::time_point stop_time;
+  // Points that share a scene run one after another on that scene, loaded once here and handed
+  // to each point's process: a point that changes only the architecture neither regenerates
+  // nor reloads it. Within a scene, points keep their order.
+  std::vector<std::vector<std::string>> keys(mine.size());
+  for (std::size_t k : queue) keys[k] = scene_key(s, *mine[k]);
+  std::stable_sort(queue.begin(), queue.end(),
+                   [&keys](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  std::optional<std::vector<std::string>> shared_key;
+  std::optional<Scene> shared_scene;  // none when fewer than two points share it, or it failed
+  const auto scene_for = [&](std::size_t slot) -> const Scene* {
+    if (shared_key != keys[slot]) {
+      shared_key = keys[slot];
+      shared_scene.reset();
+      const std::size_t sharing = static_cast<std::size_t>(
+          std::count_if(queue.begin() + static_cast<std::ptrdiff_t>(next) - 1, queue.end(),
+                        [&](std::size_t k) { return keys[k] == keys[slot]; }));
+      if (sharing > 1) {
+        std::vector<KeyOverride> overrides;
+        try {
+          for (const std::string& kv : point_options(s, *mine[slot], {}, Scene{}).scene_overrides)
+            overrides.push_back(parse_override(kv, "--scene-set"));
+          shared_scene = load_scene(s.scene_path, overrides);
+        } catch (const InputError&) {
+          // Each point then loads it itself and reports the error in its own log.
+        }
+      }
+    }
+    return shared_scene ? &*shared_scene : nullptr;
+  };
   {
     const SignalGuard signals;
     const auto launch = [&](std::size_t slot) {
       const Point& p = *mine[slot];
+      const Scene* scene = scene_for(slot);
       const fs::path pdir = point_dir(dir, p);
       std::error_code e;
       fs::remove_all(pdir, e);  // leftovers of a failed or killed attempt
@@ -334,9 +425,13 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
         std::string header = "$";
         for (const std::string& a : args) header += " " + shell_quote(a);
         header += "\n";
+        if (scene != nullptr)
+          header += "# on the scene the sweep loaded once for the points sharing it\n";
         ssize_t ignored = write(log_fd, header.data(), header.size());
         (void)ignored;
-        pid = spawn(args, log_fd, null_fd, signals.old_mask());
+        pid = scene != nullptr
+                  ? fork_run(point_options(s, p, pdir, *scene), log_fd, null_fd, signals.old_mask())
+                  : spawn(args, log_fd, null_fd, signals.old_mask());
         close(log_fd);
       }
       if (pid < 0) {

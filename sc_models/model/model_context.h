@@ -31,7 +31,7 @@ struct ModelContext {
   ModelContext(const Config& c, const Scene& s, const SinCosRom& rom, sc_core::sc_time clock)
       : config(c),
         scene(s),
-        lookups(rom_lookups(s, rom)),
+        lookups(s, rom),
         plan(plan_elaboration(c, s, lookups)),
         datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
@@ -58,7 +58,7 @@ struct ModelContext {
 
   Config config;
   const Scene& scene;
-  std::vector<PoseSinCos> lookups;  // what the ROM returns for each object's angles
+  RomLookups lookups;  // what the ROM returns for each object's angles
   ElaborationPlan plan;
   Datapath datapath;  // its stages' formats and the divider
   BlockTiming timing;

@@ -23,8 +23,7 @@ std::uint8_t byte(double v) {
 }
 
 // Brightness of a hit: the entry face's world normal against the direction to the eye.
-double shade(const Scene& scene, const std::vector<PoseSinCos>& lookups, const NearestHit& h,
-             const Ray& ray) {
+double shade(const Scene& scene, const RomLookups& lookups, const NearestHit& h, const Ray& ray) {
   const Object& o = scene.objects[static_cast<std::size_t>(h.object)];
   const glm::dvec3& n =
       scene.prototypes[o.prototype].faces[static_cast<std::size_t>(h.face)].normal;
@@ -58,8 +57,7 @@ bool reduced(const Config& config) {
 }  // namespace
 
 json write_pictures(const std::filesystem::path& dir, const Config& config, const Scene& scene,
-                    const std::vector<PoseSinCos>& lookups,
-                    const std::vector<NearestHit>& results) {
+                    const RomLookups& lookups, const std::vector<NearestHit>& results) {
   if (!scene.camera) return nullptr;
   const int w = scene.camera->width, h = scene.camera->height;
   RgbImage image(w, h), depth(w, h), objects(w, h);

@@ -15,6 +15,7 @@
 
 #include "datapath/comparator_core.h"
 #include "datapath/mtr2_core.h"
+#include "datapath/rom_lookups.h"
 #include "input/config.h"
 #include "input/scene.h"
 
@@ -24,7 +25,7 @@ namespace raycross {
 // files, the depth range, error.png's counts); returns null and writes nothing without a
 // camera. `lookups` are the ROM's words per object, `results` the run's per ray.
 nlohmann::json write_pictures(const std::filesystem::path& dir, const Config& config,
-                              const Scene& scene, const std::vector<PoseSinCos>& lookups,
+                              const Scene& scene, const RomLookups& lookups,
                               const std::vector<NearestHit>& results);
 
 }  // namespace raycross

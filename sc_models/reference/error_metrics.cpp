@@ -189,8 +189,7 @@ ErrorSample error_sample(const ErrorConfig& config, std::uint64_t rays, std::uin
   return {n, n < rays};
 }
 
-nlohmann::json error_report(const Config& config, const Scene& scene,
-                            const std::vector<PoseSinCos>& lookups,
+nlohmann::json error_report(const Config& config, const Scene& scene, const RomLookups& lookups,
                             const std::vector<NearestHit>& model) {
   const std::uint64_t rays = scene.rays.size(), objects = scene.objects.size();
   const ErrorSample sample = error_sample(config.error, rays, objects);
@@ -210,7 +209,7 @@ nlohmann::json error_report(const Config& config, const Scene& scene,
                                : "rays x objects exceeds error.max_pairs for one ray";
     return j;
   }
-  const ExactReference datapath_exact(scene, lookups);
+  const ExactReference datapath_exact(scene, lookups.all());
   const ExactReference total_exact(scene);
   // t is held in the divider stage's format: its ulps.
   ErrorMetrics datapath_error(config.format(Stage::divider)), total(config.format(Stage::divider));

@@ -34,6 +34,7 @@
 
 #include "datapath/comparator_core.h"
 #include "datapath/number_format.h"
+#include "datapath/rom_lookups.h"
 #include "input/configured_datapath.h"
 #include "reference/exact_reference.h"
 
@@ -68,9 +69,10 @@ struct RotationMetrics {
   nlohmann::json to_json() const;
 };
 
-template <class A>
-RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene,
-                                 const std::vector<PoseSinCos>& sincos, std::uint64_t max_objects);
+// `sincos`: a std::vector<PoseSinCos> or RomLookups.
+template <class A, class Lookups>
+RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene, const Lookups& sincos,
+                                 std::uint64_t max_objects);
 
 class ErrorMetrics {
  public:
@@ -134,24 +136,23 @@ ErrorSample error_sample(const ErrorConfig& config, std::uint64_t rays, std::uin
 // rays (ray i x rays / count), with the ROM's own sin/cos (`datapath`: the arithmetic's error)
 // and with high-precision ones (`total`: arithmetic and ROM together), `rays_sampled` of
 // `of_rays` and `sampled`; and `rotation`, the rotation stage alone.
-nlohmann::json error_report(const Config& config, const Scene& scene,
-                            const std::vector<PoseSinCos>& lookups,
+nlohmann::json error_report(const Config& config, const Scene& scene, const RomLookups& lookups,
                             const std::vector<NearestHit>& model);
 
 // Per object: the ROM's words against exact sin/cos, and D against the exact rotation.
 void add_rotation_sample(RotationMetrics& m, const RotationMatrix& d, const PoseSinCos& rom,
                          const glm::dvec3& angles_deg);
 
-template <class A>
-RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene,
-                                 const std::vector<PoseSinCos>& sincos, std::uint64_t max_objects) {
+template <class A, class Lookups>
+RotationMetrics rotation_metrics(const A& matrix_stage, const Scene& scene, const Lookups& sincos,
+                                 std::uint64_t max_objects) {
   RotationMetrics m;
   const std::uint64_t n = scene.objects.size();
   const std::uint64_t sample = std::min(n, max_objects);
   for (std::uint64_t k = 0; k < sample; ++k) {
     const std::size_t i = static_cast<std::size_t>(k * n / sample);
-    add_rotation_sample(m, mtr2_matrix(matrix_stage, sincos[i]), sincos[i],
-                        scene.objects[i].angles_deg);
+    const PoseSinCos words = sincos[i];
+    add_rotation_sample(m, mtr2_matrix(matrix_stage, words), words, scene.objects[i].angles_deg);
   }
   return m;
 }

@@ -22,14 +22,17 @@ Crossing crossing_of(const Scene& scene, const PoseSinCos& pose, std::size_t obj
 
 ReferenceModel::ReferenceModel(const Scene& scene, const SinCosRom& rom)
     : m_scene(scene),
-      m_own_lookups(rom_lookups(scene, rom)),
-      m_lookups(m_own_lookups),
+      m_own_lookups(std::in_place, scene, rom),
+      m_lookups(*m_own_lookups),
       m_datapath(uniform_datapath(NumberFormat::fp64())) {}
 
 ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups)
-    : m_scene(scene), m_lookups(lookups), m_datapath(uniform_datapath(NumberFormat::fp64())) {}
+    : m_scene(scene),
+      m_own_lookups(std::in_place, lookups),
+      m_lookups(*m_own_lookups),
+      m_datapath(uniform_datapath(NumberFormat::fp64())) {}
 
-ReferenceModel::ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
+ReferenceModel::ReferenceModel(const Scene& scene, const RomLookups& lookups,
                                const Datapath& datapath)
     : m_scene(scene), m_lookups(lookups), m_datapath(datapath) {}
 

@@ -4,17 +4,19 @@
 // modelling bug (a lost, duplicated or misrouted transaction), which the scoreboard reports.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "datapath/comparator_core.h"
 #include "datapath/datapath.h"
 #include "datapath/rom_core.h"
+#include "datapath/rom_lookups.h"
 #include "input/scene.h"
 
 namespace raycross {
 
-// What the ROM returns for each object's three angles: a pure function of the object and the
-// ROM, looked up once per object rather than once per ray and object.
+// What the ROM returns for each object's three angles, every object's at once (RomLookups
+// holds them only where several rays read them).
 std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom);
 
 // Result of one object for one ray in the fp64 datapath.
@@ -24,18 +26,18 @@ Crossing crossing_of(const Scene& scene, const PoseSinCos& pose, std::size_t obj
 class ReferenceModel {
  public:
   ReferenceModel(const Scene& scene, const SinCosRom& rom);
-  // With the ROM lookups already made (the model's own, shared to save memory at scale).
+  // With given words per object (any poses).
   ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups);
-  // In a configured datapath (the golden model of a reduced-precision run).
-  ReferenceModel(const Scene& scene, const std::vector<PoseSinCos>& lookups,
-                 const Datapath& datapath);
+  // In a configured datapath (the golden model of a reduced-precision run), with the model's own
+  // lookups (shared: held or read where needed, rom_lookups.h).
+  ReferenceModel(const Scene& scene, const RomLookups& lookups, const Datapath& datapath);
   NearestHit trace(const Ray& ray) const;
   std::vector<NearestHit> trace_all() const;
 
  private:
   const Scene& m_scene;
-  std::vector<PoseSinCos> m_own_lookups;  // empty when shared
-  const std::vector<PoseSinCos>& m_lookups;
+  std::optional<RomLookups> m_own_lookups;  // none when shared
+  const RomLookups& m_lookups;
   Datapath m_datapath;
 };
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -162,6 +163,86 @@ TEST(Sweep, SceneKeysArePassedAsSceneOverrides) {
       << log;
   const json s = point_stats(out, rows[2][0]);
   EXPECT_EQ(rows[2][column(h, "seed")], s.contains("scene_seed") ? stat_text(s["scene_seed"]) : "");
+}
+
+// Points that differ only in the architecture run on the scene the sweep loaded once, with the
+// results and statistics a `raycross run` of the point gives; a scene used by one point only, or
+// one that does not load, is left to the point's own run.
+TEST(Sweep, PointsSharingASceneRunOnItLoadedOnceWithTheSameResults) {
+  TempDir tmp;
+  tb::write_file(
+      tmp / "gen.yaml",
+      "objects:\n  generate: {count: 40, seed: 3, faces: 12, position: {min: [-4, -4, 5], "
+      "max: [4, 4, 15]}, angles: {min: [0, 0, 0], max: [360, 360, 360]}}\n"
+      "rays:\n  - {origin: [0, 0, 0], direction: [0, 0, 1]}\n"
+      "  - {origin: [0.5, 0, 0], direction: [0, 0.1, 1]}\n");
+  // kpr varies fastest, so the shared scenes interleave with the single one in point order.
+  tb::write_file(tmp / "sweep.yaml", "config: " + source_path("configs/default.yaml") +
+                                         "\nscene: gen.yaml\n"
+                                         "grid:\n"
+                                         "  kpr: [1, 4, 16]\n"
+                                         "  scene.objects.generate.seed: [1, 2]\n"
+                                         "points:\n"
+                                         "  - {scene.objects.generate.seed: 9, kpr: 2}\n"
+                                         "  - {scene.objects.generate.count: -1, kpr: 2}\n"
+                                         "  - {scene.objects.generate.count: -1, kpr: 3}\n");
+  const fs::path out = tmp / "out";
+  const Outcome o = run_raycross(sweep_args(tmp / "sweep.yaml", out), tmp);
+  EXPECT_EQ(o.status, 3) << o.err;  // the two points on a scene that does not load fail
+  // count -1 is refused: each of its points reports it from its own load.
+  int refused = 0;
+  for (const fs::directory_entry& d : fs::directory_iterator(out / "points")) {
+    const std::string log = tb::slurp(d.path() / "log.txt");
+    if (log.find("count=-1") == std::string::npos) continue;
+    ++refused;
+    EXPECT_EQ(log.find("# on the scene the sweep loaded once"), std::string::npos) << log;
+    EXPECT_NE(log.find("error: --scene-set objects.generate.count=-1"), std::string::npos) << log;
+  }
+  EXPECT_EQ(refused, 2);
+  const std::vector<Row> rows = read_csv(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 8u);  // the header, the grid's 6 points, the seed-9 point
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::string log = tb::slurp(out / "points" / rows[r][0] / "log.txt");
+    const bool shared = log.find("# on the scene the sweep loaded once") != std::string::npos;
+    EXPECT_EQ(shared, r <= 6) << r << "\n" << log;  // the single seed-9 point loads its own
+    const json got = point_stats(out, rows[r][0]);
+    EXPECT_EQ(got["scene_load_seconds"].get<double>() == 0.0, shared) << r;
+    // The same point as a run of its own.
+    std::vector<std::string> args = {"run",
+                                     "--config",
+                                     source_path("configs/default.yaml"),
+                                     "--scene",
+                                     (tmp / "gen.yaml").string(),
+                                     "--out",
+                                     (tmp / ("alone" + std::to_string(r))).string()};
+    const std::string header = log.substr(0, log.find('\n'));
+    for (const char* flag : {"--scene-set", "--set"}) {
+      for (std::size_t at = header.find(std::string(" ") + flag + " "); at != std::string::npos;
+           at = header.find(std::string(" ") + flag + " ", at + 1)) {
+        const std::size_t from = at + std::strlen(flag) + 2;
+        args.push_back(flag);
+        args.push_back(header.substr(from, header.find(' ', from) - from));
+      }
+    }
+    const Outcome alone = run_raycross(args, tmp);
+    ASSERT_EQ(alone.status, 0) << alone.err;
+    const fs::path alone_dir = tmp / ("alone" + std::to_string(r));
+    EXPECT_EQ(tb::slurp(out / "points" / rows[r][0] / "results.csv"),
+              tb::slurp(alone_dir / "results.csv"))
+        << r;
+    json want = json::parse(tb::slurp(alone_dir / "stats.json"));
+    json have = got;
+    for (json* j : {&want, &have})
+      for (auto it = j->begin(); it != j->end();)
+        it = it.key().size() > 8 && it.key().rfind("_seconds") == it.key().size() - 8
+                 ? j->erase(it)
+                 : std::next(it);
+    for (const char* k : {"config_path", "scene_path"}) {
+      want.erase(k);
+      have.erase(k);
+    }
+    EXPECT_EQ(have, want) << r;
+  }
 }
 
 TEST(Sweep, OnATerminalProgressIsOneRedrawnLine) {

@@ -22,7 +22,7 @@ inline Config pruned(Config c) {
 
 inline ElaborationPlan plan_of(const Config& c, const Scene& s) {
   const SinCosRom rom(c.rom);
-  return plan_elaboration(c, s, rom_lookups(s, rom));
+  return plan_elaboration(c, s, RomLookups(s, rom));
 }
 
 inline bool has_rule(const ElaborationPlan& p, const std::string& rule) {

@@ -59,6 +59,19 @@ TEST_P(ReducedFormat, MatchesItsGoldenModelAndReportsItsError) {
 INSTANTIATE_TEST_SUITE_P(Formats, ReducedFormat,
                          ::testing::Values("fp32", "fp16", "bf16", "fixed"));
 
+// SystemC's fixed-point types are not safe in two threads: a fixed-point datapath ("fixed"
+// above crashed when its reference ran beside the simulation) and a ROM that rounds its words
+// when it interpolates both run the reference after the simulation, with the same answers.
+TEST(RoundingRom, AnInterpolatingRomThatRoundsItsWordsMatchesItsGoldenModel) {
+  tb::TempDir tmp;
+  const json s = run_stats({"--set", "rom.values=table", "--set", "rom.entries=256", "--set",
+                            "rom.word_frac_bits=12", "--set", "rom.interpolation=linear",
+                            "--scene-set", "camera.width=24", "--scene-set", "camera.height=18"},
+                           "scenes/mixed50.yaml", tmp);
+  EXPECT_EQ(s["scoreboard"]["mismatches"], 0);
+  EXPECT_EQ(s["rays"], 432);
+}
+
 TEST(Fp64Datapath, AgreesWithTheExactReferenceOnEveryShippedScene) {
   for (const char* scene :
        {"scenes/cube.yaml", "scenes/faces8.yaml", "scenes/faces36.yaml", "scenes/mixed50.yaml",

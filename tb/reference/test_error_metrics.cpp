@@ -276,14 +276,14 @@ TEST(ErrorReport, TheWholeSceneShowsTheFlipsASampleMisses) {
   std::vector<NearestHit> model;
   for (const Ray& r : s.rays) model.push_back(trace_in_datapath(d, s, poses, r));
 
-  const nlohmann::json sampled = error_report(c, s, poses, model);
+  const nlohmann::json sampled = error_report(c, s, RomLookups(poses), model);
   EXPECT_EQ(sampled["rays_sampled"], 256);
   EXPECT_EQ(sampled["of_rays"], 3072);
   EXPECT_EQ(sampled["sampled"], true);
   EXPECT_EQ(sampled["total"]["hit_disagree"]["count"], 0);
 
   c.error.all_rays = true;
-  const nlohmann::json all = error_report(c, s, poses, model);
+  const nlohmann::json all = error_report(c, s, RomLookups(poses), model);
   EXPECT_EQ(all["rays_sampled"], 3072);
   EXPECT_EQ(all["sampled"], false);
   EXPECT_EQ(all["total"]["rays"], 3072);

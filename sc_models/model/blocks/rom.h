@@ -39,7 +39,7 @@ class RomReadIf : public virtual sc_core::sc_interface {
   // cycle later: rom.latency >= 1).
   virtual Cycles read(std::size_t lane, unsigned reads) = 0;
   // The (sin, cos) pairs the reads return for an object.
-  virtual const PoseSinCos& lookup(std::uint32_t object) const = 0;
+  virtual PoseSinCos lookup(std::uint32_t object) const = 0;
 };
 
 class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter {
@@ -47,7 +47,7 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   Rom(sc_core::sc_module_name name, const ModelContext& ctx);
 
   Cycles read(std::size_t lane, unsigned reads) override;
-  const PoseSinCos& lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
+  PoseSinCos lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
 
   RomStats stats;
   ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }

@@ -109,7 +109,7 @@ raycross_layer(engine
   LINK raycross::model)
 # The commands: run, sweep, scene, import, stability, diff, explore.
 raycross_layer(cli
-  SOURCES sc_models/cli/run.cpp sc_models/cli/run_stats.cpp sc_models/cli/run_summary.cpp
+  SOURCES sc_models/cli/run.cpp sc_models/cli/reference_cache.cpp sc_models/cli/run_stats.cpp sc_models/cli/run_summary.cpp
           sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
           sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
           sc_models/cli/scene_command.cpp sc_models/cli/import_command.cpp

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "architecture/block_names.h"
+#include "cli/reference_cache.h"
 #include "cli/run_stats.h"
 #include "engine/fast_engine.h"
 #include "input/scene.h"
@@ -146,13 +147,32 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     // The reference model on the second core, beside the simulation: it reads only the scene
     // and the lookups, never the simulation's state, so the results are the same either way.
     double reference_seconds = 0.0;
+    bool reference_shared = false;  // read from the sweep's shared results
     std::future<std::vector<NearestHit>> expected =
         std::async(reference_beside_simulation(config) ? std::launch::async : std::launch::deferred,
-                   [&stored, &ctx, &reference_seconds] {
+                   [&stored, &ctx, &reference_seconds, &reference_shared, &o] {
                      const auto ref_start = std::chrono::steady_clock::now();
+                     std::optional<std::filesystem::path> cache;
+                     if (!o.reference_cache_dir.empty())
+                       cache = reference_cache_file(o.reference_cache_dir, ctx.config, o.scene_path,
+                                                    o.scene_overrides);
+                     if (cache) {
+                       if (auto shared = read_reference_cache(*cache, stored.rays.size())) {
+                         reference_shared = true;
+                         reference_seconds = seconds_since(ref_start);
+                         return std::move(*shared);
+                       }
+                     }
                      std::vector<NearestHit> out =
                          ReferenceModel(stored, ctx.lookups, ctx.datapath).trace_all();
                      reference_seconds = seconds_since(ref_start);
+                     if (cache) {
+                       try {
+                         write_reference_cache(*cache, out);
+                       } catch (const std::exception&) {
+                         // Not stored: the next point computes them again.
+                       }
+                     }
                      return out;
                    });
     if (fast) {
@@ -164,6 +184,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     }
     const double sim_seconds = seconds_since(sim_start);
     const Scoreboard sb = check_against_reference(measured.outcomes.results, expected.get());
+    if (reference_shared)
+      out << "reference results from the sweep's points on the same scene and datapath\n";
 
     const auto error_start = std::chrono::steady_clock::now();
     json error = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);

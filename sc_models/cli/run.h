@@ -27,6 +27,9 @@ struct RunOptions {
   // The scene scene_path and scene_overrides give, already loaded (a sweep loads it once for
   // the points that share it); null: run_command loads it.
   const Scene* loaded_scene = nullptr;
+  // A sweep's folder of reference results shared by points that differ only in the
+  // architecture (reference_cache.h); empty: the run computes its own.
+  std::string reference_cache_dir;
 };
 
 // results.csv of docs/format.md §3: header, then one row per ray; t with 17 significant digits.

@@ -139,6 +139,7 @@ RunOptions point_options(const Sweep& s, const Point& p, const fs::path& out, co
   for (const Setting& st : s.fixed) add(st);
   for (const Setting& st : p.settings) add(st);
   o.loaded_scene = &scene;
+  o.reference_cache_dir = (out.parent_path().parent_path() / "shared").string();
   return o;
 }
 
@@ -339,6 +340,7 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
   check_existing_manifest(dir, s, o.shard_index, o.shard_count);  // as it is under the lock
   std::error_code ec;
   fs::create_directories(dir / "points", ec);
+  if (!ec) fs::create_directories(dir / "shared", ec);  // reference results (reference_cache.h)
   if (ec) throw InputError(o.out_dir, 0, "cannot create the output directory: " + ec.message());
   write_atomically(dir / "sweep.json",
                    json_text(manifest_json(s, o.shard_index, o.shard_count), 2) + "\n");

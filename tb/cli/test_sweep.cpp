@@ -199,6 +199,19 @@ TEST(Sweep, PointsSharingASceneRunOnItLoadedOnceWithTheSameResults) {
     EXPECT_NE(log.find("error: --scene-set objects.generate.count=-1"), std::string::npos) << log;
   }
   EXPECT_EQ(refused, 2);
+  // The reference results, one file per scene and datapath (seeds 1 and 2), read by the points
+  // that came after the first of their scene.
+  std::size_t shared_files = 0, shared_reads = 0;
+  for (const fs::directory_entry& f : fs::directory_iterator(out / "shared")) {
+    (void)f;
+    ++shared_files;
+  }
+  EXPECT_EQ(shared_files, 2u);
+  for (const fs::directory_entry& d : fs::directory_iterator(out / "points"))
+    if (tb::slurp(d.path() / "log.txt").find("reference results from the sweep's points") !=
+        std::string::npos)
+      ++shared_reads;
+  EXPECT_GE(shared_reads, 2u);  // of the 6 grid points: at most the first two of a scene compute
   const std::vector<Row> rows = read_csv(out / "sweep.csv");
   ASSERT_EQ(rows.size(), 8u);  // the header, the grid's 6 points, the seed-9 point
   for (std::size_t r = 1; r < rows.size(); ++r) {

@@ -1,0 +1,97 @@
+#include "cli/reference_cache.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/sweep_definition.h"
+#include "util/atomic_file.h"
+
+namespace raycross {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Keys that change only when and how the results are computed, never the results: removed
+// before hashing. A key missing here only makes the cache miss more often; one listed wrongly
+// would show as scoreboard mismatches, never silently.
+const char* const kArchitectureOnly[] = {"/kpr",
+                                         "/clock_period_ns",
+                                         "/latency",
+                                         "/rom/latency",
+                                         "/rom/ports",
+                                         "/mtr2/pipelined",
+                                         "/to/pipelined",
+                                         "/cr/timing",
+                                         "/cross",
+                                         "/fifo",
+                                         "/trace",
+                                         "/sim",
+                                         "/capacity",
+                                         "/memory/kind",
+                                         "/memory/preset",
+                                         "/memory/bandwidth",
+                                         "/memory/latency",
+                                         "/memory/burst",
+                                         "/memory/channels",
+                                         "/memory/max_outstanding",
+                                         "/memory/buffer",
+                                         "/dataflow",
+                                         "/cost",
+                                         "/error",
+                                         "/divider/bits_per_cycle"};
+
+}  // namespace
+
+fs::path reference_cache_file(const fs::path& dir, const Config& config,
+                              const std::string& scene_path,
+                              const std::vector<std::string>& scene_overrides) {
+  json j = config_to_json(config);
+  for (const char* path : kArchitectureOnly) {
+    const json::json_pointer p(path);
+    if (j.contains(p)) j[p.parent_pointer()].erase(p.back());
+  }
+  json key = {{"version", RAYCROSS_VERSION},
+              {"scene", scene_path},
+              {"scene_overrides", scene_overrides},
+              {"datapath", j}};
+  return dir / ("reference-" + sweep_detail::hash_hex(key.dump()) + ".json");
+}
+
+std::optional<std::vector<NearestHit>> read_reference_cache(const fs::path& file,
+                                                            std::size_t rays) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  const json j = json::parse(text.str(), nullptr, false);
+  if (!j.is_array() || j.size() != rays) return std::nullopt;
+  std::vector<NearestHit> out;
+  out.reserve(rays);
+  try {
+    for (const json& r : j) {
+      NearestHit h;
+      h.hit = r.at(0).get<bool>();
+      h.object = r.at(1).get<std::int64_t>();
+      h.face = r.at(2).get<int>();
+      h.t = r.at(3).get<double>();  // written with 17 significant digits: read back exactly
+      h.hits = r.at(4).get<std::uint64_t>();
+      h.inside = r.at(5).get<std::uint64_t>();
+      out.push_back(h);
+    }
+  } catch (const json::exception&) {
+    return std::nullopt;  // not a file this wrote: computed again
+  }
+  return out;
+}
+
+void write_reference_cache(const fs::path& file, const std::vector<NearestHit>& results) {
+  json j = json::array();
+  for (const NearestHit& h : results) j.push_back({h.hit, h.object, h.face, h.t, h.hits, h.inside});
+  write_atomically(file, j.dump() + "\n");
+}
+
+}  // namespace raycross

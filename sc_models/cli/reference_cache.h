@@ -1,0 +1,31 @@
+// The reference model's results shared by the points of a sweep that run on the same scene and
+// differ only in the architecture (lanes, pipelining, latencies, FIFOs, memory timing, costs):
+// their reference results are the same, so the first point to finish them stores them and the
+// others read them. Each point still checks its own model against them.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "datapath/comparator_core.h"
+#include "input/config.h"
+
+namespace raycross {
+
+// The file in `dir` that holds the reference results of this scene and this configuration's
+// datapath: its name hashes everything the reference depends on (the scene and its overrides,
+// every configuration key except the architecture-only ones, the raycross version).
+std::filesystem::path reference_cache_file(const std::filesystem::path& dir, const Config& config,
+                                           const std::string& scene_path,
+                                           const std::vector<std::string>& scene_overrides);
+
+// The results stored there, or none (no file yet, or one for another ray count).
+std::optional<std::vector<NearestHit>> read_reference_cache(const std::filesystem::path& file,
+                                                            std::size_t rays);
+// Stores them (atomically: a reader sees the whole file or none).
+void write_reference_cache(const std::filesystem::path& file,
+                           const std::vector<NearestHit>& results);
+
+}  // namespace raycross

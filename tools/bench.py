@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 RUNS = [  # (label, config, extra --set)
     ("configs/default.yaml", "configs/default.yaml", []),
-    ("configs/default.yaml, threads", "configs/default.yaml", ["sim.engine=threads"]),
+    ("configs/default.yaml", "configs/default.yaml", ["sim.engine=threads"]),
     ("configs/paper.yaml", "configs/paper.yaml", []),
-    ("configs/paper.yaml, threads", "configs/paper.yaml", ["sim.engine=threads"]),
+    ("configs/paper.yaml", "configs/paper.yaml", ["sim.engine=threads"]),
 ]
 
 
@@ -78,16 +78,17 @@ def main() -> int:
 
         plain_wall, plain_rss, outs = measure([str(plain), str(scene)], a.repeat)
         answer = outs[0].splitlines()[0].split()
-        print(f"\n{'run':34} {'whole s':>8} {'sim s':>7} {'us/obj':>7} {'ratio':>6} {'RSS MiB':>8}")
-        print(f"{'plain C++ program':34} {plain_wall:>8.2f} {'':>7} {'':>7} {1.0:>6.2f} "
-              f"{plain_rss:>8.0f}")
+        print(f"\n{'run':22} {'engine':>8} {'whole s':>8} {'load s':>7} {'sim s':>7} {'ref s':>7} {'us/obj':>7} "
+              f"{'ratio':>6} {'RSS MiB':>8}")
+        print(f"{'plain C++ program':22} {'':>8} {plain_wall:>8.2f} {'':>7} {'':>7} {'':>7} {'':>7} "
+              f"{1.0:>6.2f} {plain_rss:>8.0f}")
         for label, config, sets in RUNS:
             out_dir = Path(tmp) / "out"
             cmd = [str(raycross), "run", "--config", str(ROOT / config), "--scene", str(scene),
                    "--set", "kpr=64", "--out", str(out_dir)]
             for s in sets:
                 cmd += ["--set", s]
-            sims, engine = [], None
+            sims, loads, refs, engine = [], [], [], None
             walls, peaks = [], []
             for _ in range(a.repeat):
                 wall, peak, _ = measure(cmd, 1)
@@ -95,15 +96,17 @@ def main() -> int:
                 walls.append(wall)
                 peaks.append(peak)
                 sims.append(stats["simulation_seconds"])
+                loads.append(stats["scene_load_seconds"])
+                refs.append(stats["reference_seconds"])
                 engine = stats["engine"]
                 row = (out_dir / "results.csv").read_text().splitlines()[1].split(",")
                 got = ["hit", row[2], row[3]] if row[1] == "1" else ["miss"]
                 if got != answer[: len(got)]:
                     sys.exit(f"{label}: answer {got} differs from the plain program's {answer}")
             wall, sim = statistics.median(walls), statistics.median(sims)
-            print(f"{label + ' (' + engine + ')':34} {wall:>8.2f} {sim:>7.2f} "
-                  f"{sim / a.objects * 1e6:>7.3f} {wall / plain_wall:>6.2f} "
-                  f"{statistics.median(peaks):>8.0f}")
+            print(f"{label:22} {engine:>8} {wall:>8.2f} {statistics.median(loads):>7.2f} "
+                  f"{sim:>7.2f} {statistics.median(refs):>7.2f} {sim / a.objects * 1e6:>7.3f} "
+                  f"{wall / plain_wall:>6.2f} {statistics.median(peaks):>8.0f}")
 
         if a.sweep:
             walls = []

@@ -151,7 +151,7 @@ TEST(SceneTable, TableMapAllowsOnlyFile) {
   EXPECT_SCENE_ERROR(text, kTableFileLine, "unknown key 'seed'");
 }
 
-// Load speed is measured by tools/bench_paper_scale.py; this checks a large table's content.
+// Load speed is measured by tools/bench.py; this checks a large table's content.
 TEST(SceneTable, ManyRowsLoadExactly) {
   tb::TempDir dir;
   constexpr int kRows = 200000;

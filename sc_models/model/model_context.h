@@ -78,8 +78,8 @@ struct ModelContext {
   // inside a cycle (by the ROM's arbitration, half a cycle in) is back on the cycle grid after
   // its next wait.
   sc_core::sc_time until(Cycles n) const {
-    const std::uint64_t target = (now() + n) * period.value();
-    const std::uint64_t at = sc_core::sc_time_stamp().value();
+    const std::uint64_t at = sc_core::sc_time_stamp().value();  // read once: a library call
+    const std::uint64_t target = (at / period.value() + n) * period.value();
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
   bool lane_traced(std::size_t lane) const {

@@ -1,7 +1,7 @@
 // A FIFO channel between two blocks that keeps its fill level (for the VCD) and its high-water
-// mark (for stats.json). Blocking semantics are sc_fifo's; only bookkeeping is added.
-// sc_fifo's `T read()` and `operator=` go through the virtual read(T&) and write(), so those
-// and the non-blocking forms are the only ones counted here.
+// mark (for stats.json). Blocking semantics are Fifo's (fifo.h); only bookkeeping is added.
+// Fifo's `T read()` goes through the virtual read(T&), so that, write() and the non-blocking
+// forms are the only ones counted here.
 //
 // The high-water mark counts, after each write, the item written and every earlier item not
 // yet read, taking a read in the same cycle as done. The kernel may run that read just before
@@ -15,30 +15,31 @@
 
 #include <systemc>
 
+#include "model/fifo.h"
 #include "model/tracing.h"
 
 namespace raycross {
 
 template <class T>
-class StatFifo : public sc_core::sc_fifo<T> {
+class StatFifo : public Fifo<T> {
  public:
-  StatFifo(const char* name, int depth) : sc_core::sc_fifo<T>(name, depth), m_depth(depth) {}
+  StatFifo(const char* name, int depth) : Fifo<T>(name, depth), m_depth(depth) {}
 
   void write(const T& value) override {
-    sc_core::sc_fifo<T>::write(value);
+    Fifo<T>::write(value);
     pushed();
   }
   bool nb_write(const T& value) override {
-    if (!sc_core::sc_fifo<T>::nb_write(value)) return false;
+    if (!Fifo<T>::nb_write(value)) return false;
     pushed();
     return true;
   }
   void read(T& value) override {
-    sc_core::sc_fifo<T>::read(value);
+    Fifo<T>::read(value);
     popped();
   }
   bool nb_read(T& value) override {
-    if (!sc_core::sc_fifo<T>::nb_read(value)) return false;
+    if (!Fifo<T>::nb_read(value)) return false;
     popped();
     return true;
   }

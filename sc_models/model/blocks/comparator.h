@@ -18,6 +18,7 @@
 
 #include "datapath/comparator_core.h"
 #include "model/block_stats.h"
+#include "model/fifo.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
@@ -50,7 +51,6 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
     NearestHit best;
     Cycles ready = 0;
   };
-  friend std::ostream& operator<<(std::ostream& os, const GroupMin&) { return os << "group"; }
 
   void sequential_thread();
   void tree_collect_thread();
@@ -63,7 +63,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   const ModelContext& m_ctx;
   sc_core::sc_semaphore* m_group_slots;
   RayOutcomes& m_outcomes;
-  sc_core::sc_fifo<GroupMin> m_tree;  // groups inside the tree
+  Fifo<GroupMin> m_tree;  // groups inside the tree
   std::uint64_t m_groups_resolved = 0;
   Traced<std::int64_t> m_group;
   Traced<double> m_best_t;

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 
+#include "datapath/datapath.h"
 #include "model/blocks/lane_block.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
@@ -49,9 +50,11 @@ class CrBlock : public LaneBlock<In, CrossingJob>, public ResourceReporter {
     const ObjectJob& j = job(input);
     const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];
     const auto faces = static_cast<std::uint32_t>(proto.faces.size());
-    return {{j, cr_in_datapath(ctx.datapath.plane, ctx.datapath.divider, proto, local(input, ctx))},
-            ctx.timing.cr_latency(faces),
-            ctx.timing.cr_interval(faces)};
+    const LocalRay ray = local(input, ctx);
+    const Crossing result = with_datapath(ctx.datapath, [&](const auto& s) {
+      return cr_in_datapath(s.plane, s.divider, proto, ray);
+    });
+    return {{j, result}, ctx.timing.cr_latency(faces), ctx.timing.cr_interval(faces)};
   }
 };
 

@@ -18,6 +18,7 @@
 #include <systemc>
 
 #include "model/block_stats.h"
+#include "model/fifo.h"
 #include "model/model_context.h"
 #include "model/stat_fifo.h"
 #include "model/systemc.h"
@@ -56,7 +57,8 @@ class LaneBlock : public LaneBlockBase {
         out("out"),
         m_ctx(ctx),
         m_pipelined(pipelined),
-        m_in_flight(pipelined ? static_cast<int>(pipeline_slots) : 1) {
+        m_traced(traced),
+        m_in_flight("in_flight", pipelined ? static_cast<int>(pipeline_slots) : 1) {
     if (pipelined) {
       RAYCROSS_THREAD(LaneBlock, accept_thread);
       RAYCROSS_THREAD(LaneBlock, emit_thread);
@@ -79,21 +81,23 @@ class LaneBlock : public LaneBlockBase {
     Out value;
     Cycles ready = 0;
   };
-  friend std::ostream& operator<<(std::ostream& os, const InFlight&) { return os << "in-flight"; }
 
   void sequential_thread() {
     for (;;) {
       const In input = in.read();
       m_object.set(input_object(input));
       const Timed r = process(input);
-      if (r.wait > 0) {
-        wait(m_ctx.until(r.wait));
-        stats.wait_rom += r.wait;
+      if (m_traced) {
+        // busy rises once the ROM's grants are in.
+        if (r.wait > 0) wait(m_ctx.until(r.wait));
+        m_busy.set(true);
+        wait(m_ctx.until(r.latency - r.wait));
+        m_busy.set(false);
+      } else {
+        wait(m_ctx.until(r.latency));  // one wake-up: nothing is shown between the two parts
       }
-      m_busy.set(true);
-      wait(m_ctx.until(r.latency - r.wait));
+      stats.wait_rom += r.wait;
       stats.busy += r.latency - r.wait;
-      m_busy.set(false);
       const Cycles before = m_ctx.now();
       out.write(r.value);
       stats.stall_out += m_ctx.now() - before;
@@ -136,7 +140,8 @@ class LaneBlock : public LaneBlockBase {
   }
 
   bool m_pipelined;
-  sc_core::sc_fifo<InFlight> m_in_flight;
+  bool m_traced;
+  Fifo<InFlight> m_in_flight;
   int m_inside = 0;
   Traced<bool> m_busy;
   Traced<std::int64_t> m_object;

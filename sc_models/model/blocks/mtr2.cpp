@@ -1,5 +1,7 @@
 #include "model/blocks/mtr2.h"
 
+#include "datapath/datapath.h"
+
 namespace raycross {
 
 namespace {
@@ -27,7 +29,9 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
   const bool pipelined = m_ctx.config.mtr2.pipelined;
-  m_held = mtr2_matrix(m_ctx.datapath.matrix, rom->lookup(job.object));
+  const PoseSinCos& pose = rom->lookup(job.object);
+  m_held =
+      with_datapath(m_ctx.datapath, [&](const auto& s) { return mtr2_matrix(s.matrix, pose); });
   return {{job, m_held}, latency, pipelined ? 1 : latency, pipelined ? 0 : granted_after};
 }
 

@@ -7,8 +7,9 @@
 namespace raycross {
 
 Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
-    : sc_core::sc_module(name), m_ctx(ctx) {
-  if (m_ctx.timing.rom_ports > 0) RAYCROSS_THREAD(Rom, arbiter_thread);
+    : sc_core::sc_module(name),
+      m_ctx(ctx),
+      m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)) {
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
     RAYCROSS_THREAD(Rom, trace_thread);
@@ -22,25 +23,26 @@ Cycles Rom::read(std::size_t lane, unsigned reads) {
     stats.port_cycles_used += reads;
     return m_ctx.now() + m_ctx.timing.rom_latency;
   }
-  Request request{lane, reads, 0};
-  // Half a cycle on: every lane that asks in this cycle has asked by then.
-  if (m_pending.empty()) m_arbitrate.notify(sc_core::sc_time::from_value(m_ctx.period.value() / 2));
+  Request request{lane, reads, 0, false};
   m_pending.push_back(&request);
-  wait(m_granted);
+  // Half a cycle on: every lane that asks in this cycle has asked by then. The first of them to
+  // resume arbitrates for all; the wait is the caller's, as in a TLM-2.0 b_transport, so the
+  // arbitration costs no process switch of its own.
+  wait(m_half_cycle);
+  if (!request.granted) arbitrate();
   return request.ready;
 }
 
-void Rom::arbiter_thread() {
-  for (;;) {
-    wait(m_arbitrate);
-    // In lane order, whatever order the kernel ran the lanes in.
-    std::sort(m_pending.begin(), m_pending.end(),
-              [](const Request* a, const Request* b) { return a->lane < b->lane; });
-    const Cycles now = m_ctx.now();
-    for (Request* r : m_pending) r->ready = book(now, r->reads);
-    m_pending.clear();
-    m_granted.notify();
+void Rom::arbitrate() {
+  // In lane order, whatever order the kernel ran the lanes in.
+  std::sort(m_pending.begin(), m_pending.end(),
+            [](const Request* a, const Request* b) { return a->lane < b->lane; });
+  const Cycles now = m_ctx.now();
+  for (Request* r : m_pending) {
+    r->ready = book(now, r->reads);
+    r->granted = true;
   }
+  m_pending.clear();
 }
 
 Cycles Rom::book(Cycles now, unsigned reads) {

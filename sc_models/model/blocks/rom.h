@@ -9,7 +9,8 @@
 // Arbitration runs once per cycle in which someone asks, half a cycle after the requests (the
 // kernel counts two ticks a cycle, model_context.h), when every request of that cycle is in
 // whatever order the kernel ran the lanes; it books a grant calendar, so no process wakes on
-// idle cycles. The lanes' MTR2s reach the ROM through a port on RomReadIf.
+// idle cycles. The lanes' MTR2s reach the ROM through a port on RomReadIf; a read waits for its
+// grant in the asking lane's thread.
 #pragma once
 
 #include <cstdint>
@@ -57,8 +58,9 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
     std::size_t lane;
     unsigned reads;
     Cycles ready;
+    bool granted;
   };
-  void arbiter_thread();
+  void arbitrate();  // books every pending request of the cycle, in lane order
   void trace_thread();
   Cycles book(Cycles now, unsigned reads);
 
@@ -68,7 +70,8 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
   std::vector<Request*> m_pending;  // requests of the current cycle
-  sc_core::sc_event m_arbitrate, m_granted, m_booked;
+  sc_core::sc_time m_half_cycle;
+  sc_core::sc_event m_booked;
   Traced<std::uint32_t> m_ports_in_use;
 };
 

@@ -9,6 +9,7 @@
 // (In = ObjectJob); or, when that D is the identity, as O - P alone (latency A1).
 #pragma once
 
+#include "datapath/datapath.h"
 #include "model/blocks/lane_block.h"
 #include "model/resource_reporter.h"
 #include "model/transactions.h"
@@ -43,14 +44,14 @@ class ToBlock : public LaneBlock<In, LocalRayJob>, public ResourceReporter {
     const Object& obj = ctx.scene.objects[j.object];
     const Cycles latency = ctx.timing.to_latency();
     // With D = I (and the plan's conditions) the rotation returns its input bit for bit.
-    const DividerArith& a = ctx.datapath.transform;
-    LocalRay local;
-    if (ctx.plan.to == ToForm::translate) {
-      const glm::dvec3 o = in3(a, ray.origin), p = in3(a, obj.position);
-      local = {{a.sub(o.x, p.x), a.sub(o.y, p.y), a.sub(o.z, p.z)}, in3(a, ray.direction)};
-    } else {
-      local = to_transform(a, matrix(input, ctx), ray.origin, ray.direction, obj.position);
-    }
+    const LocalRay local = with_datapath(ctx.datapath, [&](const auto& s) -> LocalRay {
+      const auto& a = s.transform;
+      if (ctx.plan.to == ToForm::translate) {
+        const glm::dvec3 o = in3(a, ray.origin), p = in3(a, obj.position);
+        return {{a.sub(o.x, p.x), a.sub(o.y, p.y), a.sub(o.z, p.z)}, in3(a, ray.direction)};
+      }
+      return to_transform(a, matrix(input, ctx), ray.origin, ray.direction, obj.position);
+    });
     return {{j, local}, latency, ctx.config.to.pipelined ? 1 : latency};
   }
 };

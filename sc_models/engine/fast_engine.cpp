@@ -1,23 +1,38 @@
 #include "engine/fast_engine.h"
 
 #include <algorithm>
+#include <deque>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
+#include "engine/rom_times.h"
 #include "engine/stage_times.h"
 #include "memory/dram_timing.h"
 #include "reference/reference.h"
 
 namespace raycross {
 
-std::string fast_engine_unsupported(const Config& config, bool tracing) {
+std::string fast_engine_unsupported(const Config& /*config*/, bool tracing) {
   if (tracing) return "tracing needs the thread engine";
-  if (config.rom.ports > 0) return "shared ROM ports (rom.ports > 0) need the thread engine";
   return "";
 }
 
 namespace {
+
+// One object in a lane: dispatched, not yet taken by the comparator.
+struct LaneItem {
+  std::uint64_t object;
+  std::uint32_t faces;
+  bool held;                     // object_stationary: the lane has its matrix already
+  Cycles wrote[4] = {};          // [0] dispatched, [s + 1] when block s wrote it
+  bool latency_known = true;     // MTR2 after a shared ROM's grant
+  Cycles latency = 0, wait = 0;  // MTR2's
+};
+
+enum class Block { mtr2, to, cr };
 
 struct LaneState {
   LaneState(const ModelContext& ctx, std::size_t mtr2_slots, std::size_t to_slots,
@@ -32,234 +47,396 @@ struct LaneState {
   FifoTimes job, matrix, local_ray, result;
   StageTimes mtr2, to, cr;
   LaneMeasurements m;
+  std::deque<LaneItem> items;  // items.front() is the lane's item number `taken`
+  std::uint64_t dispatched = 0, taken = 0;
+  bool queued = false;
+
+  LaneItem& item(std::uint64_t k) { return items[static_cast<std::size_t>(k - taken)]; }
 };
 
-}  // namespace
-
-namespace {
-template <class A>
-Measurements run_in(const ModelContext& ctx, const A& arith);
-}  // namespace
-
-Measurements run_fast_engine(const ModelContext& ctx) {
-  return with_datapath(ctx.datapath, [&](const auto& a) { return run_in(ctx, a); });
-}
-
-namespace {
+// One group visit the distributor has sent and the comparator has not resolved.
+struct GroupRecord {
+  std::uint32_t ray;
+  std::uint64_t group, n;
+  bool last_of_ray;
+};
 
 template <class A>
-Measurements run_in(const ModelContext& ctx, const A& arith) {
-  const Config& c = ctx.config;
-  const BlockTiming& timing = ctx.timing;
-  const Scene& scene = ctx.scene;
-  const std::uint64_t kpr = static_cast<std::uint64_t>(c.kpr);
-  const std::uint64_t objects = scene.objects.size();
-  const std::uint64_t groups = group_count(objects, kpr);
-  const unsigned width = static_cast<unsigned>(c.cross.distribution_width);
-  const Cycles overhead = static_cast<Cycles>(c.cross.group_overhead);
-  const std::uint64_t in_flight = static_cast<std::uint64_t>(c.cross.groups_in_flight);
-  const Cycles cmp = timing.cmp;
-  const bool tree = c.cross.comparator == ComparatorKind::tree;
+class Engine {
+ public:
+  Engine(const ModelContext& ctx, const A& arith);
+  Measurements run();
 
+ private:
+  void advance_distributor();
+  void advance_lane(std::size_t j);
+  void advance_comparator();
+  void wake(std::size_t j) {
+    if (!m_lanes[j].queued) {
+      m_lanes[j].queued = true;
+      m_queue.push_back(j);
+    }
+  }
+  // Block s of a lane: the FIFO it reads, the FIFO it writes, its recurrences and statistics.
+  FifoTimes& input(LaneState& l, std::size_t s) { return s == 0 ? l.job : output(l, s - 1); }
+  FifoTimes& output(LaneState& l, std::size_t s) {
+    return m_chain[s] == Block::mtr2 ? l.matrix : m_chain[s] == Block::to ? l.local_ray : l.result;
+  }
+  StageTimes& stage(LaneState& l, std::size_t s) {
+    return m_chain[s] == Block::mtr2 ? l.mtr2 : m_chain[s] == Block::to ? l.to : l.cr;
+  }
+  BlockStats& stats(LaneState& l, std::size_t s) {
+    return m_chain[s] == Block::mtr2 ? l.m.mtr2 : m_chain[s] == Block::to ? l.m.to : l.m.cr;
+  }
+
+  const ModelContext& m_ctx;
+  const A& m_arith;
+  const Config& m_c;
+  const BlockTiming& m_t;
+  const Scene& m_scene;
+  const std::uint64_t m_kpr, m_objects, m_in_flight;
+  const bool m_tree;
+  std::vector<Block> m_chain;  // the blocks the plan builds, in lane order
+  Cycles m_mtr2_latency, m_mtr2_interval, m_to_latency, m_to_interval;
+  std::vector<LaneState> m_lanes;
+  std::vector<std::size_t> m_queue;  // lanes that may move
+  bool m_distributor_may_move = true, m_comparator_may_move = false;
+  std::optional<RomTimes> m_rom;  // when lanes share ROM ports
+  Measurements m_out;
+
+  // Distributor.
+  DispatchOrder m_order;
+  std::unique_ptr<FetchTimes> m_fetch;
+  GroupVisit m_visit;
+  bool m_have_visit = false, m_in_group = false, m_sent_all = false;
+  std::uint64_t m_q = 0, m_j = 0, m_n = 0;  // group number, next object of it, its objects
+  unsigned m_sent_this_cycle = 0;
+  Cycles m_dist_time;
+  std::vector<Cycles> m_resolved_ring;
+  std::uint64_t m_mtr2_objects = 0;  // objects MTR2 computed a matrix for (not held)
+
+  // Comparator.
+  std::deque<GroupRecord> m_groups;
+  std::uint64_t m_resolved_groups = 0, m_cmp_j = 0;
+  Cycles m_cmp_time = 0;  // sequential / tree collector
+  std::size_t m_tree_slots;
+  std::vector<Cycles> m_merge_reads;  // when the merge took group q
+  Cycles m_merge_done = 0;
+  std::vector<NearestHit> m_ray_buffer;  // each ray's best hit so far (the ray buffer)
+  NearestHit m_group_best;
+};
+
+template <class A>
+Engine<A>::Engine(const ModelContext& ctx, const A& arith)
+    : m_ctx(ctx),
+      m_arith(arith),
+      m_c(ctx.config),
+      m_t(ctx.timing),
+      m_scene(ctx.scene),
+      m_kpr(static_cast<std::uint64_t>(m_c.kpr)),
+      m_objects(m_scene.objects.size()),
+      m_in_flight(static_cast<std::uint64_t>(m_c.cross.groups_in_flight)),
+      m_tree(m_c.cross.comparator == ComparatorKind::tree),
+      m_order(m_c, m_scene.rays.size(), group_count(m_objects, m_kpr)),
+      m_dist_time(static_cast<Cycles>(m_c.cross.d1_latency)),
+      m_resolved_ring(std::max<std::uint64_t>(m_in_flight, 1), 0),
+      m_tree_slots(static_cast<std::size_t>(m_t.tree_latency()) + 1),
+      m_merge_reads(m_tree_slots, 0),
+      m_ray_buffer(m_order.batch()) {
   // The blocks the plan builds (elaboration.h), with the same pipeline capacities as the
   // modules (mtr2.cpp, to.h, cr.cpp).
   const ElaborationPlan& plan = ctx.plan;
-  const bool has_to = plan.to != ToForm::none;
-  const Cycles mtr2_latency = timing.mtr2_latency();
+  if (plan.mtr2) m_chain.push_back(Block::mtr2);
+  if (plan.to != ToForm::none) m_chain.push_back(Block::to);
+  m_chain.push_back(Block::cr);
+  m_mtr2_latency = m_t.mtr2_latency();
+  m_mtr2_interval = m_c.mtr2.pipelined ? 1 : m_mtr2_latency;
+  m_to_latency = m_t.to_latency();
+  m_to_interval = m_c.to.pipelined ? 1 : m_to_latency;
+  if (plan.mtr2 && m_t.rom_ports > 0) m_rom.emplace(m_t.rom_ports, m_t.rom_reads_per_object);
+
   const std::size_t mtr2_slots =
-      static_cast<std::size_t>(timing.rom_latency + timing.rom_reads_per_object +
-                               timing.mtr2_compute()) +
-      1;
-  const std::size_t to_slots = static_cast<std::size_t>(timing.to_latency()) + 1;
+      static_cast<std::size_t>(m_t.rom_latency + m_t.rom_reads_per_object + m_t.mtr2_compute()) + 1;
+  const std::size_t to_slots = static_cast<std::size_t>(m_to_latency) + 1;
   Cycles cr_slots = 1;
-  for (const Prototype& p : scene.prototypes) {
+  for (const Prototype& p : m_scene.prototypes) {
     const auto f = static_cast<std::uint32_t>(p.faces.size());
-    const Cycles l = timing.cr_latency(f), ii = timing.cr_interval(f);
+    const Cycles l = m_t.cr_latency(f), ii = m_t.cr_interval(f);
     cr_slots = std::max(cr_slots, (l + ii - 1) / ii);
   }
-
-  std::vector<LaneState> lanes;
-  lanes.reserve(plan.lanes);
+  m_lanes.reserve(plan.lanes);
   for (std::uint64_t j = 0; j < plan.lanes; ++j)
-    lanes.emplace_back(ctx, mtr2_slots, to_slots, static_cast<std::size_t>(cr_slots) + 1);
-
-  Measurements out;
-  out.engine = "fast";
-  out.groups = groups;
-  out.outcomes.results.resize(scene.rays.size());
-  out.outcomes.resolved_at.resize(scene.rays.size(), 0);
-
-  // Distributor.
-  Cycles dist_time = static_cast<Cycles>(c.cross.d1_latency);
-  out.distributor.busy += dist_time;
-  std::vector<Cycles> resolved_ring(std::max<std::uint64_t>(in_flight, 1), 0);
-  // Comparator.
-  Cycles cmp_time = 0;  // sequential / tree collector
-  const std::size_t tree_slots = static_cast<std::size_t>(timing.tree_latency()) + 1;
-  std::vector<Cycles> merge_reads(tree_slots, 0);  // when the merge took group q
-  Cycles merge_done = 0;
-
-  const Cycles to_latency = timing.to_latency();
-  const Cycles to_interval = c.to.pipelined ? 1 : to_latency;
-  const Cycles mtr2_interval = c.mtr2.pipelined ? 1 : mtr2_latency;
-
-  if (groups == 0) {
-    // No objects: every ray is a miss once D1 has found K_gr = 0 (comparator.h).
-    for (std::uint32_t r = 0; r < scene.rays.size(); ++r) {
-      out.outcomes.resolved_at[r] = dist_time;
-      out.outcomes.last_cycle = dist_time;
-      ++out.outcomes.resolved;
-    }
-  }
-
-  // The memory's fetch unit, when the records come from memory.
-  std::unique_ptr<FetchTimes> fetch;
-  DispatchOrder order(c, scene.rays.size(), groups);
+    m_lanes.emplace_back(ctx, mtr2_slots, to_slots, static_cast<std::size_t>(cr_slots) + 1);
   if (ctx.records)
-    fetch = std::make_unique<FetchTimes>(c.memory, *ctx.records, order.passes(), ctx.memory_trace);
-  // Each ray's best hit so far (object-stationary rays take turns: the ray buffer).
-  std::vector<NearestHit> ray_buffer(order.batch());
-  std::uint64_t mtr2_objects = 0;  // objects MTR2 computed a matrix for (not held)
+    m_fetch =
+        std::make_unique<FetchTimes>(m_c.memory, *ctx.records, m_order.passes(), ctx.memory_trace);
+}
 
-  std::uint64_t q = 0;  // global group number
-  for (GroupVisit visit; order.next(visit); ++q) {
-    const std::uint32_t ray_index = visit.ray;
-    const Ray& ray = scene.rays[ray_index];
-    const std::uint64_t g = visit.group;
-    NearestHit& best = ray_buffer[ray_index % ray_buffer.size()];
-    if (g == 0) best = NearestHit{};
-    {
-      if (in_flight > 0 && q >= in_flight) {
-        const Cycles slot = resolved_ring[q % in_flight];
-        if (slot > dist_time) {
-          out.distributor.stall_out += slot - dist_time;
-          dist_time = slot;
-        }
-      }
-      dist_time += overhead;
-      out.distributor.busy += overhead;
-      const std::uint64_t first = g * kpr;
-      const std::uint64_t n = std::min(kpr, objects - first);
-      unsigned sent_this_cycle = 0;
-      NearestHit group_best;
-      for (std::uint64_t j = 0; j < n; ++j) {
-        const std::uint64_t object = first + j;
-        LaneState& lane = lanes[static_cast<std::size_t>(j)];
-        if (sent_this_cycle == width) {
-          ++dist_time;
-          ++out.distributor.busy;
-          sent_this_cycle = 0;
-        }
-        Cycles ready = dist_time;
-        if (fetch && visit.fetch) {
-          // The record must be in the buffer before it can go.
-          const Cycles in_buffer = fetch->available(visit.pass, object);
-          if (in_buffer > ready) {
-            fetch->stats.stall_cycles += in_buffer - ready;
-            ready = in_buffer;
-          }
-        }
-        const Cycles dispatched = std::max(ready, lane.job.space());
-        out.distributor.stall_out += dispatched - ready;
-        if (dispatched != dist_time) {
-          dist_time = dispatched;
-          sent_this_cycle = 0;
-        }
-        if (fetch && visit.fetch) fetch->dispatched(visit.pass, object, dispatched);
-        ++sent_this_cycle;
-        ++out.distributor.items;
-        lane.job.wrote(dispatched);
-
-        const auto faces = static_cast<std::uint32_t>(
-            scene.prototypes[scene.objects[object].prototype].faces.size());
-        // Each built block reads the FIFO the previous one wrote (the job FIFO first).
-        FifoTimes* source = &lane.job;
-        Cycles available = dispatched;
-        if (plan.mtr2) {
-          // A held object's matrix is in the lane already: one cycle to read its register.
-          const bool held = !visit.fetch;
-          mtr2_objects += held ? 0 : 1;
-          const StageTimes::Pass m =
-              lane.mtr2.pass(available, held ? 1 : mtr2_latency, held ? 1 : mtr2_interval,
-                             lane.matrix.space(), lane.m.mtr2);
-          source->read(m.read);
-          lane.matrix.wrote(m.wrote);
-          source = &lane.matrix;
-          available = m.wrote;
-        }
-        if (has_to) {
-          const StageTimes::Pass t =
-              lane.to.pass(available, to_latency, to_interval, lane.local_ray.space(), lane.m.to);
-          source->read(t.read);
-          lane.local_ray.wrote(t.wrote);
-          source = &lane.local_ray;
-          available = t.wrote;
-        }
-        const StageTimes::Pass r =
-            lane.cr.pass(available, timing.cr_latency(faces), timing.cr_interval(faces),
-                         lane.result.space(), lane.m.cr);
-        source->read(r.read);
-        lane.result.wrote(r.wrote);
-
-        // Comparator: takes lane j's result when both are ready.
-        const Cycles taken = std::max(cmp_time, r.wrote);
-        lane.result.read(taken);
-        ++out.comparator.items;
-        const Crossing result =
-            crossing_of(arith, scene, ctx.lookups[object], static_cast<std::size_t>(object), ray);
-        if (tree) {
-          cmp_time = taken;
-          offer(group_best, static_cast<std::int64_t>(object), result);
-        } else {
-          cmp_time = taken + cmp;
-          out.comparator.busy += cmp;
-          offer(best, static_cast<std::int64_t>(object), result);
-        }
-      }
-      ++dist_time;  // the group's last dispatch cycle
-      ++out.distributor.busy;
-
-      Cycles resolved;
-      if (tree) {
-        const Cycles ready = cmp_time + timing.tree_latency();
-        const Cycles merge_took_old = q >= tree_slots ? merge_reads[q % tree_slots] : 0;
-        const Cycles entered = std::max(cmp_time, merge_took_old);
-        out.comparator.stall_out += entered - cmp_time;
-        cmp_time = entered + 1;  // one group enters the tree per cycle
-        ++out.comparator.busy;
-        const Cycles merge_took = std::max(entered, merge_done);
-        merge_reads[q % tree_slots] = merge_took;
-        merge_done = std::max(merge_took, ready);
-        resolved = merge_done;
-        merge_later(best, group_best);
-      } else {
-        resolved = cmp_time;
-      }
-      if (in_flight > 0) resolved_ring[q % in_flight] = resolved;
-      if (visit.last_of_ray) {
-        out.outcomes.results[ray_index] = best;
-        out.outcomes.resolved_at[ray_index] = resolved;
-        out.outcomes.last_cycle = resolved;
-        ++out.outcomes.resolved;
-      }
+template <class A>
+Measurements Engine<A>::run() {
+  m_out.engine = "fast";
+  m_out.groups = group_count(m_objects, m_kpr);
+  m_out.outcomes.results.resize(m_scene.rays.size());
+  m_out.outcomes.resolved_at.resize(m_scene.rays.size(), 0);
+  m_out.distributor.busy += m_dist_time;
+  if (m_out.groups == 0) {
+    // No objects: every ray is a miss once D1 has found K_gr = 0 (comparator.h).
+    for (std::uint32_t r = 0; r < m_scene.rays.size(); ++r) {
+      m_out.outcomes.resolved_at[r] = m_dist_time;
+      m_out.outcomes.last_cycle = m_dist_time;
+      ++m_out.outcomes.resolved;
     }
   }
-  if (fetch) out.fetch = fetch->stats;
-
-  if (plan.rom) {
-    out.rom.reads = timing.rom_reads_per_object * mtr2_objects;
-    out.rom.port_cycles_used = out.rom.reads;
+  // Every block moves as far as what is known lets it. When none can, each unknown time waits
+  // on an ungranted ROM request, and is later than it (a grant is at or after its request, its
+  // data a cycle or more later): the earliest pending request, in lane order within its cycle,
+  // is then the one the ROM's arbitration books next.
+  for (;;) {
+    while (!m_queue.empty() || m_distributor_may_move || m_comparator_may_move) {
+      if (!m_queue.empty()) {
+        const std::size_t j = m_queue.back();
+        m_queue.pop_back();
+        m_lanes[j].queued = false;
+        advance_lane(j);
+      } else if (m_comparator_may_move) {
+        m_comparator_may_move = false;
+        advance_comparator();
+      } else {
+        m_distributor_may_move = false;
+        advance_distributor();
+      }
+    }
+    if (!m_rom || !m_rom->pending()) break;
+    const RomTimes::Grant g = m_rom->grant_next(m_out.rom);
+    LaneItem& item = m_lanes[g.request.lane].item(g.request.item);
+    item.latency_known = true;
+    item.latency = g.last - g.request.at + m_mtr2_latency;
+    // A pipelined MTR2 accepts its next object meanwhile: only a sequential one is held.
+    item.wait = m_c.mtr2.pipelined ? 0 : g.last - g.request.at;
+    wake(static_cast<std::size_t>(g.request.lane));
   }
-  out.lanes.reserve(lanes.size());
-  for (LaneState& lane : lanes) {
+  if (!m_sent_all || !m_groups.empty())
+    throw std::logic_error("fast engine: the blocks stopped before the last group");
+
+  if (m_fetch) m_out.fetch = m_fetch->stats;
+  if (m_ctx.plan.rom && !m_rom) {
+    m_out.rom.reads = m_t.rom_reads_per_object * m_mtr2_objects;
+    m_out.rom.port_cycles_used = m_out.rom.reads;
+  }
+  const bool has_mtr2 = m_ctx.plan.mtr2, has_to = m_ctx.plan.to != ToForm::none;
+  m_out.lanes.reserve(m_lanes.size());
+  for (LaneState& lane : m_lanes) {
     lane.m.job_fifo_high_water = lane.job.high_water();
-    lane.m.matrix_fifo_high_water = plan.mtr2 ? lane.matrix.high_water() : 0;
+    lane.m.matrix_fifo_high_water = has_mtr2 ? lane.matrix.high_water() : 0;
     lane.m.local_ray_fifo_high_water = has_to ? lane.local_ray.high_water() : 0;
     lane.m.result_fifo_high_water = lane.result.high_water();
-    out.lanes.push_back(lane.m);
+    m_out.lanes.push_back(lane.m);
   }
-  return out;
+  return m_out;
+}
+
+template <class A>
+void Engine<A>::advance_distributor() {
+  const unsigned width = static_cast<unsigned>(m_c.cross.distribution_width);
+  while (!m_sent_all) {
+    if (!m_in_group) {
+      if (!m_have_visit && !m_order.next(m_visit)) {
+        m_sent_all = true;
+        return;
+      }
+      m_have_visit = true;
+      if (m_in_flight > 0 && m_q >= m_in_flight) {
+        // Waits for group q - in_flight to resolve: the comparator wakes the distributor.
+        if (m_resolved_groups + m_in_flight <= m_q) return;
+        const Cycles slot = m_resolved_ring[m_q % m_in_flight];
+        if (slot > m_dist_time) {
+          m_out.distributor.stall_out += slot - m_dist_time;
+          m_dist_time = slot;
+        }
+      }
+      const Cycles overhead = static_cast<Cycles>(m_c.cross.group_overhead);
+      m_dist_time += overhead;
+      m_out.distributor.busy += overhead;
+      m_n = std::min(m_kpr, m_objects - m_visit.group * m_kpr);
+      m_j = 0;
+      m_sent_this_cycle = 0;
+      m_in_group = true;
+      m_groups.push_back({m_visit.ray, m_visit.group, m_n, m_visit.last_of_ray});
+      m_comparator_may_move = true;
+    }
+    for (; m_j < m_n; ++m_j) {
+      const std::uint64_t object = m_visit.group * m_kpr + m_j;
+      const std::size_t j = static_cast<std::size_t>(m_j);
+      LaneState& lane = m_lanes[j];
+      if (!lane.job.space_known()) return;  // the lane's MTR2 wakes the distributor
+      if (m_sent_this_cycle == width) {
+        ++m_dist_time;
+        ++m_out.distributor.busy;
+        m_sent_this_cycle = 0;
+      }
+      Cycles ready = m_dist_time;
+      if (m_fetch && m_visit.fetch) {
+        // The record must be in the buffer before it can go.
+        const Cycles in_buffer = m_fetch->available(m_visit.pass, object);
+        if (in_buffer > ready) {
+          m_fetch->stats.stall_cycles += in_buffer - ready;
+          ready = in_buffer;
+        }
+      }
+      const Cycles dispatched = std::max(ready, lane.job.space());
+      m_out.distributor.stall_out += dispatched - ready;
+      if (dispatched != m_dist_time) {
+        m_dist_time = dispatched;
+        m_sent_this_cycle = 0;
+      }
+      if (m_fetch && m_visit.fetch) m_fetch->dispatched(m_visit.pass, object, dispatched);
+      ++m_sent_this_cycle;
+      ++m_out.distributor.items;
+      lane.job.wrote(dispatched);
+      LaneItem item{};
+      item.object = object;
+      item.faces = static_cast<std::uint32_t>(
+          m_scene.prototypes[m_scene.objects[object].prototype].faces.size());
+      item.held = !m_visit.fetch;
+      item.wrote[0] = dispatched;
+      lane.items.push_back(item);
+      ++lane.dispatched;
+      wake(j);
+    }
+    ++m_dist_time;  // the group's last dispatch cycle
+    ++m_out.distributor.busy;
+    m_in_group = m_have_visit = false;
+    ++m_q;
+  }
+}
+
+template <class A>
+void Engine<A>::advance_lane(std::size_t j) {
+  LaneState& lane = m_lanes[j];
+  const std::size_t blocks = m_chain.size();
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (std::size_t s = 0; s < blocks; ++s) {
+      StageTimes& st = stage(lane, s);
+      BlockStats& bs = stats(lane, s);
+      FifoTimes& in = input(lane, s);
+      FifoTimes& out = output(lane, s);
+      const Block b = m_chain[s];
+      const std::uint64_t arrived = s == 0 ? lane.dispatched : stage(lane, s - 1).done();
+      while (st.begun() < arrived && st.can_begin()) {
+        const std::uint64_t k = st.begun();
+        LaneItem& item = lane.item(k);
+        Cycles interval = 1;
+        if (b == Block::mtr2) {
+          // A held object's matrix is in the lane already: one cycle to read its register.
+          interval = item.held ? 1 : m_mtr2_interval;
+          item.latency = item.held ? 1 : m_mtr2_latency;
+          m_mtr2_objects += item.held ? 0 : 1;
+        } else if (b == Block::to) {
+          interval = m_to_interval;
+        } else {
+          interval = m_t.cr_interval(item.faces);
+        }
+        const Cycles accepted = st.begin(item.wrote[s], interval, bs);
+        in.read(accepted);
+        if (s == 0) m_distributor_may_move = true;
+        if (b == Block::mtr2 && m_rom && !item.held) {
+          item.latency_known = false;
+          m_rom->request({accepted, j, k});
+        }
+        moved = true;
+      }
+      while (st.can_enter()) {
+        st.enter(bs);
+        moved = true;
+      }
+      while (st.can_finish() && out.space_known()) {
+        LaneItem& item = lane.item(st.done());
+        if (!item.latency_known) break;
+        const Cycles latency = b == Block::mtr2 ? item.latency
+                               : b == Block::to ? m_to_latency
+                                                : m_t.cr_latency(item.faces);
+        const Cycles wait = b == Block::mtr2 ? item.wait : 0;
+        const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
+        out.wrote(p.wrote);
+        item.wrote[s + 1] = p.wrote;
+        if (s + 1 == blocks) m_comparator_may_move = true;
+        moved = true;
+      }
+    }
+  }
+}
+
+template <class A>
+void Engine<A>::advance_comparator() {
+  const std::size_t last = m_chain.size();
+  while (!m_groups.empty()) {
+    const GroupRecord& gr = m_groups.front();
+    const Ray& ray = m_scene.rays[gr.ray];
+    NearestHit& best = m_ray_buffer[gr.ray % m_ray_buffer.size()];
+    for (; m_cmp_j < gr.n; ++m_cmp_j) {
+      const std::size_t j = static_cast<std::size_t>(m_cmp_j);
+      LaneState& lane = m_lanes[j];
+      if (stage(lane, last - 1).done() <= lane.taken) return;  // the lane wakes the comparator
+      const LaneItem& item = lane.items.front();
+      if (m_cmp_j == 0) {
+        if (gr.group == 0) best = NearestHit{};
+        m_group_best = NearestHit{};
+      }
+      // Takes lane j's result when both are ready.
+      const Cycles taken = std::max(m_cmp_time, item.wrote[last]);
+      lane.result.read(taken);
+      ++m_out.comparator.items;
+      const Crossing result = crossing_of(m_arith, m_scene, m_ctx.lookups[item.object],
+                                          static_cast<std::size_t>(item.object), ray);
+      if (m_tree) {
+        m_cmp_time = taken;
+        offer(m_group_best, static_cast<std::int64_t>(item.object), result);
+      } else {
+        m_cmp_time = taken + m_t.cmp;
+        m_out.comparator.busy += m_t.cmp;
+        offer(best, static_cast<std::int64_t>(item.object), result);
+      }
+      lane.items.pop_front();
+      ++lane.taken;
+      wake(j);
+    }
+    const std::uint64_t q = m_resolved_groups;
+    Cycles resolved;
+    if (m_tree) {
+      const Cycles ready = m_cmp_time + m_t.tree_latency();
+      const Cycles merge_took_old = q >= m_tree_slots ? m_merge_reads[q % m_tree_slots] : 0;
+      const Cycles entered = std::max(m_cmp_time, merge_took_old);
+      m_out.comparator.stall_out += entered - m_cmp_time;
+      m_cmp_time = entered + 1;  // one group enters the tree per cycle
+      ++m_out.comparator.busy;
+      const Cycles merge_took = std::max(entered, m_merge_done);
+      m_merge_reads[q % m_tree_slots] = merge_took;
+      m_merge_done = std::max(merge_took, ready);
+      resolved = m_merge_done;
+      merge_later(best, m_group_best);
+    } else {
+      resolved = m_cmp_time;
+    }
+    if (m_in_flight > 0) m_resolved_ring[q % m_in_flight] = resolved;
+    if (gr.last_of_ray) {
+      m_out.outcomes.results[gr.ray] = best;
+      m_out.outcomes.resolved_at[gr.ray] = resolved;
+      m_out.outcomes.last_cycle = resolved;
+      ++m_out.outcomes.resolved;
+    }
+    ++m_resolved_groups;
+    m_distributor_may_move = true;
+    m_groups.pop_front();
+    m_cmp_j = 0;
+  }
 }
 
 }  // namespace
+
+Measurements run_fast_engine(const ModelContext& ctx) {
+  return with_datapath(
+      ctx.datapath, [&](const auto& a) { return Engine<std::decay_t<decltype(a)>>(ctx, a).run(); });
+}
+
 }  // namespace raycross

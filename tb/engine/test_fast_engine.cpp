@@ -1,6 +1,7 @@
 // The fast engine against the thread-per-block SystemC model: on randomised configurations and
 // scenes, both must give the same results and the same cycles, block statistics and FIFO
 // high-water marks, down to the last cycle.
+#include <algorithm>
 #include <random>
 
 #include "common/bench.h"
@@ -20,7 +21,12 @@ Config random_config(std::mt19937& rng) {
   c.latency.div = pick(1, 12);
   c.latency.cmp = pick(1, 3);
   c.rom.latency = pick(1, 3);
-  c.rom.ports = 0;
+  // Private ROMs, or ports shared by the lanes: from one port for all up to more than they ask.
+  c.rom.ports = pick(0, 2) == 0 ? 0 : pick(1, c.kpr + 3);
+  if (pick(0, 2) == 0) {
+    c.rom.values = RomValues::table;
+    c.rom.linear = pick(0, 1) == 1;  // two reads per angle and the interpolator's cycles
+  }
   c.mtr2.pipelined = pick(0, 1) == 1;
   c.to.pipelined = pick(0, 1) == 1;
   c.cr.timing = pick(0, 1) ? CrTiming::pipelined : CrTiming::sequential;
@@ -31,6 +37,19 @@ Config random_config(std::mt19937& rng) {
   c.cross.d1_latency = pick(0, 5);
   c.prune = pick(0, 1) == 1;  // both the full and the scene-driven architecture
   c.divider.cross_multiply = pick(0, 3) == 0;
+  c.fifo_depth = pick(1, 4);
+  // Records from DRAM, and object-stationary rays that reuse the lanes' matrices (no ROM reads).
+  if (pick(0, 3) == 0) {
+    c.memory.kind = MemoryKind::dram;
+    c.memory.bandwidth = pick(0, 1) ? 2.0 : 32.0;
+    c.memory.latency = pick(0, 40);
+    c.memory.max_outstanding = pick(1, 8);
+    c.memory.buffer = 1 << 16;
+  }
+  if (pick(0, 2) == 0) {
+    c.dataflow.kind = DataflowKind::object_stationary;
+    c.dataflow.ray_batch = pick(1, 4);
+  }
   return c;
 }
 
@@ -72,23 +91,36 @@ class FastEngine : public ::testing::TestWithParam<int> {};
 
 TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
   std::mt19937 rng(static_cast<unsigned>(GetParam()) * 7919u + 1u);
-  const Config config = random_config(rng);
+  Config config = random_config(rng);
   const Scene scene = random_scene(rng);
+  // Every object at the origin unturned leaves elaboration nothing to keep in a record; the
+  // memory models do not take empty records, so such scenes read ideal memory.
+  if (std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
+        return o.position == glm::dvec3(0) && o.angles_deg == glm::dvec3(0);
+      }))
+    config.memory.kind = MemoryKind::ideal;
   ASSERT_EQ(fast_engine_unsupported(config, false), "");
-
-  Top top("top", config, scene);
-  top.simulate();
-  const Measurements threads = top.measurements();
-  const Measurements fast = run_fast_engine(top.context());
 
   SCOPED_TRACE(::testing::Message()
                << "kpr " << config.kpr << " fifo " << config.fifo_depth << " mtr2p "
                << config.mtr2.pipelined << " top " << config.to.pipelined << " crp "
                << (config.cr.timing == CrTiming::pipelined) << " tree "
-               << (config.cross.comparator == ComparatorKind::tree) << " width "
-               << config.cross.distribution_width << " overhead " << config.cross.group_overhead
-               << " in_flight " << config.cross.groups_in_flight << " objects "
-               << scene.objects.size() << " rays " << scene.rays.size());
+               << (config.cross.comparator == ComparatorKind::tree) << " ports " << config.rom.ports
+               << " rom_latency " << config.rom.latency << " linear " << config.rom.linear
+               << " dram " << (config.memory.kind == MemoryKind::dram) << " bandwidth "
+               << config.memory.bandwidth << " memory_latency " << config.memory.latency
+               << " outstanding " << config.memory.max_outstanding << " batch "
+               << (config.dataflow.kind == DataflowKind::object_stationary
+                       ? config.dataflow.ray_batch
+                       : 0)
+               << " width " << config.cross.distribution_width << " overhead "
+               << config.cross.group_overhead << " in_flight " << config.cross.groups_in_flight
+               << " objects " << scene.objects.size() << " rays " << scene.rays.size());
+  Top top("top", config, scene);
+  ASSERT_NO_THROW(top.simulate());
+  const Measurements threads = top.measurements();
+  const Measurements fast = run_fast_engine(top.context());
+
   EXPECT_EQ(fast.outcomes.last_cycle, threads.outcomes.last_cycle);
   EXPECT_EQ(fast.outcomes.resolved_at, threads.outcomes.resolved_at);
   EXPECT_EQ(fast.groups, threads.groups);
@@ -108,6 +140,14 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
   expect_same_stats(fast.distributor, threads.distributor, "distributor");
   expect_same_stats(fast.comparator, threads.comparator, "comparator");
   EXPECT_EQ(fast.rom.reads, threads.rom.reads);
+  EXPECT_EQ(fast.rom.port_cycles_used, threads.rom.port_cycles_used);
+  EXPECT_EQ(fast.rom.wait_cycles, threads.rom.wait_cycles);
+  EXPECT_EQ(fast.rom.max_wait, threads.rom.max_wait);
+  EXPECT_EQ(fast.fetch.requests, threads.fetch.requests);
+  EXPECT_EQ(fast.fetch.bytes_read, threads.fetch.bytes_read);
+  EXPECT_EQ(fast.fetch.records, threads.fetch.records);
+  EXPECT_EQ(fast.fetch.stall_cycles, threads.fetch.stall_cycles);
+  EXPECT_EQ(fast.fetch.last_response, threads.fetch.last_response);
   ASSERT_EQ(fast.lanes.size(), threads.lanes.size());
   for (std::size_t j = 0; j < fast.lanes.size(); ++j) {
     const std::string lane = "lane " + std::to_string(j);
@@ -124,7 +164,7 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngine, ::testing::Range(0, 200));
+INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngine, ::testing::Range(0, 300));
 
 // No objects, no groups: both engines resolve every ray when D1 is done. The fast engine
 // answered 0 cycles where the threads deadlocked.
@@ -164,13 +204,13 @@ TEST(FastEngineEmptyScene, TreeComparatorOneGroupInFlightAgreesWithTheThreads) {
   expect_engines_agree_without_objects(c);
 }
 
-TEST(FastEngineSupport, SharedRomPortsAndTracingNeedThreads) {
+TEST(FastEngineSupport, OnlyTracingNeedsThreads) {
   Config c = tb::timing_config();
-  c.rom.ports = 0;
-  EXPECT_EQ(fast_engine_unsupported(c, false), "");
-  EXPECT_NE(fast_engine_unsupported(c, true), "");
-  c.rom.ports = 2;
-  EXPECT_NE(fast_engine_unsupported(c, false), "");
+  for (int ports : {0, 1, 3}) {
+    c.rom.ports = ports;
+    EXPECT_EQ(fast_engine_unsupported(c, false), "") << ports;
+    EXPECT_EQ(fast_engine_unsupported(c, true), "tracing needs the thread engine") << ports;
+  }
 }
 
 }  // namespace

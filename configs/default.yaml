@@ -13,7 +13,7 @@ clock_period_ns: 1.0    # length of one cycle: the VCD's time axis, and stats.js
 
 sim:
   engine: auto          # threads: a SystemC thread per block; fast: the same model as exact
-                        # recurrences (no VCD, private ROMs only); auto: fast where it applies
+                        # recurrences (no VCD, same cycles); auto: fast unless tracing
 
 arith:                  # the datapath's number format, rounded after every operation
   format: fp64          # fp64, fp32, fp16, bf16 (IEEE, round to nearest even, the format's

@@ -154,7 +154,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     stats["error_seconds"] = error_seconds;
     // The whole run up to its outputs: loading, simulation, reference, error check, statistics.
     stats["wall_seconds"] = seconds_since(wall_start);
-    if (top) stats["trace"] = top->trace_report();  // the VCD's file, window and warnings
+    // The VCD's file, window and warnings; null untraced, whichever engine ran.
+    stats["trace"] = top ? top->trace_report() : nlohmann::json(nullptr);
     PendingFile results_file(dir / "results.csv");
     PendingFile stats_file(dir / "stats.json");
     results_file.write(results_csv(measured.outcomes.results));

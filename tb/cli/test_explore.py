@@ -207,8 +207,9 @@ def test_another_search_in_the_same_directory_is_refused(one_run, tmp_path):
 
 
 def test_a_search_whose_every_trial_fails_fails(tmp_path):
-    # The fast engine forced on shared ROM ports: every run refuses it.
-    failing = SPACE.replace("set: {rom.ports: 0,", "set: {rom.ports: 3, sim.engine: fast,")
+    # The fast engine forced on a traced run: every run refuses it.
+    failing = SPACE.replace("set: {rom.ports: 0,",
+                            "set: {rom.ports: 0, trace.enabled: true, sim.engine: fast,")
     r = explore(tmp_path, tmp_path / "out", "--trials", "2", space_text=failing)
     assert r.returncode == 3, r.stdout + r.stderr
     assert "FAILED (exit 2: error: " in r.stdout and "sim.engine is fast" in r.stdout

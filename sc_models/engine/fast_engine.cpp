@@ -1,13 +1,13 @@
 #include "engine/fast_engine.h"
 
 #include <algorithm>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 
 #include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
+#include "engine/ring.h"
 #include "engine/rom_times.h"
 #include "engine/stage_times.h"
 #include "memory/dram_timing.h"
@@ -27,7 +27,7 @@ struct LaneItem {
   std::uint64_t object;
   std::uint32_t faces;
   bool held;                     // object_stationary: the lane has its matrix already
-  Cycles wrote[4] = {};          // [0] dispatched, [s + 1] when block s wrote it
+  Cycles at = 0;                 // dispatched, then when the last block to finish it wrote it
   bool latency_known = true;     // MTR2 after a shared ROM's grant
   Cycles latency = 0, wait = 0;  // MTR2's
 };
@@ -47,7 +47,7 @@ struct LaneState {
   FifoTimes job, matrix, local_ray, result;
   StageTimes mtr2, to, cr;
   LaneMeasurements m;
-  std::deque<LaneItem> items;  // items.front() is the lane's item number `taken`
+  Ring<LaneItem> items;  // items.front() is the lane's item number `taken`
   std::uint64_t dispatched = 0, taken = 0;
   bool queued = false;
 
@@ -99,8 +99,13 @@ class Engine {
   std::vector<Block> m_chain;  // the blocks the plan builds, in lane order
   Cycles m_mtr2_latency, m_mtr2_interval, m_to_latency, m_to_interval;
   std::vector<LaneState> m_lanes;
-  std::vector<std::size_t> m_queue;  // lanes that may move
+  Ring<std::size_t> m_queue;  // lanes that may move, in the order they were woken
   bool m_distributor_may_move = true, m_comparator_may_move = false;
+  // What each waits for, so that only that wakes it: a lane (kNone: none), the comparator to
+  // resolve a group, the distributor to send one.
+  static constexpr std::size_t kNone = ~std::size_t{0};
+  std::size_t m_distributor_waits_for = kNone, m_comparator_waits_for = kNone;
+  bool m_distributor_waits_for_group = false, m_comparator_waits_for_group = true;
   std::optional<RomTimes> m_rom;  // when lanes share ROM ports
   Measurements m_out;
 
@@ -116,7 +121,7 @@ class Engine {
   std::uint64_t m_mtr2_objects = 0;  // objects MTR2 computed a matrix for (not held)
 
   // Comparator.
-  std::deque<GroupRecord> m_groups;
+  Ring<GroupRecord> m_groups;
   std::uint64_t m_resolved_groups = 0, m_cmp_j = 0;
   Cycles m_cmp_time = 0;  // sequential / tree collector
   std::size_t m_tree_slots;
@@ -194,8 +199,8 @@ Measurements Engine<A>::run() {
   for (;;) {
     while (!m_queue.empty() || m_distributor_may_move || m_comparator_may_move) {
       if (!m_queue.empty()) {
-        const std::size_t j = m_queue.back();
-        m_queue.pop_back();
+        const std::size_t j = m_queue.front();
+        m_queue.pop_front();
         m_lanes[j].queued = false;
         advance_lane(j);
       } else if (m_comparator_may_move) {
@@ -247,7 +252,10 @@ void Engine<A>::advance_distributor() {
       m_have_visit = true;
       if (m_in_flight > 0 && m_q >= m_in_flight) {
         // Waits for group q - in_flight to resolve: the comparator wakes the distributor.
-        if (m_resolved_groups + m_in_flight <= m_q) return;
+        if (m_resolved_groups + m_in_flight <= m_q) {
+          m_distributor_waits_for_group = true;
+          return;
+        }
         const Cycles slot = m_resolved_ring[m_q % m_in_flight];
         if (slot > m_dist_time) {
           m_out.distributor.stall_out += slot - m_dist_time;
@@ -262,13 +270,19 @@ void Engine<A>::advance_distributor() {
       m_sent_this_cycle = 0;
       m_in_group = true;
       m_groups.push_back({m_visit.ray, m_visit.group, m_n, m_visit.last_of_ray});
-      m_comparator_may_move = true;
+      if (m_comparator_waits_for_group) {
+        m_comparator_waits_for_group = false;
+        m_comparator_may_move = true;
+      }
     }
     for (; m_j < m_n; ++m_j) {
       const std::uint64_t object = m_visit.group * m_kpr + m_j;
       const std::size_t j = static_cast<std::size_t>(m_j);
       LaneState& lane = m_lanes[j];
-      if (!lane.job.space_known()) return;  // the lane's MTR2 wakes the distributor
+      if (!lane.job.space_known()) {
+        m_distributor_waits_for = j;  // its first block's next acceptance
+        return;
+      }
       if (m_sent_this_cycle == width) {
         ++m_dist_time;
         ++m_out.distributor.busy;
@@ -298,7 +312,7 @@ void Engine<A>::advance_distributor() {
       item.faces = static_cast<std::uint32_t>(
           m_scene.prototypes[m_scene.objects[object].prototype].faces.size());
       item.held = !m_visit.fetch;
-      item.wrote[0] = dispatched;
+      item.at = dispatched;
       lane.items.push_back(item);
       ++lane.dispatched;
       wake(j);
@@ -314,8 +328,10 @@ template <class A>
 void Engine<A>::advance_lane(std::size_t j) {
   LaneState& lane = m_lanes[j];
   const std::size_t blocks = m_chain.size();
-  for (bool moved = true; moved;) {
-    moved = false;
+  // Forward along the lane; again only when a block's acceptance freed the room its
+  // predecessor was waiting for.
+  for (bool again = true; again;) {
+    again = false;
     for (std::size_t s = 0; s < blocks; ++s) {
       StageTimes& st = stage(lane, s);
       BlockStats& bs = stats(lane, s);
@@ -323,46 +339,57 @@ void Engine<A>::advance_lane(std::size_t j) {
       FifoTimes& out = output(lane, s);
       const Block b = m_chain[s];
       const std::uint64_t arrived = s == 0 ? lane.dispatched : stage(lane, s - 1).done();
-      while (st.begun() < arrived && st.can_begin()) {
-        const std::uint64_t k = st.begun();
-        LaneItem& item = lane.item(k);
-        Cycles interval = 1;
-        if (b == Block::mtr2) {
-          // A held object's matrix is in the lane already: one cycle to read its register.
-          interval = item.held ? 1 : m_mtr2_interval;
-          item.latency = item.held ? 1 : m_mtr2_latency;
-          m_mtr2_objects += item.held ? 0 : 1;
-        } else if (b == Block::to) {
-          interval = m_to_interval;
-        } else {
-          interval = m_t.cr_interval(item.faces);
+      bool began = false;
+      for (bool moved = true; moved;) {
+        moved = false;
+        while (st.begun() < arrived && st.can_begin()) {
+          const std::uint64_t k = st.begun();
+          LaneItem& item = lane.item(k);
+          Cycles interval = 1;
+          if (b == Block::mtr2) {
+            // A held object's matrix is in the lane already: one cycle to read its register.
+            interval = item.held ? 1 : m_mtr2_interval;
+            item.latency = item.held ? 1 : m_mtr2_latency;
+            m_mtr2_objects += item.held ? 0 : 1;
+          } else if (b == Block::to) {
+            interval = m_to_interval;
+          } else {
+            interval = m_t.cr_interval(item.faces);
+          }
+          const Cycles accepted = st.begin(item.at, interval, bs);
+          in.read(accepted);
+          if (s == 0 && m_distributor_waits_for == j) {
+            m_distributor_waits_for = kNone;
+            m_distributor_may_move = true;
+          }
+          if (b == Block::mtr2 && m_rom && !item.held) {
+            item.latency_known = false;
+            m_rom->request({accepted, j, k});
+          }
+          moved = began = true;
         }
-        const Cycles accepted = st.begin(item.wrote[s], interval, bs);
-        in.read(accepted);
-        if (s == 0) m_distributor_may_move = true;
-        if (b == Block::mtr2 && m_rom && !item.held) {
-          item.latency_known = false;
-          m_rom->request({accepted, j, k});
+        while (st.can_enter()) {
+          st.enter(bs);
+          moved = true;
         }
-        moved = true;
+        while (st.can_finish() && out.space_known()) {
+          LaneItem& item = lane.item(st.done());
+          if (!item.latency_known) break;
+          const Cycles latency = b == Block::mtr2 ? item.latency
+                                 : b == Block::to ? m_to_latency
+                                                  : m_t.cr_latency(item.faces);
+          const Cycles wait = b == Block::mtr2 ? item.wait : 0;
+          const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
+          out.wrote(p.wrote);
+          item.at = p.wrote;
+          if (s + 1 == blocks && m_comparator_waits_for == j) {
+            m_comparator_waits_for = kNone;
+            m_comparator_may_move = true;
+          }
+          moved = true;
+        }
       }
-      while (st.can_enter()) {
-        st.enter(bs);
-        moved = true;
-      }
-      while (st.can_finish() && out.space_known()) {
-        LaneItem& item = lane.item(st.done());
-        if (!item.latency_known) break;
-        const Cycles latency = b == Block::mtr2 ? item.latency
-                               : b == Block::to ? m_to_latency
-                                                : m_t.cr_latency(item.faces);
-        const Cycles wait = b == Block::mtr2 ? item.wait : 0;
-        const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
-        out.wrote(p.wrote);
-        item.wrote[s + 1] = p.wrote;
-        if (s + 1 == blocks) m_comparator_may_move = true;
-        moved = true;
-      }
+      if (began && s > 0 && stage(lane, s - 1).can_finish()) again = true;
     }
   }
 }
@@ -371,20 +398,23 @@ template <class A>
 void Engine<A>::advance_comparator() {
   const std::size_t last = m_chain.size();
   while (!m_groups.empty()) {
-    const GroupRecord& gr = m_groups.front();
+    const GroupRecord gr = m_groups.front();
     const Ray& ray = m_scene.rays[gr.ray];
     NearestHit& best = m_ray_buffer[gr.ray % m_ray_buffer.size()];
     for (; m_cmp_j < gr.n; ++m_cmp_j) {
       const std::size_t j = static_cast<std::size_t>(m_cmp_j);
       LaneState& lane = m_lanes[j];
-      if (stage(lane, last - 1).done() <= lane.taken) return;  // the lane wakes the comparator
+      if (stage(lane, last - 1).done() <= lane.taken) {
+        m_comparator_waits_for = j;
+        return;
+      }
       const LaneItem& item = lane.items.front();
       if (m_cmp_j == 0) {
         if (gr.group == 0) best = NearestHit{};
         m_group_best = NearestHit{};
       }
       // Takes lane j's result when both are ready.
-      const Cycles taken = std::max(m_cmp_time, item.wrote[last]);
+      const Cycles taken = std::max(m_cmp_time, item.at);
       lane.result.read(taken);
       ++m_out.comparator.items;
       const Crossing result = crossing_of(m_arith, m_scene, m_ctx.lookups[item.object],
@@ -399,7 +429,7 @@ void Engine<A>::advance_comparator() {
       }
       lane.items.pop_front();
       ++lane.taken;
-      wake(j);
+      if (stage(lane, last - 1).can_finish()) wake(j);  // its CR waited for this room
     }
     const std::uint64_t q = m_resolved_groups;
     Cycles resolved;
@@ -426,10 +456,14 @@ void Engine<A>::advance_comparator() {
       ++m_out.outcomes.resolved;
     }
     ++m_resolved_groups;
-    m_distributor_may_move = true;
+    if (m_distributor_waits_for_group) {
+      m_distributor_waits_for_group = false;
+      m_distributor_may_move = true;
+    }
     m_groups.pop_front();
     m_cmp_j = 0;
   }
+  m_comparator_waits_for_group = true;
 }
 
 }  // namespace

@@ -6,12 +6,17 @@
 // a max of earlier times plus latencies: a block reads item k at max(item k written, itself
 // free); it writes item k at max(done, the reader took item k - depth). Each such term belongs
 // to an earlier object in dispatch order, so one pass over the objects computes every read,
-// write and completion time the threads would reach. tb/engine/test_fast_engine.cpp checks the two
-// engines agree cycle for cycle on randomised configurations.
+// write and completion time the threads would reach.
 //
-// What it does not model: arbitration of shared ROM ports (lanes asking in the same cycle are
-// served in lane order, which needs time order, not object order) and VCD tracing. For those
-// the thread engine runs; `sim.engine: auto` picks this engine whenever it applies.
+// The shared ROM is the exception: it grants the requests of a cycle in lane order, after those
+// of earlier cycles, and a lane may ask later in time for an earlier object than another lane.
+// So the engine moves each block (distributor, each lane's MTR2, TO and CR, comparator) as far
+// as known times allow, and books the earliest pending ROM request only when nothing can move
+// (rom_times.h). tb/engine/test_fast_engine.cpp checks the two engines agree cycle for cycle on
+// randomised configurations.
+//
+// What it does not model: VCD tracing. For that the thread engine runs; `sim.engine: auto`
+// picks this engine otherwise.
 #pragma once
 
 #include "input/config.h"

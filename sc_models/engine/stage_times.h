@@ -10,10 +10,9 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <deque>
-#include <utility>
 #include <vector>
 
+#include "engine/ring.h"
 #include "model/block_stats.h"
 #include "model/model_context.h"
 
@@ -32,16 +31,18 @@ class FifoTimes {
   Cycles space() const { return m_written < m_depth ? 0 : m_reads[m_written % m_depth]; }
 
   void wrote(Cycles at) {
-    m_pending_writes.emplace_back(m_written, at);
-    ++m_written;
-    settle();
+    const std::uint64_t k = m_written++;
+    if (m_pending_writes.empty() && settle(k, at)) return;
+    m_pending_writes.push_back({k, at});
   }
 
   void read(Cycles at) {
     m_reads[m_read % m_depth] = at;
     ++m_read;
     m_read_times.push_back(at);
-    settle();
+    while (!m_pending_writes.empty() &&
+           settle(m_pending_writes.front().item, m_pending_writes.front().at))
+      m_pending_writes.pop_front();
   }
 
   int high_water() const { return static_cast<int>(m_high_water); }
@@ -50,24 +51,25 @@ class FifoTimes {
   // The occupancy after write k counts the reads of earlier items at or before it (a read at
   // the same time frees the slot the write takes); the item itself is inside. It is final once
   // every earlier read is known, or a known one is later than the write (reads are in order).
-  void settle() {
-    while (!m_pending_writes.empty()) {
-      const auto [k, at] = m_pending_writes.front();
-      while (m_counted < k && !m_read_times.empty() && m_read_times.front() <= at) {
-        m_read_times.pop_front();
-        ++m_counted;
-      }
-      if (m_counted < k && m_read_times.empty()) return;  // an earlier read is still unknown
-      m_high_water = std::max<std::uint64_t>(m_high_water, k + 1 - m_counted);
-      m_pending_writes.pop_front();
+  bool settle(std::uint64_t k, Cycles at) {
+    while (m_counted < k && !m_read_times.empty() && m_read_times.front() <= at) {
+      m_read_times.pop_front();
+      ++m_counted;
     }
+    if (m_counted < k && m_read_times.empty()) return false;  // an earlier read is unknown
+    m_high_water = std::max<std::uint64_t>(m_high_water, k + 1 - m_counted);
+    return true;
   }
 
+  struct Write {
+    std::uint64_t item;
+    Cycles at;
+  };
   std::size_t m_depth;
   std::vector<Cycles> m_reads;  // read time of item m at m % depth
   std::uint64_t m_written = 0, m_read = 0, m_counted = 0, m_high_water = 0;
-  std::deque<Cycles> m_read_times;                                // reads not yet counted
-  std::deque<std::pair<std::uint64_t, Cycles>> m_pending_writes;  // (item, time) not yet final
+  Ring<Cycles> m_read_times;     // reads not yet counted
+  Ring<Write> m_pending_writes;  // writes whose occupancy is not yet final
 };
 
 // One lane block (lane_block.h's contract): sequential, or pipelined with `slots` in flight.

@@ -315,7 +315,7 @@ void Engine<A>::advance_distributor() {
       item.at = dispatched;
       lane.items.push_back(item);
       ++lane.dispatched;
-      wake(j);
+      advance_lane(j);  // at once, while the lane is in cache
     }
     ++m_dist_time;  // the group's last dispatch cycle
     ++m_out.distributor.busy;
@@ -429,7 +429,7 @@ void Engine<A>::advance_comparator() {
       }
       lane.items.pop_front();
       ++lane.taken;
-      if (stage(lane, last - 1).can_finish()) wake(j);  // its CR waited for this room
+      if (stage(lane, last - 1).can_finish()) advance_lane(j);  // its CR waited for this room
     }
     const std::uint64_t q = m_resolved_groups;
     Cycles resolved;

@@ -18,17 +18,27 @@
 
 namespace raycross {
 
+// The power of two at or above n: ring indices by mask, not by division.
+inline std::size_t ring_size(std::size_t n) {
+  std::size_t size = 1;
+  while (size < n) size *= 2;
+  return size;
+}
+
 // One FIFO between two blocks, seen through its write and read times: when the writer may put
 // item k (after the reader took item k - depth), and the occupancy after each write. Reads and
 // writes may be reported in either order across items, each in item order.
 class FifoTimes {
  public:
-  explicit FifoTimes(int depth) : m_depth(static_cast<std::size_t>(depth)), m_reads(m_depth, 0) {}
+  explicit FifoTimes(int depth)
+      : m_depth(static_cast<std::size_t>(depth)), m_reads(ring_size(m_depth + 1), 0) {}
 
   // Whether space() is known yet: the reader has taken item (writes so far) - depth.
   bool space_known() const { return m_written < m_depth || m_read + m_depth > m_written; }
   // Earliest time the next item (index = writes so far) finds a free slot.
-  Cycles space() const { return m_written < m_depth ? 0 : m_reads[m_written % m_depth]; }
+  Cycles space() const {
+    return m_written < m_depth ? 0 : m_reads[(m_written - m_depth) & (m_reads.size() - 1)];
+  }
 
   void wrote(Cycles at) {
     const std::uint64_t k = m_written++;
@@ -37,7 +47,7 @@ class FifoTimes {
   }
 
   void read(Cycles at) {
-    m_reads[m_read % m_depth] = at;
+    m_reads[m_read & (m_reads.size() - 1)] = at;
     ++m_read;
     m_read_times.push_back(at);
     while (!m_pending_writes.empty() &&
@@ -66,7 +76,7 @@ class FifoTimes {
     Cycles at;
   };
   std::size_t m_depth;
-  std::vector<Cycles> m_reads;  // read time of item m at m % depth
+  std::vector<Cycles> m_reads;  // read time of item m at m & (size - 1): the last depth + 1
   std::uint64_t m_written = 0, m_read = 0, m_counted = 0, m_high_water = 0;
   Ring<Cycles> m_read_times;     // reads not yet counted
   Ring<Write> m_pending_writes;  // writes whose occupancy is not yet final
@@ -77,8 +87,9 @@ class StageTimes {
  public:
   StageTimes(bool pipelined, std::size_t slots)
       : m_pipelined(pipelined),
-        m_emit_reads(pipelined ? slots : 1, 0),
-        m_inside(pipelined ? slots + 2 : 2) {}
+        m_slots(pipelined ? slots : 1),
+        m_emit_reads(ring_size(m_slots + 1), 0),
+        m_inside(ring_size(m_slots + 2)) {}
 
   struct Pass {
     Cycles read;   // when the block took the item from its input FIFO
@@ -95,7 +106,7 @@ class StageTimes {
   // Accepts the next item (available at `available`); returns when the block took it.
   Cycles begin(Cycles available, Cycles interval, BlockStats& s) {
     ++s.items;
-    Inside& in = m_inside[m_begun % m_inside.size()];
+    Inside& in = m_inside[m_begun & (m_inside.size() - 1)];
     if (!m_pipelined) {
       in.accept = std::max(available, m_free);
     } else {
@@ -110,13 +121,14 @@ class StageTimes {
   // A pipelined block lets an accepted item in once the emitter has taken the item `slots`
   // places ahead.
   bool can_enter() const {
-    const std::size_t slots = m_emit_reads.size();
+    const std::size_t slots = m_slots;
     return m_pipelined && m_entered < m_begun && (m_entered < slots || m_done + slots > m_entered);
   }
   void enter(BlockStats& s) {
-    const std::size_t slots = m_emit_reads.size();
-    Inside& in = m_inside[m_entered % m_inside.size()];
-    const Cycles emitter_took = m_entered >= slots ? m_emit_reads[m_entered % slots] : 0;
+    const std::size_t slots = m_slots;
+    Inside& in = m_inside[m_entered & (m_inside.size() - 1)];
+    const Cycles emitter_took =
+        m_entered >= slots ? m_emit_reads[(m_entered - slots) & (m_emit_reads.size() - 1)] : 0;
     in.entered = std::max(in.accept, emitter_took);
     s.stall_out += in.entered - in.accept;
     m_next_accept = in.entered + in.interval;
@@ -127,7 +139,7 @@ class StageTimes {
   // Finishes the oldest unfinished item: `latency` cycles from acceptance, of which the first
   // `wait` (sequential only) held the item without working.
   Pass finish(Cycles latency, Cycles wait, Cycles output_space, BlockStats& s) {
-    const Inside& in = m_inside[m_done % m_inside.size()];
+    const Inside& in = m_inside[m_done & (m_inside.size() - 1)];
     if (!m_pipelined) {
       const Cycles done = in.accept + latency;
       const Cycles wrote = std::max(done, output_space);
@@ -138,13 +150,12 @@ class StageTimes {
       ++m_done;
       return {in.accept, wrote};
     }
-    const std::size_t slots = m_emit_reads.size();
     const Cycles ready = in.accept + latency;
     const Cycles emit_read = std::max(in.entered, m_emit_done);
     Cycles leave = std::max(ready, emit_read);
     if (m_done > 0) leave = std::max(leave, m_emit_done + 1);  // one result per cycle
     const Cycles wrote = std::max(leave, output_space);
-    m_emit_reads[m_done % slots] = emit_read;
+    m_emit_reads[m_done & (m_emit_reads.size() - 1)] = emit_read;
     m_emit_done = wrote;
     ++m_done;
     return {in.accept, wrote};
@@ -165,8 +176,9 @@ class StageTimes {
   Cycles m_free = 0;
   Cycles m_next_accept = 0, m_emit_done = 0;
   std::uint64_t m_begun = 0, m_entered = 0, m_done = 0;
-  std::vector<Cycles> m_emit_reads;  // when the emitter took item m, at m % slots
-  std::vector<Inside> m_inside;      // item m at m % size: begun - done <= slots + 1
+  std::size_t m_slots;
+  std::vector<Cycles> m_emit_reads;  // when the emitter took item m, at m & (size - 1)
+  std::vector<Inside> m_inside;      // item m at m & (size - 1): begun - done <= slots + 1
 };
 
 }  // namespace raycross

@@ -1,6 +1,8 @@
 // The fast engine against the thread-per-block SystemC model: on randomised configurations and
-// scenes, both must give the same results and the same cycles, block statistics and FIFO
-// high-water marks, down to the last cycle.
+// scenes (private or shared ROM ports, one port for all lanes up to more than they ask, table
+// ROMs with interpolation, every block sequential or pipelined, FIFO depths 1..4, records from
+// DRAM, object-stationary rays), both must give the same results and the same cycles, block and
+// ROM statistics and FIFO high-water marks, down to the last cycle.
 #include <algorithm>
 #include <random>
 

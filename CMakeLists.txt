@@ -78,7 +78,8 @@ raycross_layer(import KERNEL_FREE
 # The golden model, the exact reference and the error metrics.
 raycross_layer(reference KERNEL_FREE
   SOURCES sc_models/reference/reference.cpp sc_models/reference/exact_reference.cpp
-          sc_models/reference/error_metrics.cpp
+          sc_models/reference/dyadic.cpp sc_models/reference/exact_pair.cpp
+          sc_models/reference/exact_filter.cpp sc_models/reference/error_metrics.cpp
   LINK raycross::input Boost::headers)
 # A camera run's pictures (PNG): shading, depth, objects, and the error against the exact one.
 raycross_layer(picture KERNEL_FREE
@@ -171,6 +172,7 @@ if(RAYCROSS_TESTS)
   raycross_test(import test_embree_oracle system cli)
   target_link_libraries(test_embree_oracle PRIVATE embree)
   raycross_test(reference test_exact_reference unit reference)
+  raycross_test(reference test_exact_filter unit cli)
   raycross_test(picture test_pictures system cli)
   target_link_libraries(test_pictures PRIVATE PNG::PNG)
   raycross_test(reference test_error_metrics unit cli)

@@ -81,9 +81,24 @@ class ExactReference {
   ExactReference(const ExactReference&) = delete;
   ExactReference& operator=(const ExactReference&) = delete;
 
+  // Filtered (exact_filter.h): comparisons decided in double intervals where those can, exact
+  // arithmetic only where they cannot and for the values the result carries.
   ExactCrossing object(std::size_t object, const Ray& ray) const;
   ExactNearestHit trace(const Ray& ray) const;
   std::vector<ExactNearestHit> trace_all() const;
+
+  // The same results, bit for bit, with every comparison in exact arithmetic: the check on the
+  // filter.
+  ExactCrossing object_unfiltered(std::size_t object, const Ray& ray) const;
+  ExactNearestHit trace_unfiltered(const Ray& ray) const;
+
+  // What the filter did so far, over every call on this reference.
+  struct FilterCounts {
+    std::uint64_t pairs = 0;        // ray-object pairs through the filter
+    std::uint64_t fallbacks = 0;    // comparisons the intervals could not decide
+    std::uint64_t exact_faces = 0;  // faces evaluated in exact arithmetic (decisions and values)
+  };
+  FilterCounts filter_counts() const;
 
  private:
   struct Impl;

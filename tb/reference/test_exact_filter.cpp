@@ -1,0 +1,252 @@
+// The exact reference's filter (reference/exact_filter.h): the filtered and the unfiltered
+// evaluation agree bit for bit on every field, on random scenes, on stiff and degenerate ones
+// (rays in face planes, along edges, exact ties, huge and tiny coordinates, the stability
+// catalogue) and on an imported model; the filter falls back to exact arithmetic where its
+// bounds cannot decide, and only there.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli/stability.h"
+#include "common/cli_util.h"
+#include "import/model_import.h"
+#include "reference/exact_reference.h"
+#include "reference/reference.h"
+
+namespace raycross {
+namespace {
+
+std::uint64_t bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+#define EXPECT_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a << " " << (a) << " vs " << (b)
+
+void expect_same(const ExactNearestHit& got, const ExactNearestHit& want, const std::string& at) {
+  SCOPED_TRACE(at);
+  EXPECT_EQ(got.hit, want.hit);
+  EXPECT_EQ(got.object, want.object);
+  EXPECT_EQ(got.face, want.face);
+  EXPECT_BITS(got.t, want.t);
+  EXPECT_BITS(got.t_lo, want.t_lo);
+  EXPECT_EQ(got.hits, want.hits);
+  EXPECT_EQ(got.inside, want.inside);
+  EXPECT_EQ(got.object_tie, want.object_tie);
+  EXPECT_EQ(got.entry_tie, want.entry_tie);
+  EXPECT_BITS(got.margin, want.margin);
+}
+
+void expect_same(const ExactCrossing& got, const ExactCrossing& want, const std::string& at) {
+  SCOPED_TRACE(at);
+  EXPECT_EQ(got.cross, want.cross);
+  EXPECT_EQ(got.inside, want.inside);
+  EXPECT_EQ(got.gin, want.gin);
+  EXPECT_BITS(got.t0, want.t0);
+  EXPECT_BITS(got.t0_lo, want.t0_lo);
+  EXPECT_BITS(got.t_in, want.t_in);
+  EXPECT_BITS(got.t_out, want.t_out);
+  EXPECT_EQ(got.entry_tie, want.entry_tie);
+  EXPECT_BITS(got.margin, want.margin);
+}
+
+// Every ray, and every ray-object pair, through both evaluations; the pairs only up to
+// `max_pairs` (they repeat the rays' work).
+void expect_filter_agrees(const ExactReference& exact, const Scene& s, const std::string& what,
+                          std::size_t max_pairs = 4000) {
+  std::size_t pairs = 0;
+  for (std::size_t r = 0; r < s.rays.size(); ++r) {
+    const std::string at = what + " ray " + std::to_string(r);
+    expect_same(exact.trace(s.rays[r]), exact.trace_unfiltered(s.rays[r]), at);
+    for (std::size_t i = 0; i < s.objects.size() && pairs < max_pairs; ++i, ++pairs)
+      expect_same(exact.object(i, s.rays[r]), exact.object_unfiltered(i, s.rays[r]),
+                  at + " object " + std::to_string(i));
+    if (::testing::Test::HasFailure()) return;  // one ray's report is enough
+  }
+}
+
+// Both references: the ROM's sin/cos taken exactly, and high-precision ones.
+void expect_filter_agrees(const Scene& s, const std::string& what) {
+  expect_filter_agrees(ExactReference(s, rom_lookups(s, SinCosRom{RomConfig{}})), s,
+                       what + " (ROM sin/cos)");
+  expect_filter_agrees(ExactReference(s), s, what + " (exact sin/cos)");
+}
+
+Face face(glm::dvec3 n, glm::dvec3 p0) {
+  Face f;
+  f.normal = n;
+  f.p0 = p0;
+  f.d = plane_offset(n, p0);
+  return f;
+}
+
+// An axis-aligned box [-a, a]^3 (faces +z, -z, +x, -x, +y, -y) scaled by `scale`.
+Prototype box(double a) {
+  Prototype p;
+  p.name = "box";
+  p.faces = {face({0, 0, 1}, {0, 0, a}),  face({0, 0, -1}, {0, 0, -a}),
+             face({1, 0, 0}, {a, 0, 0}),  face({-1, 0, 0}, {-a, 0, 0}),
+             face({0, 1, 0}, {0, a, 0}),  face({0, -1, 0}, {0, -a, 0})};
+  return p;
+}
+
+// A convex polyhedron: planes tangent to a sphere of radius `r` at random points, and a box
+// around it so that it is bounded.
+Prototype random_polyhedron(std::mt19937_64& rng, double r, int planes) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Prototype p = box(1.5 * r);
+  p.name = "poly";
+  for (int k = 0; k < planes; ++k) {
+    glm::dvec3 n{g(rng), g(rng), g(rng)};
+    n /= std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    p.faces.push_back(face(n, n * r));
+  }
+  return p;
+}
+
+// Random objects and rays aimed near them, all coordinates times `scale`.
+Scene random_scene(std::uint64_t seed, double scale, int objects, int rays) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(-180, 180), pos(-4, 4), far(-15, 15);
+  Scene s;
+  s.prototypes.push_back(random_polyhedron(rng, scale, 10));
+  s.prototypes.push_back(random_polyhedron(rng, 0.5 * scale, 20));
+  s.prototypes.push_back(box(scale));
+  for (int i = 0; i < objects; ++i) {
+    Object o;
+    o.prototype = static_cast<std::uint32_t>(i % 3);
+    o.position = glm::dvec3{pos(rng), pos(rng), pos(rng)} * scale;
+    o.angles_deg = {angle(rng), angle(rng), angle(rng)};
+    s.objects.push_back(o);
+  }
+  for (int k = 0; k < rays; ++k) {
+    Ray r;
+    r.origin = glm::dvec3{far(rng), far(rng), far(rng)} * scale;
+    const Object& target = s.objects[static_cast<std::size_t>(k) % s.objects.size()];
+    r.direction = target.position + glm::dvec3{pos(rng), pos(rng), pos(rng)} * (0.2 * scale) -
+                  r.origin;
+    if (k % 5 == 0) r.origin = target.position;  // some rays start inside
+    s.rays.push_back(r);
+  }
+  return s;
+}
+
+TEST(ExactFilter, AgreesWithTheUnfilteredEvaluationOnRandomScenes) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    expect_filter_agrees(random_scene(seed, 1.0, 12, 30), "seed " + std::to_string(seed));
+}
+
+TEST(ExactFilter, AgreesOnHugeAndTinyCoordinates) {
+  // 1e150: products of coordinates still fit; 1e300: they overflow the doubles, which the
+  // filter must notice and leave to exact arithmetic. 1e-300: subnormal products.
+  for (double scale : {1e150, 1e300, 1e-150, 1e-300})
+    expect_filter_agrees(random_scene(7, scale, 6, 15), "scale " + std::to_string(scale));
+}
+
+// Unrotated boxes on an integer grid and rays with small integer coordinates: exact ties
+// between objects (shared faces), between faces (edges, vertices), rays in face planes and
+// along edges, t_in = t_out (grazing), origins on faces.
+TEST(ExactFilter, AgreesOnExactTiesAndRaysInFacePlanes) {
+  Scene s;
+  s.prototypes.push_back(box(1.0));
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y) {
+      Object o;
+      o.position = {2.0 * x, 2.0 * y, 0.0};
+      o.angles_deg = {90.0 * ((x + y + 2) % 4), 0.0, 180.0 * (x & 1)};
+      s.objects.push_back(o);
+    }
+  for (int ox = -5; ox <= 5; ox += 2)
+    for (int oy = -3; oy <= 3; ++oy)
+      for (const glm::dvec3& dir :
+           {glm::dvec3{1, 0, 0}, glm::dvec3{1, 1, 0}, glm::dvec3{1, 1, 1}, glm::dvec3{0, 1, 0},
+            glm::dvec3{2, 1, -1}, glm::dvec3{1, 0, -1}})
+        s.rays.push_back(Ray{{ox, oy, 1.0}, dir});  // z = 1: the boxes' top plane
+  for (int k = -2; k <= 2; ++k) s.rays.push_back(Ray{{-6, 1.0 * k, 0.5}, {1, 0, 0}});
+  expect_filter_agrees(s, "grid");
+}
+
+TEST(ExactFilter, AgreesOnTheStabilityCatalogue) {
+  const std::vector<StabilityCase> cases =
+      load_stability_catalogue(tb::source_path("scenes/stiff/cases.yaml"));
+  ASSERT_FALSE(cases.empty());
+  for (const StabilityCase& c : cases) {
+    const Scene s = load_scene(c.scene_file);
+    const SinCosRom rom(c.rom ? *c.rom : RomConfig{});
+    expect_filter_agrees(ExactReference(s, rom_lookups(s, rom)), s, c.name + " (ROM sin/cos)");
+    expect_filter_agrees(ExactReference(s), s, c.name + " (exact sin/cos)");
+  }
+}
+
+TEST(ExactFilter, AgreesOnAnImportedModel) {
+  // The convex hulls of glTF's 2CylinderEngine parts (docs/import.md), a 10 x 10 camera: the
+  // unfiltered evaluation takes about a second here.
+  const std::string model =
+      "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not installed";
+  ImportOptions options;
+  options.model_path = model;
+  options.camera_width = options.camera_height = 10;
+  // Through the scene file, as `raycross import` writes it and `raycross run` reads it.
+  const Scene s = load_scene_text(scene_yaml(import_model(options).scene, ""), "engine.yaml");
+  ASSERT_GT(s.objects.size(), 10u);
+  const ExactReference exact(s, rom_lookups(s, SinCosRom{RomConfig{}}));
+  expect_filter_agrees(exact, s, "2CylinderEngine", 200);
+  const ExactReference::FilterCounts n = exact.filter_counts();
+  // Most pairs are settled in doubles: exact faces are a small part of the faces.
+  EXPECT_LT(n.fallbacks, n.pairs / 10);
+}
+
+TEST(ExactFilter, DecidesAGenericCaseWithoutFallingBack) {
+  // A rotated box, rays from outside in general directions: no bound is close to a decision.
+  Scene s;
+  s.prototypes.push_back(box(1.0));
+  s.objects.push_back(Object{0, {0.25, 0.5, 0.3}, {33.0, -21.0, 12.0}});
+  s.objects.push_back(Object{0, {4.0, 1.0, 0.5}, {-71.0, 40.0, 5.0}});
+  s.rays.push_back(Ray{{-10.0, 0.3, 0.2}, {1.0, 0.02, 0.01}});  // hits object 0
+  s.rays.push_back(Ray{{-10.0, 7.0, 3.0}, {1.0, 0.05, -0.3}});  // misses both
+  const ExactReference exact(s, rom_lookups(s, SinCosRom{RomConfig{}}));
+  const ExactNearestHit hit = exact.trace(s.rays[0]);
+  const ExactNearestHit miss = exact.trace(s.rays[1]);
+  EXPECT_TRUE(hit.hit);
+  EXPECT_FALSE(miss.hit);
+  const ExactReference::FilterCounts n = exact.filter_counts();
+  EXPECT_EQ(n.pairs, 4u);
+  EXPECT_EQ(n.fallbacks, 0u);
+  // The exact work left: the values the results carry (the hit's t0 and the margins), a few
+  // faces, not every face of every pair.
+  EXPECT_GT(n.exact_faces, 0u);
+  EXPECT_LE(n.exact_faces, 6u);
+  expect_same(hit, exact.trace_unfiltered(s.rays[0]), "hit");
+  expect_same(miss, exact.trace_unfiltered(s.rays[1]), "miss");
+}
+
+TEST(ExactFilter, FallsBackWhereTheBoundsCannotDecide) {
+  // An unrotated box and a ray along x: four faces have div exactly 0, which no interval
+  // around a double can tell from a tiny div of either sign. Two boxes that share a face and
+  // a ray through both: their t's overlap in every bound (an exact tie needs the exact test).
+  Scene s;
+  s.prototypes.push_back(box(1.0));
+  s.objects.push_back(Object{0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}});
+  s.objects.push_back(Object{0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}});
+  s.rays.push_back(Ray{{-5.0, 0.5, 0.25}, {1.0, 0.0, 0.0}});
+  const ExactReference exact(s, rom_lookups(s, SinCosRom{RomConfig{}}));
+  const ExactNearestHit e = exact.trace(s.rays[0]);
+  EXPECT_TRUE(e.hit);
+  EXPECT_EQ(e.object, 0);
+  EXPECT_TRUE(e.object_tie);  // found by the exact comparison
+  EXPECT_EQ(e.face, 3);       // the -x face
+  const ExactReference::FilterCounts n = exact.filter_counts();
+  EXPECT_GE(n.fallbacks, 2u * 4u + 1u);  // 4 parallel faces per object, the object tie
+  expect_same(e, exact.trace_unfiltered(s.rays[0]), "tie");
+}
+
+}  // namespace
+}  // namespace raycross

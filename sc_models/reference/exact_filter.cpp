@@ -12,6 +12,7 @@ namespace raycross {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Bounds on a double, or on the double an exact computation rounds to: correctly rounded
 // operations are monotone, so the same operation on the bounds' endpoints bounds its result.
@@ -45,19 +46,48 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-// An entering or leaving face: its t's bounds, and its exact t when already computed.
+enum class FaceKind : std::uint8_t { undecided, entering, leaving, parallel };
+
+// A face in the filter: its kind, bounds on its t (entering or leaving), its exact t when
+// computed.
 struct FaceBound {
-  int face;
+  FaceKind kind;
   Bounds t;
   int exact;  // index into Pair::face_ts, -1 when not computed
 };
+
+// t = -dev / div from dev within e_dev and div within e_div of the exact values (exact dev_x,
+// div_x): undecided unless |div| > 2 e_div (then the sign is certain and div_x is at least half
+// of div). With t_m = -dev / div, |t_x - t_m| <= (e_dev + |t_m| e_div) / (|div| - e_div), and
+// t_c = fl(t_m) is within u |t_c| (1 + 2u) + eta of t_m (eta: the subnormal step); the bound
+// is computed in doubles, scaled by 1 + 2^-45 for its own roundings, widened by 2^-50 |t_c|
+// for the rounding of t_c +- R and by 16 eta. A non-finite t_c or R is left undecided with
+// NaN bounds, for the caller to take through Boost.Interval.
+inline FaceBound quotient_bounds(double dev, double e_dev, double div, double e_div) {
+  const double eta = std::numeric_limits<double>::denorm_min();
+  const double a = std::fabs(div);
+  const bool decided = a > 2.0 * e_div;
+  const double t = -dev / div;
+  const double at = std::fabs(t);
+  const double r = ((e_dev + at * e_div * (1.0 + 0x1p-50)) / (a - e_div) + at * 0x1p-52) *
+                       (1.0 + 0x1p-45) +
+                   at * 0x1p-50 + 16.0 * eta;
+  const bool finite = std::isfinite(t) && std::isfinite(r);
+  const FaceKind kind = !decided    ? FaceKind::undecided
+                        : !finite   ? FaceKind::undecided
+                        : div < 0.0 ? FaceKind::entering
+                                    : FaceKind::leaving;
+  const Bounds b = !decided ? Bounds{kInf, kInf} : !finite ? Bounds{kNaN, kNaN}
+                                                           : Bounds{t - r, t + r};
+  return {kind, b, -1};
+}
 
 }  // namespace
 
 struct ExactFilter::RayState {
   const Ray& ray;
   std::optional<std::array<Dy, 6>> exact;  // origin and direction, converted on first use
-  std::vector<FaceBound> entering, leaving;  // scratch, reused across objects
+  std::vector<FaceBound> faces;  // scratch, reused across objects
 
   explicit RayState(const Ray& r) : ray(r) {}
   const Dy* origin() {
@@ -102,13 +132,24 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
   }
   for (const std::vector<FaceData>& faces : exact.prototypes) {
     std::vector<FilterFace> out;
+    bool ball = true;
     for (const FaceData& face : faces) {
       FilterFace f;
       for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
       f.d = enclose(face.d);
+      const double lo = f.d.lower(), hi = f.d.upper();
+      f.d_centre = lo == hi ? lo : lo + (hi - lo) / 2;
+      const double r = lo == hi ? 0.0 : next_up(std::max(hi - f.d_centre, f.d_centre - lo));
+      f.d_bound = std::fabs(f.d_centre) * kBallGamma + r;
+      ball = ball && in_ball_range(f.d_centre) && r <= kBallRangeHi && finite(f.d);
+      for (int k = 0; k < 3; ++k) {
+        f.an[k] = std::fabs(f.n[k]);
+        ball = ball && in_ball_range(f.n[k]);
+      }
       out.push_back(f);
     }
     m_prototypes.push_back(std::move(out));
+    m_ball_range.push_back(ball);
   }
 }
 
@@ -150,13 +191,14 @@ const PairResult& ExactFilter::complete(Pair& pair, RayState& ray) const {
   return *pair.result;
 }
 
-// The face loop on intervals: each face's div sign, then the entering face with the largest t
-// and the leaving face with the smallest, exact only for faces whose bounds overlap.
+// The face loop on bounds: each face's div sign and t, then the entering face with the
+// largest t and the leaving face with the smallest, exact only for faces whose bounds overlap.
 void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   const FilterObject& fo = m_objects[pair.object];
   const ObjectData& obj = m_exact.objects[pair.object];
   const std::vector<FilterFace>& faces = m_prototypes[obj.prototype];
   const std::vector<FaceData>& exact_faces = m_exact.prototypes[obj.prototype];
+  const std::size_t n = faces.size();
   const Ray& r = ray.ray;
   const Interval w[3] = {Interval(r.origin.x) - fo.p[0], Interval(r.origin.y) - fo.p[1],
                          Interval(r.origin.z) - fo.p[2]};
@@ -166,113 +208,147 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     v[k] = fo.d[k][0] * r.direction.x + fo.d[k][1] * r.direction.y + fo.d[k][2] * r.direction.z;
   }
   FaceScan& s = pair.scan;
-  ray.entering.clear();
-  ray.leaving.clear();
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    const FilterFace& face = faces[f];
-    const Interval dev = face.n[0] * o[0] + face.n[1] * o[1] + face.n[2] * o[2] + face.d;
-    const Interval div = face.n[0] * v[0] + face.n[1] * v[1] + face.n[2] * v[2];
-    if (!finite(dev) || !finite(div)) {  // beyond the doubles: the whole object exactly
-      ++m_fallbacks;
-      m_exact_faces += faces.size();
-      pair.scan = scan_faces(exact_faces, frame(pair, ray));
-      pair.in_exact = pair.out_exact = true;
-      pair.result = finish_crossing(pair.scan);
-      return;
+  std::vector<FaceBound>& fb = ray.faces;
+  fb.resize(n);
+  const BallVector bo = ball_vector(o), bv = ball_vector(v);
+  if (bo.in_range && bv.in_range && m_ball_range[obj.prototype]) {
+    // The fast bounds (filter_interval.h), without branches on the data.
+    for (std::size_t f = 0; f < n; ++f) {
+      const FilterFace& face = faces[f];
+      const double div = face.n[0] * bv.c[0] + face.n[1] * bv.c[1] + face.n[2] * bv.c[2];
+      const double e_div =
+          safe_bound(face.an[0] * bv.a[0] + face.an[1] * bv.a[1] + face.an[2] * bv.a[2]);
+      const double dev =
+          face.n[0] * bo.c[0] + face.n[1] * bo.c[1] + face.n[2] * bo.c[2] + face.d_centre;
+      const double e_dev = safe_bound(face.an[0] * bo.a[0] + face.an[1] * bo.a[1] +
+                                      face.an[2] * bo.a[2] + face.d_bound);
+      fb[f] = quotient_bounds(dev, e_dev, div, e_div);
     }
-    const int fi = static_cast<int>(f);
-    if (div.lower() > 0.0) {
-      ray.leaving.push_back({fi, bounds(-dev / div), -1});
-    } else if (div.upper() < 0.0) {
-      ray.entering.push_back({fi, bounds(-dev / div), -1});
-    } else {
-      // div's sign undecided: this face exactly.
-      ++m_fallbacks;
-      ++m_exact_faces;
-      const ExactFrame& fr = frame(pair, ray);
-      const FaceTerms terms = face_terms(exact_faces[f], fr);
-      if (sign(terms.div) == 0) {
-        const double g = parallel_margin(exact_faces[f], fr, terms.dev);
-        if (sign(terms.dev) > 0) {
-          s.rejected = true;
-          s.parallel_fail = std::max(s.parallel_fail, g);
-        } else {
-          s.parallel_ok = std::min(s.parallel_ok, g);
-        }
-        continue;
+    for (std::size_t f = 0; f < n; ++f) {
+      if (fb[f].kind != FaceKind::undecided || fb[f].t.lo == fb[f].t.lo) continue;
+      // Decided but beyond the fast t bound's range: Boost.Interval's division.
+      const FilterFace& face = faces[f];
+      const double dev =
+          face.n[0] * bo.c[0] + face.n[1] * bo.c[1] + face.n[2] * bo.c[2] + face.d_centre;
+      const double e_dev = safe_bound(face.an[0] * bo.a[0] + face.an[1] * bo.a[1] +
+                                      face.an[2] * bo.a[2] + face.d_bound);
+      const double div = face.n[0] * bv.c[0] + face.n[1] * bv.c[1] + face.n[2] * bv.c[2];
+      const double e_div =
+          safe_bound(face.an[0] * bv.a[0] + face.an[1] * bv.a[1] + face.an[2] * bv.a[2]);
+      const Interval dev_i(next_down(dev - e_dev), next_up(dev + e_dev));
+      const Interval div_i(next_down(div - e_div), next_up(div + e_div));
+      fb[f] = {div > 0.0 ? FaceKind::leaving : FaceKind::entering, bounds(-dev_i / div_i), -1};
+    }
+  } else {
+    for (std::size_t f = 0; f < n; ++f) {
+      const FilterFace& face = faces[f];
+      const Interval dev = face.n[0] * o[0] + face.n[1] * o[1] + face.n[2] * o[2] + face.d;
+      const Interval div = face.n[0] * v[0] + face.n[1] * v[1] + face.n[2] * v[2];
+      if (!finite(dev) || !finite(div)) {  // beyond the doubles: the whole object exactly
+        ++m_fallbacks;
+        m_exact_faces += n;
+        pair.scan = scan_faces(exact_faces, frame(pair, ray));
+        pair.in_exact = pair.out_exact = true;
+        pair.result = finish_crossing(pair.scan);
+        return;
       }
-      pair.face_ts.push_back(face_t(terms));
-      const FaceBound b{fi, enclose(pair.face_ts.back()), static_cast<int>(pair.face_ts.size()) - 1};
-      (sign(terms.div) < 0 ? ray.entering : ray.leaving).push_back(b);
+      if (div.lower() > 0.0) {
+        fb[f] = {FaceKind::leaving, bounds(-dev / div), -1};
+      } else if (div.upper() < 0.0) {
+        fb[f] = {FaceKind::entering, bounds(-dev / div), -1};
+      } else {
+        fb[f] = {FaceKind::undecided, {kNaN, kNaN}, -1};
+      }
     }
   }
-  auto exact_t = [&](const FaceBound& b) {
-    return b.exact >= 0 ? pair.face_ts[static_cast<std::size_t>(b.exact)]
-                        : exact_face_t(pair, ray, b.face);
+  // Faces whose div sign is undecided, exactly.
+  for (std::size_t f = 0; f < n; ++f) {
+    if (fb[f].kind != FaceKind::undecided) continue;
+    ++m_fallbacks;
+    ++m_exact_faces;
+    const ExactFrame& fr = frame(pair, ray);
+    const FaceTerms terms = face_terms(exact_faces[f], fr);
+    if (sign(terms.div) == 0) {
+      fb[f].kind = FaceKind::parallel;
+      const double g = parallel_margin(exact_faces[f], fr, terms.dev);
+      if (sign(terms.dev) > 0) {
+        s.rejected = true;
+        s.parallel_fail = std::max(s.parallel_fail, g);
+      } else {
+        s.parallel_ok = std::min(s.parallel_ok, g);
+      }
+      continue;
+    }
+    pair.face_ts.push_back(face_t(terms));
+    fb[f] = {sign(terms.div) < 0 ? FaceKind::entering : FaceKind::leaving,
+             enclose(pair.face_ts.back()), static_cast<int>(pair.face_ts.size()) - 1};
+  }
+  // The largest entering t is among the faces whose upper bound reaches the largest lower
+  // bound, and so is any face that ties with it; likewise the smallest leaving t.
+  double in_lo = -kInf, out_hi = kInf;
+  for (std::size_t f = 0; f < n; ++f) {
+    in_lo = std::max(in_lo, fb[f].kind == FaceKind::entering ? fb[f].t.lo : -kInf);
+    out_hi = std::min(out_hi, fb[f].kind == FaceKind::leaving ? fb[f].t.hi : kInf);
+    s.has_in = s.has_in || fb[f].kind == FaceKind::entering;
+    s.has_out = s.has_out || fb[f].kind == FaceKind::leaving;
+  }
+  std::size_t in_candidates = 0, out_candidates = 0;
+  for (std::size_t f = 0; f < n; ++f) {
+    if (fb[f].kind == FaceKind::entering && fb[f].t.hi >= in_lo) {
+      ++in_candidates;
+      s.gin = static_cast<int>(f);
+    } else if (fb[f].kind == FaceKind::leaving && fb[f].t.lo <= out_hi) {
+      ++out_candidates;
+      pair.gout = static_cast<int>(f);
+    }
+  }
+  auto exact_t = [&](std::size_t f) {
+    return fb[f].exact >= 0 ? pair.face_ts[static_cast<std::size_t>(fb[f].exact)]
+                            : exact_face_t(pair, ray, static_cast<int>(f));
   };
-  if (!ray.entering.empty()) {
-    s.has_in = true;
-    double lo = -kInf;
-    for (const FaceBound& b : ray.entering) lo = std::max(lo, b.t.lo);
-    // The largest t is among the faces whose upper bound reaches the largest lower bound; so
-    // is any face that ties with it.
-    std::size_t candidates = 0;
-    const FaceBound* only = nullptr;
-    for (const FaceBound& b : ray.entering)
-      if (b.t.hi >= lo) ++candidates, only = &b;
-    if (candidates == 1) {
-      s.gin = only->face;
-      pair.t_in = only->t;
-      if (only->exact >= 0) s.t_in = pair.face_ts[static_cast<std::size_t>(only->exact)];
-      pair.in_exact = only->exact >= 0;
-    } else {
-      ++m_fallbacks;
-      bool first = true;
-      for (const FaceBound& b : ray.entering) {
-        if (b.t.hi < lo) continue;
-        Frac t = exact_t(b);
-        const int c = first ? 1 : compare(t, s.t_in);
-        first = false;
-        if (c > 0) {  // as scan_faces: the first face in order keeps a tie
-          s.t_in = std::move(t);
-          s.gin = b.face;
-          s.tie = false;
-        } else if (c == 0) {
-          s.tie = true;
-        }
+  if (in_candidates == 1) {
+    const FaceBound& b = fb[static_cast<std::size_t>(s.gin)];
+    pair.t_in = b.t;
+    if (b.exact >= 0) s.t_in = pair.face_ts[static_cast<std::size_t>(b.exact)];
+    pair.in_exact = b.exact >= 0;
+  } else if (in_candidates > 1) {
+    ++m_fallbacks;
+    bool first = true;
+    for (std::size_t f = 0; f < n; ++f) {
+      if (fb[f].kind != FaceKind::entering || fb[f].t.hi < in_lo) continue;
+      Frac t = exact_t(f);
+      const int c = first ? 1 : compare(t, s.t_in);
+      first = false;
+      if (c > 0) {  // as scan_faces: the first face in order keeps a tie
+        s.t_in = std::move(t);
+        s.gin = static_cast<int>(f);
+        s.tie = false;
+      } else if (c == 0) {
+        s.tie = true;
       }
-      pair.in_exact = true;
-      pair.t_in = enclose(s.t_in);
     }
+    pair.in_exact = true;
+    pair.t_in = enclose(s.t_in);
   }
-  if (!ray.leaving.empty()) {
-    s.has_out = true;
-    double hi = kInf;
-    for (const FaceBound& b : ray.leaving) hi = std::min(hi, b.t.hi);
-    std::size_t candidates = 0;
-    const FaceBound* only = nullptr;
-    for (const FaceBound& b : ray.leaving)
-      if (b.t.lo <= hi) ++candidates, only = &b;
-    if (candidates == 1) {
-      pair.gout = only->face;
-      pair.t_out = only->t;
-      if (only->exact >= 0) s.t_out = pair.face_ts[static_cast<std::size_t>(only->exact)];
-      pair.out_exact = only->exact >= 0;
-    } else {
-      ++m_fallbacks;
-      bool first = true;
-      for (const FaceBound& b : ray.leaving) {
-        if (b.t.lo > hi) continue;
-        Frac t = exact_t(b);
-        if (first || compare(t, s.t_out) < 0) {
-          s.t_out = std::move(t);
-          pair.gout = b.face;
-        }
-        first = false;
+  if (out_candidates == 1) {
+    const FaceBound& b = fb[static_cast<std::size_t>(pair.gout)];
+    pair.t_out = b.t;
+    if (b.exact >= 0) s.t_out = pair.face_ts[static_cast<std::size_t>(b.exact)];
+    pair.out_exact = b.exact >= 0;
+  } else if (out_candidates > 1) {
+    ++m_fallbacks;
+    bool first = true;
+    for (std::size_t f = 0; f < n; ++f) {
+      if (fb[f].kind != FaceKind::leaving || fb[f].t.lo > out_hi) continue;
+      Frac t = exact_t(f);
+      if (first || compare(t, s.t_out) < 0) {
+        s.t_out = std::move(t);
+        pair.gout = static_cast<int>(f);
       }
-      pair.out_exact = true;
-      pair.t_out = enclose(s.t_out);
+      first = false;
     }
+    pair.out_exact = true;
+    pair.t_out = enclose(s.t_out);
   }
 }
 

@@ -33,8 +33,9 @@ class ExactFilter {
     double p[3];
   };
   struct FilterFace {
-    double n[3];
+    double n[3], an[3];  // the normal (exact) and |n|
     Interval d;
+    double d_centre, d_bound;  // d's centre, and gamma |centre| + its radius
   };
   struct RayState;
   struct Pair;
@@ -51,6 +52,7 @@ class ExactFilter {
   const ExactScene& m_exact;
   std::vector<FilterObject> m_objects;
   std::vector<std::vector<FilterFace>> m_prototypes;
+  std::vector<bool> m_ball_range;  // per prototype: its planes fit the fast bound's range
   mutable std::atomic<std::uint64_t> m_pairs{0}, m_fallbacks{0}, m_exact_faces{0};
 };
 

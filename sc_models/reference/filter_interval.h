@@ -61,3 +61,51 @@ using Interval = boost::numeric::interval<
                 OutwardRounding, boost::numeric::interval_lib::checking_base<double>>>;
 
 }  // namespace raycross
+
+namespace raycross {
+
+// CR's per-face dot products with a forward error bound, where the per-face cost is: a plain
+// double evaluation and a bound on its distance from the exact value, with no rounding
+// switches and no branches. For n . c + d summed in that order (four terms), the rounding
+// error is at most gamma_4 (|n| . |c| + |d|), gamma_4 = 4u / (1 - 4u) < 5u (Higham, Accuracy
+// and Stability of Numerical Algorithms, 3.1), provided no product underflows or overflows;
+// the values' own uncertainty (c within r of the exact vector, d within r_d) adds
+// |n| . r + r_d. The bound itself is computed in doubles and then scaled by 1 + 2^-45 (far
+// more than its few roundings lose) plus a few subnormal steps (products of a radius that
+// underflow). Valid only when every nonzero magnitude is within kBallRange (see in_ball_range):
+// products then stay between 2^-851 and 2^800.
+constexpr double kBallGamma = 5.0 * 0x1p-53;
+constexpr double kBallRangeLo = 0x1p-400, kBallRangeHi = 0x1p400;
+
+inline bool in_ball_range(double x) {
+  const double a = std::fabs(x);
+  return a == 0.0 || (a >= kBallRangeLo && a <= kBallRangeHi);
+}
+
+inline double safe_bound(double e) {
+  return e * (1.0 + 0x1p-45) + 8.0 * std::numeric_limits<double>::denorm_min();
+}
+
+// A vector known to within a radius: centre c, |exact - c| <= r componentwise; a = gamma |c| + r
+// is what a face's bound needs of it.
+struct BallVector {
+  double c[3], a[3];
+  bool in_range = true;
+};
+
+// From intervals: the midpoint and a radius rounded up.
+inline BallVector ball_vector(const Interval v[3]) {
+  BallVector b;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = v[k].lower(), hi = v[k].upper();
+    const double c = lo == hi ? lo : lo + (hi - lo) / 2;  // within [lo, hi]: no overflow
+    const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+    b.c[k] = c;
+    b.a[k] = std::fabs(c) * kBallGamma + r;
+    b.in_range = b.in_range && in_ball_range(c) && r <= kBallRangeHi && std::isfinite(lo) &&
+                 std::isfinite(hi);
+  }
+  return b;
+}
+
+}  // namespace raycross

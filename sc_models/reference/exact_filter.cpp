@@ -24,8 +24,6 @@ struct Bounds {
   bool finite() const { return std::isfinite(lo) && std::isfinite(hi); }
 };
 
-Bounds bounds(const Interval& x) { return {x.lower(), x.upper()}; }
-
 Bounds abs_bounds(const Bounds& b) {
   if (b.lo >= 0.0) return b;
   if (b.hi <= 0.0) return {-b.hi, -b.lo};
@@ -46,40 +44,55 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-enum class FaceKind : std::uint8_t { undecided, entering, leaving, parallel };
+// A face's side in the filter, as a double so that the fast loop vectorizes.
+constexpr double kEntering = -1.0, kLeaving = 1.0, kUndecided = 0.0, kOutOfRange = 2.0,
+                 kParallel = 3.0;
 
-// A face in the filter: its kind, bounds on its t (entering or leaving), its exact t when
-// computed.
-struct FaceBound {
-  FaceKind kind;
-  Bounds t;
-  int exact;  // index into Pair::face_ts, -1 when not computed
-};
-
-// t = -dev / div from dev within e_dev and div within e_div of the exact values (exact dev_x,
-// div_x): undecided unless |div| > 2 e_div (then the sign is certain and div_x is at least half
-// of div). With t_m = -dev / div, |t_x - t_m| <= (e_dev + |t_m| e_div) / (|div| - e_div), and
-// t_c = fl(t_m) is within u |t_c| (1 + 2u) + eta of t_m (eta: the subnormal step); the bound
-// is computed in doubles, scaled by 1 + 2^-45 for its own roundings, widened by 2^-50 |t_c|
-// for the rounding of t_c +- R and by 16 eta. A non-finite t_c or R is left undecided with
-// NaN bounds, for the caller to take through Boost.Interval.
-inline FaceBound quotient_bounds(double dev, double e_dev, double div, double e_div) {
+// Per face of a prototype, from the ray in the object's coordinates: each face's side and
+// bounds on its t, in a loop of its own (and so vectorized). t = -dev / div from dev within
+// e_dev and div within e_div of the exact dev_x and div_x: decided when |div| > 2 e_div (the
+// sign is then certain and |div_x| > |div| / 2). With t_m = -dev / div, |t_x - t_m| <= (e_dev + |t_m|
+// e_div) / (|div| - e_div), and t_c = fl(t_m) is within u |t_c| (1 + 2u) + eta of t_m (eta
+// the subnormal step); the bound r is computed in doubles, scaled by 1 + 2^-45 for its own
+// roundings, widened by 2^-50 |t_c| for the rounding of t_c -+ r and by 16 eta. A t_c or r
+// beyond the doubles goes through Boost.Interval below.
+void fast_face_bounds(std::size_t n, const ExactFilter::FaceArrays& fa, const BallVector& bo,
+                      const BallVector& bv, double* __restrict lo_out, double* __restrict hi_out,
+                      double* __restrict side_out) {
   const double eta = std::numeric_limits<double>::denorm_min();
-  const double a = std::fabs(div);
-  const bool decided = a > 2.0 * e_div;
-  const double t = -dev / div;
-  const double at = std::fabs(t);
-  const double r = ((e_dev + at * e_div * (1.0 + 0x1p-50)) / (a - e_div) + at * 0x1p-52) *
-                       (1.0 + 0x1p-45) +
-                   at * 0x1p-50 + 16.0 * eta;
-  const bool finite = std::isfinite(t) && std::isfinite(r);
-  const FaceKind kind = !decided    ? FaceKind::undecided
-                        : !finite   ? FaceKind::undecided
-                        : div < 0.0 ? FaceKind::entering
-                                    : FaceKind::leaving;
-  const Bounds b = !decided ? Bounds{kInf, kInf} : !finite ? Bounds{kNaN, kNaN}
-                                                           : Bounds{t - r, t + r};
-  return {kind, b, -1};
+  const double max = std::numeric_limits<double>::max();
+  // Locals and restrict pointers: nothing the loop writes can alias what it reads.
+  const double oc0 = bo.c[0], oc1 = bo.c[1], oc2 = bo.c[2], oa0 = bo.a[0], oa1 = bo.a[1],
+               oa2 = bo.a[2], vc0 = bv.c[0], vc1 = bv.c[1], vc2 = bv.c[2], va0 = bv.a[0],
+               va1 = bv.a[1], va2 = bv.a[2];
+  const double* __restrict nx = fa.nx.data();
+  const double* __restrict ny = fa.ny.data();
+  const double* __restrict nz = fa.nz.data();
+  const double* __restrict ax = fa.ax.data();
+  const double* __restrict ay = fa.ay.data();
+  const double* __restrict az = fa.az.data();
+  const double* __restrict dc = fa.dc.data();
+  const double* __restrict db = fa.db.data();
+  for (std::size_t f = 0; f < n; ++f) {
+    const double div = nx[f] * vc0 + ny[f] * vc1 + nz[f] * vc2;
+    const double e_div = safe_bound(ax[f] * va0 + ay[f] * va1 + az[f] * va2);
+    const double dev = nx[f] * oc0 + ny[f] * oc1 + nz[f] * oc2 + dc[f];
+    const double e_dev = safe_bound(ax[f] * oa0 + ay[f] * oa1 + az[f] * oa2 + db[f]);
+    const double a = std::fabs(div);
+    const double t = -dev / div;
+    const double at = std::fabs(t);
+    const double r = ((e_dev + at * e_div * (1.0 + 0x1p-50)) / (a - e_div) + at * 0x1p-52) *
+                         (1.0 + 0x1p-45) +
+                     at * 0x1p-50 + 16.0 * eta;
+    // No && or nested choices: the loop stays free of branches.
+    const bool decided = a > 2.0 * e_div;
+    const bool finite = (at <= max) & (r <= max);  // false for NaN
+    const double s = div < 0.0 ? kEntering : kLeaving;
+    const double known = finite ? s : kOutOfRange;
+    lo_out[f] = t - r;
+    hi_out[f] = t + r;
+    side_out[f] = decided ? known : kUndecided;
+  }
 }
 
 }  // namespace
@@ -87,7 +100,10 @@ inline FaceBound quotient_bounds(double dev, double e_dev, double div, double e_
 struct ExactFilter::RayState {
   const Ray& ray;
   std::optional<std::array<Dy, 6>> exact;  // origin and direction, converted on first use
-  std::vector<FaceBound> faces;  // scratch, reused across objects
+  // Per face of the current object (scratch, reused across objects): its side, bounds on
+  // its t when entering or leaving, the index of its exact t in Pair::face_ts or -1.
+  std::vector<double> side, lo, hi;
+  std::vector<int> exact_t;
 
   explicit RayState(const Ray& r) : ray(r) {}
   const Dy* origin() {
@@ -132,24 +148,28 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
   }
   for (const std::vector<FaceData>& faces : exact.prototypes) {
     std::vector<FilterFace> out;
-    bool ball = true;
+    FaceArrays a;
     for (const FaceData& face : faces) {
       FilterFace f;
       for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
       f.d = enclose(face.d);
       const double lo = f.d.lower(), hi = f.d.upper();
-      f.d_centre = lo == hi ? lo : lo + (hi - lo) / 2;
-      const double r = lo == hi ? 0.0 : next_up(std::max(hi - f.d_centre, f.d_centre - lo));
-      f.d_bound = std::fabs(f.d_centre) * kBallGamma + r;
-      ball = ball && in_ball_range(f.d_centre) && r <= kBallRangeHi && finite(f.d);
-      for (int k = 0; k < 3; ++k) {
-        f.an[k] = std::fabs(f.n[k]);
-        ball = ball && in_ball_range(f.n[k]);
-      }
+      const double c = lo == hi ? lo : lo + (hi - lo) / 2;
+      const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+      a.in_range = a.in_range && in_ball_range(c) && r <= kBallRangeHi && finite(f.d) &&
+                   in_ball_range(f.n[0]) && in_ball_range(f.n[1]) && in_ball_range(f.n[2]);
+      a.nx.push_back(f.n[0]);
+      a.ny.push_back(f.n[1]);
+      a.nz.push_back(f.n[2]);
+      a.ax.push_back(std::fabs(f.n[0]));
+      a.ay.push_back(std::fabs(f.n[1]));
+      a.az.push_back(std::fabs(f.n[2]));
+      a.dc.push_back(c);
+      a.db.push_back(std::fabs(c) * kBallGamma + r);
       out.push_back(f);
     }
     m_prototypes.push_back(std::move(out));
-    m_ball_range.push_back(ball);
+    m_face_arrays.push_back(std::move(a));
   }
 }
 
@@ -208,36 +228,29 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     v[k] = fo.d[k][0] * r.direction.x + fo.d[k][1] * r.direction.y + fo.d[k][2] * r.direction.z;
   }
   FaceScan& s = pair.scan;
-  std::vector<FaceBound>& fb = ray.faces;
-  fb.resize(n);
+  ray.side.resize(n);
+  ray.lo.resize(n);
+  ray.hi.resize(n);
+  ray.exact_t.assign(n, -1);
+  double* const side = ray.side.data();
+  double* const lo = ray.lo.data();
+  double* const hi = ray.hi.data();
   const BallVector bo = ball_vector(o), bv = ball_vector(v);
-  if (bo.in_range && bv.in_range && m_ball_range[obj.prototype]) {
-    // The fast bounds (filter_interval.h), without branches on the data.
+  const FaceArrays& fa = m_face_arrays[obj.prototype];
+  if (bo.in_range && bv.in_range && fa.in_range) {
+    fast_face_bounds(n, fa, bo, bv, lo, hi, side);
     for (std::size_t f = 0; f < n; ++f) {
-      const FilterFace& face = faces[f];
-      const double div = face.n[0] * bv.c[0] + face.n[1] * bv.c[1] + face.n[2] * bv.c[2];
-      const double e_div =
-          safe_bound(face.an[0] * bv.a[0] + face.an[1] * bv.a[1] + face.an[2] * bv.a[2]);
-      const double dev =
-          face.n[0] * bo.c[0] + face.n[1] * bo.c[1] + face.n[2] * bo.c[2] + face.d_centre;
-      const double e_dev = safe_bound(face.an[0] * bo.a[0] + face.an[1] * bo.a[1] +
-                                      face.an[2] * bo.a[2] + face.d_bound);
-      fb[f] = quotient_bounds(dev, e_dev, div, e_div);
-    }
-    for (std::size_t f = 0; f < n; ++f) {
-      if (fb[f].kind != FaceKind::undecided || fb[f].t.lo == fb[f].t.lo) continue;
-      // Decided but beyond the fast t bound's range: Boost.Interval's division.
-      const FilterFace& face = faces[f];
-      const double dev =
-          face.n[0] * bo.c[0] + face.n[1] * bo.c[1] + face.n[2] * bo.c[2] + face.d_centre;
-      const double e_dev = safe_bound(face.an[0] * bo.a[0] + face.an[1] * bo.a[1] +
-                                      face.an[2] * bo.a[2] + face.d_bound);
-      const double div = face.n[0] * bv.c[0] + face.n[1] * bv.c[1] + face.n[2] * bv.c[2];
-      const double e_div =
-          safe_bound(face.an[0] * bv.a[0] + face.an[1] * bv.a[1] + face.an[2] * bv.a[2]);
-      const Interval dev_i(next_down(dev - e_dev), next_up(dev + e_dev));
-      const Interval div_i(next_down(div - e_div), next_up(div + e_div));
-      fb[f] = {div > 0.0 ? FaceKind::leaving : FaceKind::entering, bounds(-dev_i / div_i), -1};
+      if (side[f] != kOutOfRange) continue;
+      const double div = fa.nx[f] * bv.c[0] + fa.ny[f] * bv.c[1] + fa.nz[f] * bv.c[2];
+      const double e_div = safe_bound(fa.ax[f] * bv.a[0] + fa.ay[f] * bv.a[1] + fa.az[f] * bv.a[2]);
+      const double dev = fa.nx[f] * bo.c[0] + fa.ny[f] * bo.c[1] + fa.nz[f] * bo.c[2] + fa.dc[f];
+      const double e_dev =
+          safe_bound(fa.ax[f] * bo.a[0] + fa.ay[f] * bo.a[1] + fa.az[f] * bo.a[2] + fa.db[f]);
+      const Interval t = -Interval(next_down(dev - e_dev), next_up(dev + e_dev)) /
+                         Interval(next_down(div - e_div), next_up(div + e_div));
+      side[f] = div > 0.0 ? kLeaving : kEntering;
+      lo[f] = t.lower();
+      hi[f] = t.upper();
     }
   } else {
     for (std::size_t f = 0; f < n; ++f) {
@@ -252,24 +265,22 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
         pair.result = finish_crossing(pair.scan);
         return;
       }
-      if (div.lower() > 0.0) {
-        fb[f] = {FaceKind::leaving, bounds(-dev / div), -1};
-      } else if (div.upper() < 0.0) {
-        fb[f] = {FaceKind::entering, bounds(-dev / div), -1};
-      } else {
-        fb[f] = {FaceKind::undecided, {kNaN, kNaN}, -1};
-      }
+      side[f] = div.lower() > 0.0 ? kLeaving : div.upper() < 0.0 ? kEntering : kUndecided;
+      if (side[f] == kUndecided) continue;
+      const Interval t = -dev / div;
+      lo[f] = t.lower();
+      hi[f] = t.upper();
     }
   }
   // Faces whose div sign is undecided, exactly.
   for (std::size_t f = 0; f < n; ++f) {
-    if (fb[f].kind != FaceKind::undecided) continue;
+    if (side[f] != kUndecided) continue;
     ++m_fallbacks;
     ++m_exact_faces;
     const ExactFrame& fr = frame(pair, ray);
     const FaceTerms terms = face_terms(exact_faces[f], fr);
     if (sign(terms.div) == 0) {
-      fb[f].kind = FaceKind::parallel;
+      side[f] = kParallel;
       const double g = parallel_margin(exact_faces[f], fr, terms.dev);
       if (sign(terms.dev) > 0) {
         s.rejected = true;
@@ -280,42 +291,47 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
       continue;
     }
     pair.face_ts.push_back(face_t(terms));
-    fb[f] = {sign(terms.div) < 0 ? FaceKind::entering : FaceKind::leaving,
-             enclose(pair.face_ts.back()), static_cast<int>(pair.face_ts.size()) - 1};
+    const Bounds b = enclose(pair.face_ts.back());
+    side[f] = sign(terms.div) < 0 ? kEntering : kLeaving;
+    lo[f] = b.lo;
+    hi[f] = b.hi;
+    ray.exact_t[f] = static_cast<int>(pair.face_ts.size()) - 1;
   }
   // The largest entering t is among the faces whose upper bound reaches the largest lower
   // bound, and so is any face that ties with it; likewise the smallest leaving t.
-  double in_lo = -kInf, out_hi = kInf;
+  double in_lo = -kInf, out_hi = kInf, any_in = 0.0, any_out = 0.0;
   for (std::size_t f = 0; f < n; ++f) {
-    in_lo = std::max(in_lo, fb[f].kind == FaceKind::entering ? fb[f].t.lo : -kInf);
-    out_hi = std::min(out_hi, fb[f].kind == FaceKind::leaving ? fb[f].t.hi : kInf);
-    s.has_in = s.has_in || fb[f].kind == FaceKind::entering;
-    s.has_out = s.has_out || fb[f].kind == FaceKind::leaving;
+    in_lo = std::max(in_lo, side[f] == kEntering ? lo[f] : -kInf);
+    out_hi = std::min(out_hi, side[f] == kLeaving ? hi[f] : kInf);
+    any_in = std::max(any_in, side[f] == kEntering ? 1.0 : 0.0);
+    any_out = std::max(any_out, side[f] == kLeaving ? 1.0 : 0.0);
   }
+  s.has_in = any_in > 0.0;
+  s.has_out = any_out > 0.0;
   std::size_t in_candidates = 0, out_candidates = 0;
   for (std::size_t f = 0; f < n; ++f) {
-    if (fb[f].kind == FaceKind::entering && fb[f].t.hi >= in_lo) {
+    if (side[f] == kEntering && hi[f] >= in_lo) {
       ++in_candidates;
       s.gin = static_cast<int>(f);
-    } else if (fb[f].kind == FaceKind::leaving && fb[f].t.lo <= out_hi) {
+    } else if (side[f] == kLeaving && lo[f] <= out_hi) {
       ++out_candidates;
       pair.gout = static_cast<int>(f);
     }
   }
   auto exact_t = [&](std::size_t f) {
-    return fb[f].exact >= 0 ? pair.face_ts[static_cast<std::size_t>(fb[f].exact)]
-                            : exact_face_t(pair, ray, static_cast<int>(f));
+    return ray.exact_t[f] >= 0 ? pair.face_ts[static_cast<std::size_t>(ray.exact_t[f])]
+                             : exact_face_t(pair, ray, static_cast<int>(f));
   };
   if (in_candidates == 1) {
-    const FaceBound& b = fb[static_cast<std::size_t>(s.gin)];
-    pair.t_in = b.t;
-    if (b.exact >= 0) s.t_in = pair.face_ts[static_cast<std::size_t>(b.exact)];
-    pair.in_exact = b.exact >= 0;
+    const std::size_t f = static_cast<std::size_t>(s.gin);
+    pair.t_in = {lo[f], hi[f]};
+    if (ray.exact_t[f] >= 0) s.t_in = pair.face_ts[static_cast<std::size_t>(ray.exact_t[f])];
+    pair.in_exact = ray.exact_t[f] >= 0;
   } else if (in_candidates > 1) {
     ++m_fallbacks;
     bool first = true;
     for (std::size_t f = 0; f < n; ++f) {
-      if (fb[f].kind != FaceKind::entering || fb[f].t.hi < in_lo) continue;
+      if (side[f] != kEntering || hi[f] < in_lo) continue;
       Frac t = exact_t(f);
       const int c = first ? 1 : compare(t, s.t_in);
       first = false;
@@ -331,15 +347,15 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     pair.t_in = enclose(s.t_in);
   }
   if (out_candidates == 1) {
-    const FaceBound& b = fb[static_cast<std::size_t>(pair.gout)];
-    pair.t_out = b.t;
-    if (b.exact >= 0) s.t_out = pair.face_ts[static_cast<std::size_t>(b.exact)];
-    pair.out_exact = b.exact >= 0;
+    const std::size_t f = static_cast<std::size_t>(pair.gout);
+    pair.t_out = {lo[f], hi[f]};
+    if (ray.exact_t[f] >= 0) s.t_out = pair.face_ts[static_cast<std::size_t>(ray.exact_t[f])];
+    pair.out_exact = ray.exact_t[f] >= 0;
   } else if (out_candidates > 1) {
     ++m_fallbacks;
     bool first = true;
     for (std::size_t f = 0; f < n; ++f) {
-      if (fb[f].kind != FaceKind::leaving || fb[f].t.lo > out_hi) continue;
+      if (side[f] != kLeaving || lo[f] > out_hi) continue;
       Frac t = exact_t(f);
       if (first || compare(t, s.t_out) < 0) {
         s.t_out = std::move(t);

@@ -22,6 +22,12 @@ namespace raycross {
 class ExactFilter {
  public:
   explicit ExactFilter(const ExactScene& exact);
+  // A prototype's planes for the fast bound (filter_interval.h), one array per component so
+  // that the face loop vectorizes: n, |n|, d's centre and gamma |centre| + its radius.
+  struct FaceArrays {
+    std::vector<double> nx, ny, nz, ax, ay, az, dc, db;
+    bool in_range = true;  // every value within the fast bound's range
+  };
 
   ExactCrossing object(std::size_t object, const Ray& ray) const;
   ExactNearestHit trace(const Ray& ray) const;
@@ -33,9 +39,8 @@ class ExactFilter {
     double p[3];
   };
   struct FilterFace {
-    double n[3], an[3];  // the normal (exact) and |n|
+    double n[3];  // exact
     Interval d;
-    double d_centre, d_bound;  // d's centre, and gamma |centre| + its radius
   };
   struct RayState;
   struct Pair;
@@ -52,7 +57,7 @@ class ExactFilter {
   const ExactScene& m_exact;
   std::vector<FilterObject> m_objects;
   std::vector<std::vector<FilterFace>> m_prototypes;
-  std::vector<bool> m_ball_range;  // per prototype: its planes fit the fast bound's range
+  std::vector<FaceArrays> m_face_arrays;
   mutable std::atomic<std::uint64_t> m_pairs{0}, m_fallbacks{0}, m_exact_faces{0};
 };
 

@@ -44,9 +44,9 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-// A face's side in the filter, as a double so that the fast loop vectorizes.
-constexpr double kEntering = -1.0, kLeaving = 1.0, kUndecided = 0.0, kOutOfRange = 2.0,
-                 kParallel = 3.0;
+// A face's side in the filter, as wide as a double so that the fast loop vectorizes.
+using Side = std::int64_t;
+constexpr Side kEntering = -1, kLeaving = 1, kUndecided = 0, kOutOfRange = 2, kParallel = 3;
 
 // Per face of a prototype, from the ray in the object's coordinates: each face's side and
 // bounds on its t, in a loop of its own (and so vectorized). t = -dev / div from dev within
@@ -55,10 +55,12 @@ constexpr double kEntering = -1.0, kLeaving = 1.0, kUndecided = 0.0, kOutOfRange
 // e_div) / (|div| - e_div), and t_c = fl(t_m) is within u |t_c| (1 + 2u) + eta of t_m (eta
 // the subnormal step); the bound r is computed in doubles, scaled by 1 + 2^-45 for its own
 // roundings, widened by 2^-50 |t_c| for the rounding of t_c -+ r and by 16 eta. A t_c or r
-// beyond the doubles goes through Boost.Interval below.
-void fast_face_bounds(std::size_t n, const ExactFilter::FaceArrays& fa, const BallVector& bo,
+// beyond the doubles goes through Boost.Interval below. Compiled also for wider vectors, the
+// processor's best chosen at load time: the same IEEE operations whatever the width (no FMA:
+// the build has -ffp-contract=off), so the same bounds.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void fast_face_bounds(std::size_t n, const ExactFilter::FaceArrays& fa, const BallVector& bo,
                       const BallVector& bv, double* __restrict lo_out, double* __restrict hi_out,
-                      double* __restrict side_out) {
+                      Side* __restrict side_out) {
   const double eta = std::numeric_limits<double>::denorm_min();
   const double max = std::numeric_limits<double>::max();
   // Locals and restrict pointers: nothing the loop writes can alias what it reads.
@@ -87,8 +89,8 @@ void fast_face_bounds(std::size_t n, const ExactFilter::FaceArrays& fa, const Ba
     // No && or nested choices: the loop stays free of branches.
     const bool decided = a > 2.0 * e_div;
     const bool finite = (at <= max) & (r <= max);  // false for NaN
-    const double s = div < 0.0 ? kEntering : kLeaving;
-    const double known = finite ? s : kOutOfRange;
+    const Side s = div < 0.0 ? kEntering : kLeaving;
+    const Side known = finite ? s : kOutOfRange;
     lo_out[f] = t - r;
     hi_out[f] = t + r;
     side_out[f] = decided ? known : kUndecided;
@@ -102,7 +104,8 @@ struct ExactFilter::RayState {
   std::optional<std::array<Dy, 6>> exact;  // origin and direction, converted on first use
   // Per face of the current object (scratch, reused across objects): its side, bounds on
   // its t when entering or leaving, the index of its exact t in Pair::face_ts or -1.
-  std::vector<double> side, lo, hi;
+  std::vector<Side> side;
+  std::vector<double> lo, hi;
   std::vector<int> exact_t;
 
   explicit RayState(const Ray& r) : ray(r) {}
@@ -232,26 +235,14 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   ray.lo.resize(n);
   ray.hi.resize(n);
   ray.exact_t.assign(n, -1);
-  double* const side = ray.side.data();
+  Side* const side = ray.side.data();
   double* const lo = ray.lo.data();
   double* const hi = ray.hi.data();
   const BallVector bo = ball_vector(o), bv = ball_vector(v);
   const FaceArrays& fa = m_face_arrays[obj.prototype];
-  if (bo.in_range && bv.in_range && fa.in_range) {
+  const bool fast = bo.in_range && bv.in_range && fa.in_range;
+  if (fast) {
     fast_face_bounds(n, fa, bo, bv, lo, hi, side);
-    for (std::size_t f = 0; f < n; ++f) {
-      if (side[f] != kOutOfRange) continue;
-      const double div = fa.nx[f] * bv.c[0] + fa.ny[f] * bv.c[1] + fa.nz[f] * bv.c[2];
-      const double e_div = safe_bound(fa.ax[f] * bv.a[0] + fa.ay[f] * bv.a[1] + fa.az[f] * bv.a[2]);
-      const double dev = fa.nx[f] * bo.c[0] + fa.ny[f] * bo.c[1] + fa.nz[f] * bo.c[2] + fa.dc[f];
-      const double e_dev =
-          safe_bound(fa.ax[f] * bo.a[0] + fa.ay[f] * bo.a[1] + fa.az[f] * bo.a[2] + fa.db[f]);
-      const Interval t = -Interval(next_down(dev - e_dev), next_up(dev + e_dev)) /
-                         Interval(next_down(div - e_div), next_up(div + e_div));
-      side[f] = div > 0.0 ? kLeaving : kEntering;
-      lo[f] = t.lower();
-      hi[f] = t.upper();
-    }
   } else {
     for (std::size_t f = 0; f < n; ++f) {
       const FilterFace& face = faces[f];
@@ -272,9 +263,24 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
       hi[f] = t.upper();
     }
   }
-  // Faces whose div sign is undecided, exactly.
-  for (std::size_t f = 0; f < n; ++f) {
-    if (side[f] != kUndecided) continue;
+  // A face the bounds left open: through Boost.Interval when only the fast t bound's range
+  // was exceeded, exactly when the sign of div is undecided.
+  auto settle = [&](std::size_t f) {
+    if (side[f] == kOutOfRange) {
+      const double div = fa.nx[f] * bv.c[0] + fa.ny[f] * bv.c[1] + fa.nz[f] * bv.c[2];
+      const double e_div =
+          safe_bound(fa.ax[f] * bv.a[0] + fa.ay[f] * bv.a[1] + fa.az[f] * bv.a[2]);
+      const double dev =
+          fa.nx[f] * bo.c[0] + fa.ny[f] * bo.c[1] + fa.nz[f] * bo.c[2] + fa.dc[f];
+      const double e_dev =
+          safe_bound(fa.ax[f] * bo.a[0] + fa.ay[f] * bo.a[1] + fa.az[f] * bo.a[2] + fa.db[f]);
+      const Interval t = -Interval(next_down(dev - e_dev), next_up(dev + e_dev)) /
+                         Interval(next_down(div - e_div), next_up(div + e_div));
+      side[f] = div > 0.0 ? kLeaving : kEntering;
+      lo[f] = t.lower();
+      hi[f] = t.upper();
+      return;
+    }
     ++m_fallbacks;
     ++m_exact_faces;
     const ExactFrame& fr = frame(pair, ray);
@@ -288,7 +294,7 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
       } else {
         s.parallel_ok = std::min(s.parallel_ok, g);
       }
-      continue;
+      return;
     }
     pair.face_ts.push_back(face_t(terms));
     const Bounds b = enclose(pair.face_ts.back());
@@ -296,24 +302,33 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     lo[f] = b.lo;
     hi[f] = b.hi;
     ray.exact_t[f] = static_cast<int>(pair.face_ts.size()) - 1;
-  }
+  };
   // The largest entering t is among the faces whose upper bound reaches the largest lower
-  // bound, and so is any face that ties with it; likewise the smallest leaving t.
-  double in_lo = -kInf, out_hi = kInf, any_in = 0.0, any_out = 0.0;
+  // bound, and so is any face that ties with it; likewise the smallest leaving t. Two
+  // accumulators each, so that the running maxima do not wait on each other.
+  double in_lo[2] = {-kInf, -kInf}, out_hi[2] = {kInf, kInf};
+  std::size_t ins = 0, outs = 0;
   for (std::size_t f = 0; f < n; ++f) {
-    in_lo = std::max(in_lo, side[f] == kEntering ? lo[f] : -kInf);
-    out_hi = std::min(out_hi, side[f] == kLeaving ? hi[f] : kInf);
-    any_in = std::max(any_in, side[f] == kEntering ? 1.0 : 0.0);
-    any_out = std::max(any_out, side[f] == kLeaving ? 1.0 : 0.0);
+    if (side[f] != kEntering && side[f] != kLeaving) {
+      settle(f);
+      if (side[f] == kParallel) continue;
+    }
+    const bool entering = side[f] == kEntering;
+    in_lo[f & 1] = std::max(in_lo[f & 1], entering ? lo[f] : -kInf);
+    out_hi[f & 1] = std::min(out_hi[f & 1], entering ? kInf : hi[f]);
+    ins += entering ? 1 : 0;
+    outs += entering ? 0 : 1;
   }
-  s.has_in = any_in > 0.0;
-  s.has_out = any_out > 0.0;
+  s.has_in = ins > 0;
+  s.has_out = outs > 0;
+  const double in_max_lo = std::max(in_lo[0], in_lo[1]);
+  const double out_min_hi = std::min(out_hi[0], out_hi[1]);
   std::size_t in_candidates = 0, out_candidates = 0;
   for (std::size_t f = 0; f < n; ++f) {
-    if (side[f] == kEntering && hi[f] >= in_lo) {
+    if (side[f] == kEntering && hi[f] >= in_max_lo) {
       ++in_candidates;
       s.gin = static_cast<int>(f);
-    } else if (side[f] == kLeaving && lo[f] <= out_hi) {
+    } else if (side[f] == kLeaving && lo[f] <= out_min_hi) {
       ++out_candidates;
       pair.gout = static_cast<int>(f);
     }
@@ -331,7 +346,7 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     ++m_fallbacks;
     bool first = true;
     for (std::size_t f = 0; f < n; ++f) {
-      if (side[f] != kEntering || hi[f] < in_lo) continue;
+      if (side[f] != kEntering || hi[f] < in_max_lo) continue;
       Frac t = exact_t(f);
       const int c = first ? 1 : compare(t, s.t_in);
       first = false;
@@ -355,7 +370,7 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
     ++m_fallbacks;
     bool first = true;
     for (std::size_t f = 0; f < n; ++f) {
-      if (side[f] != kLeaving || lo[f] > out_hi) continue;
+      if (side[f] != kLeaving || lo[f] > out_min_hi) continue;
       Frac t = exact_t(f);
       if (first || compare(t, s.t_out) < 0) {
         s.t_out = std::move(t);

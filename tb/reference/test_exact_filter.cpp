@@ -5,6 +5,7 @@
 // bounds cannot decide, and only there.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -186,22 +187,29 @@ TEST(ExactFilter, AgreesOnTheStabilityCatalogue) {
 }
 
 TEST(ExactFilter, AgreesOnAnImportedModel) {
-  // The convex hulls of glTF's 2CylinderEngine parts (docs/import.md), a 10 x 10 camera: the
-  // unfiltered evaluation takes about a second here.
+  // The convex hulls of glTF's 2CylinderEngine parts (docs/import.md), an 8 x 8 camera: the
+  // unfiltered evaluation takes a few seconds here.
   const std::string model =
       "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
   if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not installed";
   ImportOptions options;
   options.model_path = model;
-  options.camera_width = options.camera_height = 10;
+  options.camera_width = options.camera_height = 8;
   // Through the scene file, as `raycross import` writes it and `raycross run` reads it.
   const Scene s = load_scene_text(scene_yaml(import_model(options).scene, ""), "engine.yaml");
   ASSERT_GT(s.objects.size(), 10u);
   const ExactReference exact(s, rom_lookups(s, SinCosRom{RomConfig{}}));
   expect_filter_agrees(exact, s, "2CylinderEngine", 200);
   const ExactReference::FilterCounts n = exact.filter_counts();
-  // Most pairs are settled in doubles: exact faces are a small part of the faces.
+  // Most pairs are settled in doubles: fallbacks are rare, and few faces are evaluated
+  // exactly (the values the results carry need about two per reported object).
+  std::size_t faces = 0;
+  for (const Object& o : s.objects) faces += s.prototypes[o.prototype].faces.size();
+  std::printf("2CylinderEngine: %llu pairs, %llu fallbacks, %llu exact faces of %zu per ray\n",
+              static_cast<unsigned long long>(n.pairs), static_cast<unsigned long long>(n.fallbacks),
+              static_cast<unsigned long long>(n.exact_faces), faces);
   EXPECT_LT(n.fallbacks, n.pairs / 10);
+  EXPECT_LT(n.exact_faces, n.pairs);
 }
 
 TEST(ExactFilter, DecidesAGenericCaseWithoutFallingBack) {

@@ -18,9 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // operations are monotone, so the same operation on the bounds' endpoints bounds its result.
 struct Bounds {
   double lo = 0.0, hi = 0.0;
-  bool point() const {
-    return lo == hi && std::signbit(lo) == std::signbit(hi) && !std::isnan(lo);
-  }
+  bool point() const { return lo == hi && std::signbit(lo) == std::signbit(hi) && !std::isnan(lo); }
   bool finite() const { return std::isfinite(lo) && std::isfinite(hi); }
 };
 
@@ -44,59 +42,6 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-// A face's side in the filter, as wide as a double so that the fast loop vectorizes.
-using Side = std::int64_t;
-constexpr Side kEntering = -1, kLeaving = 1, kUndecided = 0, kOutOfRange = 2, kParallel = 3;
-
-// Per face of a prototype, from the ray in the object's coordinates: each face's side and
-// bounds on its t, in a loop of its own (and so vectorized). t = -dev / div from dev within
-// e_dev and div within e_div of the exact dev_x and div_x: decided when |div| > 2 e_div (the
-// sign is then certain and |div_x| > |div| / 2). With t_m = -dev / div, |t_x - t_m| <= (e_dev + |t_m|
-// e_div) / (|div| - e_div), and t_c = fl(t_m) is within u |t_c| (1 + 2u) + eta of t_m (eta
-// the subnormal step); the bound r is computed in doubles, scaled by 1 + 2^-45 for its own
-// roundings, widened by 2^-50 |t_c| for the rounding of t_c -+ r and by 16 eta. A t_c or r
-// beyond the doubles goes through Boost.Interval below. Compiled also for wider vectors, the
-// processor's best chosen at load time: the same IEEE operations whatever the width (no FMA:
-// the build has -ffp-contract=off), so the same bounds.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void fast_face_bounds(std::size_t n, const ExactFilter::FaceArrays& fa, const BallVector& bo,
-                      const BallVector& bv, double* __restrict lo_out, double* __restrict hi_out,
-                      Side* __restrict side_out) {
-  const double eta = std::numeric_limits<double>::denorm_min();
-  const double max = std::numeric_limits<double>::max();
-  // Locals and restrict pointers: nothing the loop writes can alias what it reads.
-  const double oc0 = bo.c[0], oc1 = bo.c[1], oc2 = bo.c[2], oa0 = bo.a[0], oa1 = bo.a[1],
-               oa2 = bo.a[2], vc0 = bv.c[0], vc1 = bv.c[1], vc2 = bv.c[2], va0 = bv.a[0],
-               va1 = bv.a[1], va2 = bv.a[2];
-  const double* __restrict nx = fa.nx.data();
-  const double* __restrict ny = fa.ny.data();
-  const double* __restrict nz = fa.nz.data();
-  const double* __restrict ax = fa.ax.data();
-  const double* __restrict ay = fa.ay.data();
-  const double* __restrict az = fa.az.data();
-  const double* __restrict dc = fa.dc.data();
-  const double* __restrict db = fa.db.data();
-  for (std::size_t f = 0; f < n; ++f) {
-    const double div = nx[f] * vc0 + ny[f] * vc1 + nz[f] * vc2;
-    const double e_div = safe_bound(ax[f] * va0 + ay[f] * va1 + az[f] * va2);
-    const double dev = nx[f] * oc0 + ny[f] * oc1 + nz[f] * oc2 + dc[f];
-    const double e_dev = safe_bound(ax[f] * oa0 + ay[f] * oa1 + az[f] * oa2 + db[f]);
-    const double a = std::fabs(div);
-    const double t = -dev / div;
-    const double at = std::fabs(t);
-    const double r = ((e_dev + at * e_div * (1.0 + 0x1p-50)) / (a - e_div) + at * 0x1p-52) *
-                         (1.0 + 0x1p-45) +
-                     at * 0x1p-50 + 16.0 * eta;
-    // No && or nested choices: the loop stays free of branches.
-    const bool decided = a > 2.0 * e_div;
-    const bool finite = (at <= max) & (r <= max);  // false for NaN
-    const Side s = div < 0.0 ? kEntering : kLeaving;
-    const Side known = finite ? s : kOutOfRange;
-    lo_out[f] = t - r;
-    hi_out[f] = t + r;
-    side_out[f] = decided ? known : kUndecided;
-  }
-}
-
 }  // namespace
 
 struct ExactFilter::RayState {
@@ -104,7 +49,7 @@ struct ExactFilter::RayState {
   std::optional<std::array<Dy, 6>> exact;  // origin and direction, converted on first use
   // Per face of the current object (scratch, reused across objects): its side, bounds on
   // its t when entering or leaving, the index of its exact t in Pair::face_ts or -1.
-  std::vector<Side> side;
+  std::vector<FaceSide> side;
   std::vector<double> lo, hi;
   std::vector<int> exact_t;
 
@@ -156,19 +101,7 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
       FilterFace f;
       for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
       f.d = enclose(face.d);
-      const double lo = f.d.lower(), hi = f.d.upper();
-      const double c = lo == hi ? lo : lo + (hi - lo) / 2;
-      const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
-      a.in_range = a.in_range && in_ball_range(c) && r <= kBallRangeHi && finite(f.d) &&
-                   in_ball_range(f.n[0]) && in_ball_range(f.n[1]) && in_ball_range(f.n[2]);
-      a.nx.push_back(f.n[0]);
-      a.ny.push_back(f.n[1]);
-      a.nz.push_back(f.n[2]);
-      a.ax.push_back(std::fabs(f.n[0]));
-      a.ay.push_back(std::fabs(f.n[1]));
-      a.az.push_back(std::fabs(f.n[2]));
-      a.dc.push_back(c);
-      a.db.push_back(std::fabs(c) * kBallGamma + r);
+      add_face(a, f.n, f.d);
       out.push_back(f);
     }
     m_prototypes.push_back(std::move(out));
@@ -235,7 +168,7 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   ray.lo.resize(n);
   ray.hi.resize(n);
   ray.exact_t.assign(n, -1);
-  Side* const side = ray.side.data();
+  FaceSide* const side = ray.side.data();
   double* const lo = ray.lo.data();
   double* const hi = ray.hi.data();
   const BallVector bo = ball_vector(o), bv = ball_vector(v);
@@ -268,10 +201,8 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   auto settle = [&](std::size_t f) {
     if (side[f] == kOutOfRange) {
       const double div = fa.nx[f] * bv.c[0] + fa.ny[f] * bv.c[1] + fa.nz[f] * bv.c[2];
-      const double e_div =
-          safe_bound(fa.ax[f] * bv.a[0] + fa.ay[f] * bv.a[1] + fa.az[f] * bv.a[2]);
-      const double dev =
-          fa.nx[f] * bo.c[0] + fa.ny[f] * bo.c[1] + fa.nz[f] * bo.c[2] + fa.dc[f];
+      const double e_div = safe_bound(fa.ax[f] * bv.a[0] + fa.ay[f] * bv.a[1] + fa.az[f] * bv.a[2]);
+      const double dev = fa.nx[f] * bo.c[0] + fa.ny[f] * bo.c[1] + fa.nz[f] * bo.c[2] + fa.dc[f];
       const double e_dev =
           safe_bound(fa.ax[f] * bo.a[0] + fa.ay[f] * bo.a[1] + fa.az[f] * bo.a[2] + fa.db[f]);
       const Interval t = -Interval(next_down(dev - e_dev), next_up(dev + e_dev)) /
@@ -335,7 +266,7 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   }
   auto exact_t = [&](std::size_t f) {
     return ray.exact_t[f] >= 0 ? pair.face_ts[static_cast<std::size_t>(ray.exact_t[f])]
-                             : exact_face_t(pair, ray, static_cast<int>(f));
+                               : exact_face_t(pair, ray, static_cast<int>(f));
   };
   if (in_candidates == 1) {
     const std::size_t f = static_cast<std::size_t>(s.gin);

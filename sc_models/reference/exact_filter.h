@@ -15,6 +15,7 @@
 #include "input/scene.h"
 #include "reference/exact_pair.h"
 #include "reference/exact_reference.h"
+#include "reference/filter_faces.h"
 #include "reference/filter_interval.h"
 
 namespace raycross {
@@ -22,12 +23,6 @@ namespace raycross {
 class ExactFilter {
  public:
   explicit ExactFilter(const ExactScene& exact);
-  // A prototype's planes for the fast bound (filter_interval.h), one array per component so
-  // that the face loop vectorizes: n, |n|, d's centre and gamma |centre| + its radius.
-  struct FaceArrays {
-    std::vector<double> nx, ny, nz, ax, ay, az, dc, db;
-    bool in_range = true;  // every value within the fast bound's range
-  };
 
   ExactCrossing object(std::size_t object, const Ray& ray) const;
   ExactNearestHit trace(const Ray& ray) const;

@@ -92,9 +92,9 @@ Face face(glm::dvec3 n, glm::dvec3 p0) {
 Prototype box(double a) {
   Prototype p;
   p.name = "box";
-  p.faces = {face({0, 0, 1}, {0, 0, a}),  face({0, 0, -1}, {0, 0, -a}),
-             face({1, 0, 0}, {a, 0, 0}),  face({-1, 0, 0}, {-a, 0, 0}),
-             face({0, 1, 0}, {0, a, 0}),  face({0, -1, 0}, {0, -a, 0})};
+  p.faces = {face({0, 0, 1}, {0, 0, a}), face({0, 0, -1}, {0, 0, -a}),
+             face({1, 0, 0}, {a, 0, 0}), face({-1, 0, 0}, {-a, 0, 0}),
+             face({0, 1, 0}, {0, a, 0}), face({0, -1, 0}, {0, -a, 0})};
   return p;
 }
 
@@ -131,8 +131,8 @@ Scene random_scene(std::uint64_t seed, double scale, int objects, int rays) {
     Ray r;
     r.origin = glm::dvec3{far(rng), far(rng), far(rng)} * scale;
     const Object& target = s.objects[static_cast<std::size_t>(k) % s.objects.size()];
-    r.direction = target.position + glm::dvec3{pos(rng), pos(rng), pos(rng)} * (0.2 * scale) -
-                  r.origin;
+    r.direction =
+        target.position + glm::dvec3{pos(rng), pos(rng), pos(rng)} * (0.2 * scale) - r.origin;
     if (k % 5 == 0) r.origin = target.position;  // some rays start inside
     s.rays.push_back(r);
   }
@@ -149,6 +149,24 @@ TEST(ExactFilter, AgreesOnHugeAndTinyCoordinates) {
   // filter must notice and leave to exact arithmetic. 1e-300: subnormal products.
   for (double scale : {1e150, 1e300, 1e-150, 1e-300})
     expect_filter_agrees(random_scene(7, scale, 6, 15), "scale " + std::to_string(scale));
+}
+
+TEST(ExactFilter, AgreesWhereTExceedsTheDoubles) {
+  // Normals and direction of 2^-399, planes 2^799 away: every input is within the fast
+  // bound's range (2^-400 to 2^400), but t = -dev / div is about 2^1197, beyond the doubles.
+  Prototype huge;
+  huge.name = "huge";
+  const double s = 0x1p-399, far = 0x1p799;
+  huge.faces = {face({0, 0, s}, {0, 0, far}), face({0, 0, -s}, {0, 0, -far}),
+                face({s, 0, 0}, {far, 0, 0}), face({-s, 0, 0}, {-far, 0, 0}),
+                face({0, s, 0}, {0, far, 0}), face({0, -s, 0}, {0, -far, 0})};
+  Scene sc;
+  sc.prototypes.push_back(huge);
+  sc.objects.push_back(Object{0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}});
+  sc.objects.push_back(Object{0, {0.0, 0.0, 0.0}, {10.0, 20.0, 30.0}});
+  sc.rays.push_back(Ray{{0.0, 0.0, 0.0}, {2.0 * s, 1.5 * s, 1.25 * s}});
+  sc.rays.push_back(Ray{{-0x1p300, 0.0, 0.0}, {2.0 * s, 1.5 * s, 1.25 * s}});
+  expect_filter_agrees(sc, "t beyond the doubles");
 }
 
 // Unrotated boxes on an integer grid and rays with small integer coordinates: exact ties
@@ -206,7 +224,8 @@ TEST(ExactFilter, AgreesOnAnImportedModel) {
   std::size_t faces = 0;
   for (const Object& o : s.objects) faces += s.prototypes[o.prototype].faces.size();
   std::printf("2CylinderEngine: %llu pairs, %llu fallbacks, %llu exact faces of %zu per ray\n",
-              static_cast<unsigned long long>(n.pairs), static_cast<unsigned long long>(n.fallbacks),
+              static_cast<unsigned long long>(n.pairs),
+              static_cast<unsigned long long>(n.fallbacks),
               static_cast<unsigned long long>(n.exact_faces), faces);
   EXPECT_LT(n.fallbacks, n.pairs / 10);
   EXPECT_LT(n.exact_faces, n.pairs);

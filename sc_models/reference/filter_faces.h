@@ -1,0 +1,79 @@
+// The exact reference filter's fast per-face bounds (exact_filter.h): CR's dot products and
+// t = -dev / div in plain doubles with a proven bound on their distance from the exact values,
+// for the face loop, where the filter spends its time.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "reference/filter_interval.h"
+
+namespace raycross {
+
+// CR's per-face dot products with a forward error bound, where the per-face cost is: a plain
+// double evaluation and a bound on its distance from the exact value, with no rounding
+// switches and no branches. For n . c + d summed in that order (four terms), the rounding
+// error is at most gamma_4 (|n| . |c| + |d|), gamma_4 = 4u / (1 - 4u) < 5u (Higham, Accuracy
+// and Stability of Numerical Algorithms, 3.1), provided no product underflows or overflows;
+// the values' own uncertainty (c within r of the exact vector, d within r_d) adds
+// |n| . r + r_d. The bound itself is computed in doubles and then scaled by 1 + 2^-45 (far
+// more than its few roundings lose) plus a few subnormal steps (products of a radius that
+// underflow). Valid only when every nonzero magnitude is within kBallRange (see in_ball_range):
+// products then stay between 2^-851 and 2^800.
+constexpr double kBallGamma = 5.0 * 0x1p-53;
+constexpr double kBallRangeLo = 0x1p-400, kBallRangeHi = 0x1p400;
+
+inline bool in_ball_range(double x) {
+  const double a = std::fabs(x);
+  return a == 0.0 || (a >= kBallRangeLo && a <= kBallRangeHi);
+}
+
+inline double safe_bound(double e) {
+  return e * (1.0 + 0x1p-45) + 8.0 * std::numeric_limits<double>::denorm_min();
+}
+
+// A vector known to within a radius: centre c, |exact - c| <= r componentwise; a = gamma |c| + r
+// is what a face's bound needs of it.
+struct BallVector {
+  double c[3], a[3];
+  bool in_range = true;
+};
+
+// From intervals: the midpoint and a radius rounded up.
+inline BallVector ball_vector(const Interval v[3]) {
+  BallVector b;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = v[k].lower(), hi = v[k].upper();
+    const double c = lo == hi ? lo : lo + (hi - lo) / 2;  // within [lo, hi]: no overflow
+    const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+    b.c[k] = c;
+    b.a[k] = std::fabs(c) * kBallGamma + r;
+    b.in_range = b.in_range && in_ball_range(c) && r <= kBallRangeHi && std::isfinite(lo) &&
+                 std::isfinite(hi);
+  }
+  return b;
+}
+
+// A face's side in the filter, as wide as a double so that the fast loop vectorizes.
+using FaceSide = std::int64_t;
+constexpr FaceSide kEntering = -1, kLeaving = 1, kUndecided = 0, kOutOfRange = 2, kParallel = 3;
+
+// A prototype's planes for the fast bound, one array per component so that the face loop
+// vectorizes: n, |n|, d's centre and gamma |centre| + its radius.
+struct FaceArrays {
+  std::vector<double> nx, ny, nz, ax, ay, az, dc, db;
+  bool in_range = true;  // every value within the fast bound's range
+};
+
+// Appends a face: its exact normal and an interval around its exact d.
+void add_face(FaceArrays& a, const double n[3], const Interval& d);
+
+// Per face f < n: side[f], and lo[f] <= t <= hi[f] where the side is entering or leaving.
+void fast_face_bounds(std::size_t n, const FaceArrays& fa, const BallVector& bo,
+                      const BallVector& bv, double* lo, double* hi, FaceSide* side);
+
+}  // namespace raycross

@@ -3,6 +3,7 @@
 // (rays in face planes, along edges, exact ties, huge and tiny coordinates, the stability
 // catalogue) and on an imported model; the filter falls back to exact arithmetic where its
 // bounds cannot decide, and only there.
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -216,19 +217,38 @@ TEST(ExactFilter, AgreesOnAnImportedModel) {
   // Through the scene file, as `raycross import` writes it and `raycross run` reads it.
   const Scene s = load_scene_text(scene_yaml(import_model(options).scene, ""), "engine.yaml");
   ASSERT_GT(s.objects.size(), 10u);
-  const ExactReference exact(s, rom_lookups(s, SinCosRom{RomConfig{}}));
-  expect_filter_agrees(exact, s, "2CylinderEngine", 200);
+  const std::vector<PoseSinCos> lookups = rom_lookups(s, SinCosRom{RomConfig{}});
+  const ExactReference exact(s, lookups);
+  double filtered = 0.0, unfiltered = 0.0;  // seconds
+  for (std::size_t r = 0; r < s.rays.size(); ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const ExactNearestHit got = exact.trace(s.rays[r]);
+    const auto t1 = std::chrono::steady_clock::now();
+    const ExactNearestHit want = exact.trace_unfiltered(s.rays[r]);
+    const auto t2 = std::chrono::steady_clock::now();
+    filtered += std::chrono::duration<double>(t1 - t0).count();
+    unfiltered += std::chrono::duration<double>(t2 - t1).count();
+    expect_same(got, want, "2CylinderEngine ray " + std::to_string(r));
+  }
+  // Most pairs are settled in doubles: no fallback here, and few faces are evaluated exactly
+  // (the values the results carry need about two per reported object).
   const ExactReference::FilterCounts n = exact.filter_counts();
-  // Most pairs are settled in doubles: fallbacks are rare, and few faces are evaluated
-  // exactly (the values the results carry need about two per reported object).
   std::size_t faces = 0;
   for (const Object& o : s.objects) faces += s.prototypes[o.prototype].faces.size();
-  std::printf("2CylinderEngine: %llu pairs, %llu fallbacks, %llu exact faces of %zu per ray\n",
-              static_cast<unsigned long long>(n.pairs),
-              static_cast<unsigned long long>(n.fallbacks),
-              static_cast<unsigned long long>(n.exact_faces), faces);
+  // Printed, not asserted: speed is for benchmarks, not for unit tests on a shared machine.
+  std::printf(
+      "2CylinderEngine, %zu rays: %llu pairs, %llu fallbacks, %llu of %zu faces exact; "
+      "filtered %.1f ms, unfiltered %.1f ms\n",
+      s.rays.size(), static_cast<unsigned long long>(n.pairs),
+      static_cast<unsigned long long>(n.fallbacks), static_cast<unsigned long long>(n.exact_faces),
+      faces * s.rays.size(), 1e3 * filtered, 1e3 * unfiltered);
   EXPECT_LT(n.fallbacks, n.pairs / 10);
   EXPECT_LT(n.exact_faces, n.pairs);
+  // The per-object entry point too, on a few pairs (a reference of its own: its counts are
+  // the trace's above).
+  Scene two = s;
+  two.rays.resize(2);
+  expect_filter_agrees(ExactReference(two, lookups), two, "2CylinderEngine objects", 230);
 }
 
 TEST(ExactFilter, DecidesAGenericCaseWithoutFallingBack) {

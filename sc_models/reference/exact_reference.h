@@ -15,6 +15,11 @@
 // ROM. The second is the only source of non-representable inputs; exact ties in it are ties to
 // 1e-100, not exact.
 //
+// trace() and object() go through a floating-point filter (exact_filter.h): comparisons are
+// decided on proven double bounds where those can decide, in exact arithmetic where they
+// cannot, and the values the results carry are computed exactly; the results are the
+// unfiltered evaluation's bit for bit (trace_unfiltered(), object_unfiltered()).
+//
 // The interface is double-only (no Boost types), so that callers need not compile the
 // multiprecision headers.
 #pragma once

@@ -15,6 +15,11 @@
 // ROM. The second is the only source of non-representable inputs; exact ties in it are ties to
 // 1e-100, not exact.
 //
+// trace() and object() go through a floating-point filter (exact_filter.h): comparisons are
+// decided on proven double bounds where those can decide, in exact arithmetic where they
+// cannot, and the values the results carry are computed exactly; the results are the
+// unfiltered evaluation's bit for bit (trace_unfiltered(), object_unfiltered()).
+//
 // The interface is double-only (no Boost types), so that callers need not compile the
 // multiprecision headers.
 #pragma once
@@ -81,9 +86,24 @@ class ExactReference {
   ExactReference(const ExactReference&) = delete;
   ExactReference& operator=(const ExactReference&) = delete;
 
+  // Filtered (exact_filter.h): comparisons decided in double intervals where those can, exact
+  // arithmetic only where they cannot and for the values the result carries.
   ExactCrossing object(std::size_t object, const Ray& ray) const;
   ExactNearestHit trace(const Ray& ray) const;
   std::vector<ExactNearestHit> trace_all() const;
+
+  // The same results, bit for bit, with every comparison in exact arithmetic: the check on the
+  // filter.
+  ExactCrossing object_unfiltered(std::size_t object, const Ray& ray) const;
+  ExactNearestHit trace_unfiltered(const Ray& ray) const;
+
+  // What the filter did so far, over every call on this reference.
+  struct FilterCounts {
+    std::uint64_t pairs = 0;        // ray-object pairs through the filter
+    std::uint64_t fallbacks = 0;    // comparisons the intervals could not decide
+    std::uint64_t exact_faces = 0;  // faces evaluated in exact arithmetic (decisions and values)
+  };
+  FilterCounts filter_counts() const;
 
  private:
   struct Impl;

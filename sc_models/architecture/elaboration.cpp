@@ -328,6 +328,9 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
       p.rom_entries = nodes;
     }
   }
+  // The record's fields follow the blocks above (memory/record_layout.h); reported there.
+  p.fetch = !(!p.mtr2 && p.to == ToForm::none && p.prototypes <= 1 &&
+              config.memory.geometry == GeometryMode::instanced);
   return p;
 }
 

@@ -58,6 +58,10 @@ struct ElaborationPlan {
   std::optional<RotationMatrix> constant_matrix;  // D when MTR2 is not built
   ToForm to = ToForm::rotate;
   bool comparator_merge = true;  // tree comparator: merge with earlier groups' minimum
+  // The fetch unit and its record buffer (memory.kind dram): not built when the scene leaves
+  // every record empty (no angles without MTR2, no position without TO, one prototype, instanced
+  // geometry), since there is nothing to fetch.
+  bool fetch = true;
   // Sizes the hardware is built for.
   std::uint32_t face_slots = 0;   // face planes stored per lane
   std::uint64_t rom_entries = 0;  // ROM entries (sin, cos pairs) kept; 0 when no ROM

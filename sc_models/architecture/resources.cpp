@@ -298,7 +298,7 @@ std::vector<std::pair<std::string, ResourceCount>> block_resources(const Config&
   b.emplace_back("fifos", lane_fifo_resources(config, plan).times(plan.lanes));
   b.emplace_back("distributor", distributor_resources(plan));
   b.emplace_back("comparator", comparator_resources(config, plan));
-  if (config.memory.kind == MemoryKind::dram) {
+  if (config.memory.kind == MemoryKind::dram && plan.fetch) {
     ResourceCount fetch;  // the record buffer in front of the distributor
     fetch.buffer_bits = static_cast<std::uint64_t>(config.memory.buffer) * 8;
     b.emplace_back("fetch", fetch);

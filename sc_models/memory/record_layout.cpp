@@ -60,6 +60,10 @@ std::vector<Elision> record_elisions(const Config& config, const ElaborationPlan
   if (plan.prototypes <= 1)
     out.push_back(
         {record + ".prototype", "record", "one prototype: the record carries no prototype index"});
+  if (!plan.fetch)
+    out.push_back({"top.fetch", "record",
+                   "every record is empty (no angles, position or prototype index to carry): "
+                   "nothing to fetch, so no fetch unit and no memory request"});
   return out;
 }
 

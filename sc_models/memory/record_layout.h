@@ -24,6 +24,8 @@ struct RecordLayout {
     return 3u * static_cast<std::uint64_t>(position_bits) +
            3u * static_cast<std::uint64_t>(angle_bits) + static_cast<std::uint64_t>(prototype_bits);
   }
+  // No field at all: the scene left the record nothing to carry (record_elisions).
+  bool empty() const { return fixed_bits() == 0 && plane_bits == 0; }
   std::uint64_t bytes(std::size_t faces) const {
     return (fixed_bits() + 4u * faces * static_cast<std::uint64_t>(plane_bits) + 7) / 8;
   }

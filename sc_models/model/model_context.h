@@ -36,7 +36,7 @@ struct ModelContext {
         datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
         record(record_layout(config, plan)),
-        records(make_records(config, record, s)),
+        records(plan.fetch ? make_records(config, record, s) : nullptr),
         period(clock) {
     if (period.value() < 2 || period.value() % 2 != 0)
       throw std::logic_error("ModelContext: a cycle must be an even number of kernel ticks");

@@ -95,12 +95,6 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
   std::mt19937 rng(static_cast<unsigned>(GetParam()) * 7919u + 1u);
   Config config = random_config(rng);
   const Scene scene = random_scene(rng);
-  // Every object at the origin unturned leaves elaboration nothing to keep in a record; the
-  // memory models do not take empty records, so such scenes read ideal memory.
-  if (std::all_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) {
-        return o.position == glm::dvec3(0) && o.angles_deg == glm::dvec3(0);
-      }))
-    config.memory.kind = MemoryKind::ideal;
   ASSERT_EQ(fast_engine_unsupported(config, false), "");
 
   SCOPED_TRACE(::testing::Message()

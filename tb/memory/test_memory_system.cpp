@@ -108,6 +108,57 @@ TEST(MemorySystem, IdealMemoryIsTheDefaultAndMovesTheRecordsBytesOnly) {
             m["bytes_per_pass"].get<double>() * a.stats["rays"].get<double>());
 }
 
+// One object at the origin, unturned, of one prototype: pruning leaves its record nothing to
+// carry, so no fetch unit is built and no request made (reported in `elided`). Both engines
+// once stopped on it: the threads waited for responses that never came (exit 3, deadlock) and
+// the fast engine divided by the pass's zero bursts (SIGFPE).
+TEST(MemorySystem, AnEmptyRecordBuildsNoFetchUnitInEitherEngine) {
+  TempDir tmp;
+  std::string scene = slurp(source_path("scenes/cube.yaml"));
+  scene = scene.substr(0, scene.find("objects:"));
+  scene +=
+      "objects: [{prototype: cube, position: [0, 0, 0], angles: [0, 0, 0]}]\n"
+      "rays:\n"
+      "  - {origin: [0, 0, -20], direction: [0, 0, 1]}\n"
+      "  - {origin: [0.1, 0.05, -20], direction: [0.02, 0.01, 1]}\n"
+      "  - {origin: [0.2, 0.1, -20], direction: [0.04, 0.02, 1]}\n"
+      "  - {origin: [0.3, 0.15, -20], direction: [0.04, 0.03, 1]}\n";
+  write_file(tmp / "empty_record.yaml", scene);
+  const auto go = [&](const std::string& name, const std::vector<std::string>& sets) {
+    std::vector<std::string> args = {"run",
+                                     "--config",
+                                     source_path("configs/paper.yaml"),
+                                     "--scene",
+                                     (tmp / "empty_record.yaml").string(),
+                                     "--out",
+                                     (tmp / name).string()};
+    for (const std::string& v : sets) args.insert(args.end(), {"--set", v});
+    const Outcome o = run_raycross(args, tmp);
+    EXPECT_EQ(o.status, 0) << name << "\n" << o.err;
+    return o.status == 0 ? nlohmann::json::parse(slurp(tmp / name / "stats.json"))
+                         : nlohmann::json();
+  };
+  const nlohmann::json ideal = go("ideal", {"kpr=2"});
+  for (const char* engine : {"fast", "threads"}) {
+    const nlohmann::json d =
+        go(engine, {"kpr=2", "memory.kind=dram", std::string("sim.engine=") + engine});
+    if (d.is_null()) continue;
+    EXPECT_EQ(d["cycles"], ideal["cycles"]) << engine;
+    EXPECT_EQ(slurp(tmp / engine / "results.csv"), slurp(tmp / "ideal" / "results.csv"));
+    EXPECT_EQ(d["memory"]["requests"], 0) << engine;
+    EXPECT_EQ(d["memory"]["bytes_read"], 0) << engine;
+    bool elided = false;
+    for (const nlohmann::json& e : d["elided"]) elided = elided || e["block"] == "top.fetch";
+    EXPECT_TRUE(elided) << d["elided"].dump();
+  }
+  // With --no-prune the record keeps its fields: the fetch unit reads them, the answers stay.
+  const nlohmann::json full = go("full", {"kpr=2", "memory.kind=dram", "elaboration.prune=false"});
+  if (!full.is_null()) {
+    EXPECT_GT(full["memory"]["requests"].get<int>(), 0);
+    EXPECT_EQ(slurp(tmp / "full" / "results.csv"), slurp(tmp / "ideal" / "results.csv"));
+  }
+}
+
 // Memory-bound: the run takes the records' bursts at the bandwidth, plus at most the fill
 // (the first record's latency, the last group's trip through a lane and the comparator).
 TEST(MemorySystem, AMemoryBoundRunTakesItsBytesOverTheBandwidthPlusTheFill) {

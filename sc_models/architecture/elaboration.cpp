@@ -102,6 +102,8 @@ std::uint64_t rom_nodes_read(const Config& config, const Scene& scene) {
 class RangeArith : public DividerArith {
  public:
   using DividerArith::DividerArith;
+  // Every face's values size the words: CR's loop must not stop at a decided miss (cr_core.h).
+  static constexpr bool kSeesEveryFace = true;
   double in(double x) const { return seen(DividerArith::in(x)); }
   double add(double a, double b) const { return seen(DividerArith::add(a, b)); }
   double sub(double a, double b) const { return seen(DividerArith::sub(a, b)); }

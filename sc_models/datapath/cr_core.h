@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "datapath/geometry.h"
 #include "datapath/number_format.h"
@@ -94,9 +95,22 @@ inline bool each_face_plane(const P& p, const Q& q, const Prototype& proto, cons
   return true;
 }
 
+// An arithmetic that records the values it sees (the elaboration's word sizing) declares
+// `static constexpr bool kSeesEveryFace = true`: CR's loop then evaluates every face.
+template <class A, class = void>
+struct SeesEveryFace : std::false_type {};
+template <class A>
+struct SeesEveryFace<A, std::void_t<decltype(A::kSeesEveryFace)>>
+    : std::bool_constant<A::kSeesEveryFace> {};
+
 // dev and div in the plane stage `p`, t = -dev/div in the divider stage `q` (datapath.h): the
 // local ray enters p's format and dev, div enter q's. Every decision after the plane sums is on
 // q's values, as the divider and its compare unit see them.
+//
+// Once t_in >= t_out the object is a miss whatever the later faces give (t_in only grows, t_out
+// only shrinks, and a NaN or an outside parallel face is a miss too), so the loop stops there:
+// the same result, bit for bit, for a fraction of the faces. CR's cycles still count every face
+// (timing.h): the hardware evaluates them all.
 template <class P, class Q>
 inline Crossing cr_test(const P& p, const Q& q, const Prototype& proto, const LocalRay& ray) {
   double t_in = -std::numeric_limits<double>::infinity();
@@ -115,6 +129,7 @@ inline Crossing cr_test(const P& p, const Q& q, const Prototype& proto, const Lo
     } else if (t < t_out) {
       t_out = t;
     }
+    if constexpr (!SeesEveryFace<P>::value && !SeesEveryFace<Q>::value) return t_in < t_out;
     return true;
   });
   return cr_decide(missed, t_in, t_out, gin);

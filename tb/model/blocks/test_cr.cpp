@@ -1,11 +1,14 @@
 // Block CR: the per-face plane test (arithmetic core) and the module's timing (sequential and
 // pipelined), with random back-pressure changing only timing.
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "common/bench.h"
 #include "common/paced_stage.h"
+#include "input/scene.h"
 #include "model/blocks/cr.h"
+#include "reference/reference.h"
 
 namespace raycross {
 namespace {
@@ -120,6 +123,44 @@ std::vector<LocalRayJob> alternating_jobs(std::size_t n) {
     jobs.push_back(j);
   }
   return jobs;
+}
+
+// fp64 arithmetic that evaluates every face, as the word sizing needs (cr_core.h).
+struct EveryFaceFp64 : Fp64Arith {
+  static constexpr bool kSeesEveryFace = true;
+};
+
+// The face loop stops once t_in >= t_out: the same Crossing, bit for bit, as evaluating every
+// face, on generated 36- and 8-face objects hit, missed, grazed and surrounded by random rays.
+TEST(CrCore, StoppingAtADecidedMissGivesTheResultOfEveryFace) {
+  for (int faces : {8, 36}) {
+    const Scene s = load_scene_text(
+        "objects:\n  generate: {count: 400, seed: " + std::to_string(faces) +
+            ", faces: " + std::to_string(faces) +
+            ", position: {min: [-3, -3, -3], max: [3, 3, 3]}, angles: {min: [0, 0, 0], max: "
+            "[360, 360, 360]}}\n"
+            "camera: {eye: [0, 0, 0], look_at: [0, 0, 1], up: [0, 1, 0], fov_deg: 60, width: 16, "
+            "height: 16}\n",
+        "gen.yaml");
+    const SinCosRom rom{RomConfig{}};
+    const std::vector<PoseSinCos> words = rom_lookups(s, rom);
+    std::size_t crossed = 0, inside = 0;
+    for (const Ray& ray : s.rays)
+      for (std::size_t i = 0; i < s.objects.size(); ++i) {
+        const Stages<Fp64Arith> fast{};
+        const Stages<EveryFaceFp64> every{};
+        const Crossing a = crossing_of(fast, s, words[i], i, ray);
+        const Crossing b = crossing_of(every, s, words[i], i, ray);
+        ASSERT_EQ(a.cross, b.cross) << i;
+        ASSERT_EQ(a.inside, b.inside) << i;
+        ASSERT_EQ(a.gin, b.gin) << i;
+        ASSERT_EQ(std::memcmp(&a.t0, &b.t0, sizeof(double)), 0) << i;
+        crossed += a.cross;
+        inside += a.inside;
+      }
+    EXPECT_GT(crossed, 100u);  // the comparison covers hits, not only misses
+    EXPECT_GT(inside, 0u);
+  }
 }
 
 // Source -> FIFO -> CR -> FIFO -> sink, over 64 cubes (the jobs name objects 0..n-1).

@@ -213,7 +213,7 @@ if(RAYCROSS_TESTS)
 
   # The Python tools' tests (plot_sweep, the explore search), with pytest in .venv, which
   # tools/python-test.sh sets up from tools/requirements.txt when it is missing.
-  foreach(pytest test_plot_sweep test_explore)
+  foreach(pytest test_plot_sweep test_plot_numerics test_explore)
     add_test(NAME Python.${pytest}
              COMMAND ${PROJECT_SOURCE_DIR}/tools/python-test.sh tb/cli/${pytest}.py
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -4,9 +4,11 @@ drawn by tools/plot_sweep.py.
 
   error_vs_cycles.png  t_rel_max (against exact sin/cos) against cycles per ray, one marker per
                        format, filled for the ideal ROM and hollow for the table; the Pareto
-                       front (no other point has both fewer cycles and less error) joined
+                       front (no other point has both fewer cycles and less error) joined.
+                       Points whose records are stored in a reduced memory.record_format take
+                       that format's marker in another colour, labelled with their datapath
   error_vs_wall.png    the same error against the simulator's wall time per point
-Also prints the points as a markdown table, Pareto points marked.
+Also prints the points as a markdown table (with the record format), Pareto points marked.
 
 usage: tools/plot_numerics.py SWEEP_CSV --out DIR
 """
@@ -18,6 +20,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from plot_sweep import PlotError, markdown_table, number, pareto, plot, read_rows  # noqa: E402
 
 MARKERS = {"fp64": "o", "fp32": "s", "fp16": "^", "bf16": "v", "fixed": "D"}
+# Points on records stored in a reduced format: a marker per storage format, in their colour.
+RECORD_MARKERS = {"fp32": "P", "fp16": "X", "bf16": "*"}
+RECORD_COLOUR = "C1"
 # A t error of zero cannot go on a log axis: it is drawn at this floor.
 FLOOR = 1e-17
 # The error axis and the front of every numerics figure: fewer cycles against less error.
@@ -39,6 +44,27 @@ def datapath_t_rel(row):
 def error_rows(path):
     """The rows of a sweep.csv whose point has an error report."""
     return [r for r in read_rows(path) if r.get("t_rel_max")]
+
+
+def records(row):
+    """The point's memory.record_format (fp64, as stored exactly, when the sweep leaves it)."""
+    return row.get("memory.record_format") or "fp64"
+
+
+def mark(rows):
+    """Adds the columns the figures style by: `marker` (the record format's marker for stored
+    records, else the datapath format's) and `colour`."""
+    for r in rows:
+        stored = records(r) != "fp64"
+        r["marker"] = RECORD_MARKERS.get(records(r), "o") if stored else \
+            MARKERS.get(r["arith.format"], "o")
+        r["colour"] = RECORD_COLOUR if stored else "C0"
+    return rows
+
+
+def label(row):
+    """Stored-record points are labelled with their datapath; the others by their marker."""
+    return f"{row['arith.format']} on {records(row)} records" if records(row) != "fp64" else ""
 
 
 def front(rows):
@@ -70,9 +96,16 @@ def fmt(column, spec, scale=1.0):
 
 def main() -> int:
     rows, out = start(__doc__)
-    style = dict(marker_by=("arith.format", MARKERS, "o"), fill_by=("rom.values", {"ideal": True}),
-                 figsize=(7.5, 5), proxies=[{"marker": m, "facecolors": "C0", "edgecolors": "C0",
-                                             "label": f} for f, m in MARKERS.items()] +
+    rows = mark(rows)
+    colours = {r["colour"]: r["colour"] for r in rows}
+    stored = sorted({records(r) for r in rows} - {"fp64"}, key=list(RECORD_MARKERS).index)
+    style = dict(marker_by=("marker", {m: m for m in set(r["marker"] for r in rows)}, "o"),
+                 color_by=("colour", colours, "C0"), fill_by=("rom.values", {"ideal": True}),
+                 annotate=label, figsize=(7.5, 5),
+                 proxies=[{"marker": m, "facecolors": "C0", "edgecolors": "C0",
+                           "label": f} for f, m in MARKERS.items()] +
+                 [{"marker": RECORD_MARKERS[f], "facecolors": RECORD_COLOUR,
+                   "edgecolors": RECORD_COLOUR, "label": f"{f} records"} for f in stored] +
                  [{"marker": "o", "facecolors": "none", "edgecolors": "C0", "label": "table ROM"}],
                  **ERROR_AXIS)
     plot(rows, out / "error_vs_cycles.png", "cycles_per_ray", t_rel, xlabel="cycles per ray",
@@ -81,7 +114,8 @@ def main() -> int:
          xlabel="simulator wall time per point (s)", **style)
     on_front = {id(r) for r in front(rows)}
     print(markdown_table(sorted(rows, key=lambda r: number(r, "cycles_per_ray")), [
-        ("format", lambda r: r["arith.format"]), ("divider", lambda r: r["divider.kind"]),
+        ("format", lambda r: r["arith.format"]), ("records", records),
+        ("divider", lambda r: r["divider.kind"]),
         ("ROM", lambda r: r["rom.values"]), ("cycles/ray", fmt("cycles_per_ray", ".0f")),
         ("t_rel_max", lambda r: f"{t_rel(r):.2e}"),
         ("datapath t_rel_max", lambda r: f"{datapath_t_rel(r):.2e}"),

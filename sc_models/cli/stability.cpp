@@ -10,6 +10,7 @@
 
 #include "datapath/divider_core.h"
 #include "input/scene.h"
+#include "memory/record_layout.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
@@ -50,9 +51,9 @@ std::vector<StabilityCase> load_stability_catalogue(const std::string& path) {
     if (const YAML::Node m = r.optional(n, at, "may_fail")) {
       r.require_sequence(m, YamlReader::child(at, "may_fail"));
       for (std::size_t k = 0; k < m.size(); ++k)
-        c.may_fail.push_back(r.choice(m[k],
-                                      YamlReader::element(YamlReader::child(at, "may_fail"), k),
-                                      {"fp32", "fp16", "bf16", "fixed"}));
+        c.may_fail.push_back(
+            r.choice(m[k], YamlReader::element(YamlReader::child(at, "may_fail"), k),
+                     {"fp32", "fp16", "bf16", "fixed", "rec-fp32", "rec-fp16", "rec-bf16"}));
       const YAML::Node why = r.required(n, at, "why");  // an allowance needs its reason
       c.why = r.string(why, YamlReader::child(at, "why"));
     }
@@ -86,6 +87,24 @@ double unit(const NumberFormat& f) {
   return f.is_float() ? unit_roundoff(f) : std::ldexp(1.0, -f.frac_bits);
 }
 
+NumberFormat of_kind(FormatKind kind) {
+  NumberFormat f;
+  f.kind = kind;
+  return f;
+}
+
+// The length by which storing `o` in a format of unit roundoff 1 can move its entry point, up
+// to a constant (stability.h): position, rotation and plane rounding.
+double stored_scale(const Scene& scene, const Object& o) {
+  double rho = 0.0;
+  for (const Face& f : scene.prototypes[o.prototype].faces)
+    rho = std::max(rho, std::fabs(f.d) / glm::length(f.normal));
+  const double turn =
+      (std::fabs(o.angles_deg.x) + std::fabs(o.angles_deg.y) + std::fabs(o.angles_deg.z)) *
+      (3.14159265358979323846 / 180.0);
+  return glm::length(o.position) + rho * (2.0 + turn);
+}
+
 std::string describe(std::size_t ray, const NearestHit& got, const ExactNearestHit& want,
                      const char* what) {
   std::ostringstream os;
@@ -103,8 +122,32 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const NumberFormat& 
                            stability_format_name(format)});
 }
 
+std::vector<FormatKind> stability_record_formats() {
+  return {FormatKind::fp32, FormatKind::fp16, FormatKind::bf16};
+}
+
+std::string stability_records_name(FormatKind records) { return "rec-" + of_kind(records).name(); }
+
+StabilityDatapath stability_records(FormatKind records) {
+  StabilityDatapath d{uniform_datapath(NumberFormat::fp64()), stability_records_name(records),
+                      unit(NumberFormat::fp64()), "fp64"};
+  d.records = records;
+  return d;
+}
+
+std::vector<StabilityDatapath> stability_rows() {
+  std::vector<StabilityDatapath> rows;
+  for (const NumberFormat& f : stability_formats())
+    rows.push_back(
+        {uniform_datapath(f), stability_format_name(f), unit(f), stability_format_name(f)});
+  for (FormatKind r : stability_record_formats()) rows.push_back(stability_records(r));
+  return rows;
+}
+
 StabilityDatapath stability_datapath(const Config& config) {
   StabilityDatapath d{datapath(config), config.format_name(), 0.0, "fp64"};
+  d.records = config.memory.record_format;
+  d.geometry = config.memory.geometry;
   for (Stage s : kStages) {
     const NumberFormat& f = config.format(s);
     if (unit(f) > d.unit) {
@@ -117,12 +160,19 @@ StabilityDatapath stability_datapath(const Config& config) {
 
 StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatapath& d) {
   const Scene scene = load_scene(c.scene_file);
+  // The datapath reads the objects as stored; the exact reference the scene as written.
+  Config storage;
+  storage.memory.record_format = d.records;
+  storage.memory.geometry = d.geometry;
+  if (c.rom) storage.rom = *c.rom;
+  const Scene stored = stored_scene(scene, storage);
+  const double u_records = d.records == FormatKind::fp64 ? 0.0 : unit(of_kind(d.records));
   // Exact sin/cos unless the case names a ROM: the cases test the arithmetic, so with a ROM the
-  // reference takes the ROM's values as exact.
+  // reference takes the ROM's values (of the angles as written) as exact.
   const SinCosRom rom(c.rom ? *c.rom : RomConfig{});
-  const std::vector<PoseSinCos> sincos = rom_lookups(scene, rom);
+  const std::vector<PoseSinCos> sincos = rom_lookups(stored, rom);
   const std::unique_ptr<ExactReference> exact =
-      c.rom ? std::make_unique<ExactReference>(scene, sincos)
+      c.rom ? std::make_unique<ExactReference>(scene, rom_lookups(scene, rom))
             : std::make_unique<ExactReference>(scene);
   const Datapath& a = d.datapath;
   const double u = d.unit;
@@ -132,7 +182,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
   o.format = d.name;
   o.rays = scene.rays.size();
   for (std::size_t r = 0; r < scene.rays.size(); ++r) {
-    const NearestHit got = trace_in_datapath(a, scene, sincos, scene.rays[r]);
+    const NearestHit got = trace_in_datapath(a, stored, sincos, scene.rays[r]);
     const ExactNearestHit want = exact->trace(scene.rays[r]);
     std::string failure;
     if (got.hit != want.hit) {
@@ -145,7 +195,10 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
       } else if (got.object == want.object) {
         if (got.face != want.face && !want.entry_tie)
           failure = describe(r, got, want, "another face");
-        const double bound = 64.0 * u * (std::fabs(want.t) + 1.0);
+        const double bound =
+            64.0 * u * (std::fabs(want.t) + 1.0) +
+            64.0 * u_records *
+                stored_scale(scene, scene.objects[static_cast<std::size_t>(want.object)]);
         const double err = std::fabs((got.t - want.t) - want.t_lo);
         o.worst = std::max(o.worst, err / bound);
         if (failure.empty() && !(err <= bound))
@@ -158,16 +211,19 @@ StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatap
     }
   }
   o.pass = o.failed_rays == 0;
-  o.allowed = std::find(c.may_fail.begin(), c.may_fail.end(), d.weakest) != c.may_fail.end();
+  const auto allows = [&](const std::string& name) {
+    return std::find(c.may_fail.begin(), c.may_fail.end(), name) != c.may_fail.end();
+  };
+  // A configured datapath on stored records may fail where either its arithmetic or its storage
+  // may.
+  o.allowed = allows(d.weakest) ||
+              (d.records != FormatKind::fp64 && allows(stability_records_name(d.records)));
   return o;
 }
 
 int stability_command(const StabilityOptions& options, std::ostream& out, std::ostream& err) {
   std::vector<StabilityCase> cases;
-  std::vector<StabilityDatapath> datapaths;
-  for (const NumberFormat& f : stability_formats())
-    datapaths.push_back(
-        {uniform_datapath(f), stability_format_name(f), unit(f), stability_format_name(f)});
+  std::vector<StabilityDatapath> datapaths = stability_rows();
   try {
     std::vector<ConfigOverride> sets;
     for (const std::string& text : options.overrides) sets.push_back(parse_override(text));
@@ -176,8 +232,10 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
     cases = load_stability_catalogue(options.catalogue);
     if (!options.config.empty()) {
       StabilityDatapath configured = stability_datapath(load_config(options.config, sets));
-      out << "config: " << configured.name << " (bound from its " << configured.weakest
-          << " stage)\n";
+      out << "config: " << configured.name << " (bound from its " << configured.weakest << " stage";
+      if (configured.records != FormatKind::fp64)
+        out << ", on records stored as " << stability_records_name(configured.records);
+      out << ")\n";
       configured.name = "config";
       datapaths.push_back(std::move(configured));
     }
@@ -187,7 +245,7 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
   }
   std::ostringstream csv;
   csv << "case,format,rays,failed_rays,result,worst_error_over_bound,allowed\n";
-  out << std::left << std::setw(22) << "case" << std::setw(7) << "format" << std::setw(6) << "rays"
+  out << std::left << std::setw(22) << "case" << std::setw(10) << "format" << std::setw(6) << "rays"
       << std::setw(16) << "result"
       << "error/bound\n";
   int unexpected = 0;
@@ -198,7 +256,7 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
       if (!o.pass && !o.allowed) ++unexpected;
       std::ostringstream worst;
       worst << std::setprecision(3) << o.worst;
-      out << std::left << std::setw(22) << c.name << std::setw(7) << o.format << std::setw(6)
+      out << std::left << std::setw(22) << c.name << std::setw(10) << o.format << std::setw(6)
           << o.rays << std::setw(16) << result << worst.str() << "\n";
       if (!o.pass && !o.allowed) out << "    " << o.first_failure << "\n";
       csv << c.name << "," << o.format << "," << o.rays << "," << o.failed_rays << ","
@@ -207,8 +265,9 @@ int stability_command(const StabilityOptions& options, std::ostream& out, std::o
   }
   if (!options.out_csv.empty()) write_atomically(options.out_csv, csv.str());
   out << cases.size() << " cases x " << stability_formats().size() << " formats"
-      << (options.config.empty() ? "" : " and the config's datapath") << ": " << unexpected
-      << " unexpected failures\n";
+      << (options.config.empty() ? " and " : ", ") << stability_record_formats().size()
+      << " record formats" << (options.config.empty() ? "" : " and the config's datapath") << ": "
+      << unexpected << " unexpected failures\n";
   return unexpected == 0 ? 0 : 3;
 }
 

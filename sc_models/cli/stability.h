@@ -13,6 +13,17 @@
 // it and why (the error bound that does not hold there); a failure in any other format is
 // unexpected. `--config` adds the configured datapath (per-stage formats, divider) as one more
 // column.
+//
+// Stored records: the rows rec-fp32, rec-fp16 and rec-bf16 run the fp64 datapath on the scene as
+// memory.record_format stores it (positions, angles unless ROM indices, and face planes as in
+// owned geometry: every value a record can hold; memory/record_layout.h stored_scene) against
+// the exact reference on the scene as written. A stored value is off by up to u_r of itself
+// (u_r the storage format's unit roundoff), so the object moves by up to u_r |P|, turns by
+// u_r |angle| per angle and its planes shift by up to u_r (|n| rho + |d|) / |n|, rho the
+// prototype's plane radius (largest |d| / |n|): the entry point moves by a length, whatever t
+// is. The bound adds 64 u_r (|P| + rho (2 + sum |angle| pi / 180)) of the hit object to the
+// datapath's 64 u (|t_exact| + 1). A case allows such a row to fail under its name
+// (`rec-fp16`).
 #pragma once
 
 #include <iosfwd>
@@ -64,8 +75,22 @@ struct StabilityDatapath {
   std::string name;     // Config::format_name()
   double unit;          // u of the least precise stage
   std::string weakest;  // that stage's format kind, as may_fail names it
+  // How the objects are stored (memory.record_format) and which planes that includes; fp64
+  // stores the scene as written.
+  FormatKind records = FormatKind::fp64;
+  GeometryMode geometry = GeometryMode::owned;
 };
+// The configured datapath, on its configured record format and geometry.
 StabilityDatapath stability_datapath(const Config& config);
+
+// The storage formats every case also runs in (fp32, fp16, bf16), on the fp64 datapath.
+std::vector<FormatKind> stability_record_formats();
+// The row of the fp64 datapath on records stored in `records`: named stability_records_name().
+StabilityDatapath stability_records(FormatKind records);
+// "rec-fp16": the row's name, and how may_fail names it.
+std::string stability_records_name(FormatKind records);
+// Every row the command runs without --config: the datapath formats, then the record formats.
+std::vector<StabilityDatapath> stability_rows();
 StabilityOutcome run_stability_case(const StabilityCase& c, const StabilityDatapath& datapath);
 
 struct StabilityOptions {

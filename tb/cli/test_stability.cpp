@@ -8,6 +8,7 @@
 #include "cli/stability.h"
 #include "common/cli_util.h"
 #include "input/scene.h"
+#include "memory/record_layout.h"
 #include "reference/error_metrics.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
@@ -29,10 +30,10 @@ class StiffCase : public ::testing::TestWithParam<std::size_t> {};
 TEST_P(StiffCase, Fp64PassesAndReducedFormatsFailOnlyWhereAllowed) {
   const StabilityCase& c = catalogue().at(GetParam());
   SCOPED_TRACE(c.name);
-  for (const NumberFormat& f : stability_formats()) {
-    const StabilityOutcome o = run_stability_case(c, f);
+  for (const StabilityDatapath& row : stability_rows()) {
+    const StabilityOutcome o = run_stability_case(c, row);
     SCOPED_TRACE(o.format);
-    if (f.kind == FormatKind::fp64) {
+    if (o.format == "fp64") {
       EXPECT_TRUE(o.pass) << o.first_failure;
     } else if (!o.pass) {
       EXPECT_TRUE(o.allowed) << o.first_failure;
@@ -64,8 +65,8 @@ TEST(StiffCatalogue, CoversTheListedCases) {
 // honest by the reverse check, every allowed format does fail somewhere in the catalogue.
 TEST(StiffCatalogue, EveryAllowanceIsNeeded) {
   for (const StabilityCase& c : catalogue())
-    for (const NumberFormat& f : stability_formats()) {
-      const StabilityOutcome o = run_stability_case(c, f);
+    for (const StabilityDatapath& row : stability_rows()) {
+      const StabilityOutcome o = run_stability_case(c, row);
       if (o.allowed) {
         EXPECT_FALSE(o.pass) << c.name << " " << o.format << " passes: drop it";
       }
@@ -178,11 +179,13 @@ TEST(StabilityCommand, PrintsTheTableAndPassesOnTheShippedCatalogue) {
                         (tmp / "stability.csv").string()},
                        tmp);
   EXPECT_EQ(o.status, 0) << o.out << o.err;
-  EXPECT_NE(o.out.find("20 cases x 5 formats: 0 unexpected failures"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("thin_slabs            fp32   4     fail (allowed)"), std::string::npos)
+  EXPECT_NE(o.out.find("20 cases x 5 formats and 3 record formats: 0 unexpected failures"),
+            std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("thin_slabs            fp32      4     fail (allowed)"), std::string::npos)
       << o.out;
   const std::string csv = tb::slurp(tmp / "stability.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 5);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 8);
 }
 
 // A configured datapath as one more column: its bound and its allowances come from its least
@@ -216,6 +219,85 @@ TEST(StabilityConfig, TheWeakestStageSetsTheBoundAndTheAllowances) {
   }
 }
 
+// The storage rows: the fp64 datapath on records rounded to the storage format, against the
+// exact reference on the scene as written.
+TEST(StabilityRecords, TheRowsAreNamedByTheStorageFormatAndRunTheFp64Datapath) {
+  const std::vector<StabilityDatapath> rows = stability_rows();
+  ASSERT_EQ(rows.size(), stability_formats().size() + 3);
+  for (FormatKind r : stability_record_formats()) {
+    const StabilityDatapath d = stability_records(r);
+    EXPECT_EQ(d.records, r);
+    EXPECT_EQ(d.weakest, "fp64");
+    EXPECT_EQ(d.unit, std::ldexp(1.0, -53));
+  }
+  EXPECT_EQ(stability_records_name(FormatKind::fp16), "rec-fp16");
+  EXPECT_EQ(rows.back().name, "rec-bf16");
+}
+
+// An object far from the origin, a ray close to it: storing P.z = 1000.03 in fp32 moves the
+// object by 2.9e-5 along the ray, which a bound relative to t ~ 2 (64 u (|t| + 1) = 1.1e-5)
+// would not allow and the bound relative to |P| (64 u |P| = 3.8e-3) does.
+TEST(StabilityRecords, TheBoundScalesWithThePositionNotWithT) {
+  tb::TempDir tmp;
+  tb::write_file(tmp / "far.yaml",
+                 "objects:\n  - {prototype: faces6, position: [0.1, 0.2, 1000.03]}\n"
+                 "rays:\n  - {origin: [0.1, 0.2, 997.03], direction: [0, 0, 1]}\n");
+  tb::write_file(tmp / "cases.yaml", "cases:\n  - {name: far, scene: far.yaml, what: far}\n");
+  const StabilityCase c = load_stability_catalogue((tmp / "cases.yaml").string()).at(0);
+  const StabilityOutcome fp32 = run_stability_case(c, stability_records(FormatKind::fp32));
+  EXPECT_TRUE(fp32.pass) << fp32.first_failure;
+  EXPECT_GT(fp32.worst, 0.0);  // the rounding shows
+  const Scene s = load_scene(c.scene_file);
+  const ExactNearestHit want = ExactReference(s).trace(s.rays[0]);
+  Config storage;
+  storage.memory.record_format = FormatKind::fp32;
+  const Scene stored = stored_scene(s, storage);
+  const NearestHit got = trace(stored, NumberFormat::fp64(), 0);
+  ASSERT_TRUE(got.hit && want.hit);
+  const double err = std::fabs(got.t - want.t);
+  EXPECT_GT(err, 64.0 * std::ldexp(1.0, -24) * (std::fabs(want.t) + 1.0));
+  // In fp64 records nothing moves.
+  EXPECT_TRUE(run_stability_case(c, stability_records(FormatKind::fp64)).pass);
+  EXPECT_EQ(run_stability_case(c, stability_records(FormatKind::fp64)).worst,
+            run_stability_case(c, NumberFormat::fp64()).worst);
+}
+
+// A configured fp64 datapath on fp16 records in owned geometry is the rec-fp16 row; on a
+// reduced datapath it may fail where the case allows either the stage's format or the storage.
+TEST(StabilityRecords, AConfiguredRecordFormatRunsOnStoredRecords) {
+  Config c;
+  c.memory.record_format = FormatKind::fp16;
+  c.memory.geometry = GeometryMode::owned;
+  for (const StabilityCase& k : catalogue()) {
+    SCOPED_TRACE(k.name);
+    const StabilityOutcome a = run_stability_case(k, stability_datapath(c));
+    const StabilityOutcome b = run_stability_case(k, stability_records(FormatKind::fp16));
+    EXPECT_EQ(a.pass, b.pass);
+    EXPECT_EQ(a.allowed, b.allowed);
+    EXPECT_EQ(a.failed_rays, b.failed_rays);
+    EXPECT_EQ(a.worst, b.worst);
+  }
+  Config mixed;
+  mixed.set_format(NumberFormat::fp32());
+  mixed.memory.record_format = FormatKind::fp16;
+  for (const StabilityCase& k : catalogue()) {
+    const StabilityOutcome o = run_stability_case(k, stability_datapath(mixed));
+    const bool allows_fp32 = std::count(k.may_fail.begin(), k.may_fail.end(), "fp32") > 0;
+    const bool allows_rec = std::count(k.may_fail.begin(), k.may_fail.end(), "rec-fp16") > 0;
+    EXPECT_EQ(o.allowed, allows_fp32 || allows_rec) << k.name;
+  }
+  tb::TempDir tmp;
+  const tb::Outcome o =
+      tb::run_raycross({"stability", "--catalogue", source_path("scenes/stiff/cases.yaml"),
+                        "--config", source_path("configs/default.yaml"), "--set",
+                        "memory.record_format=fp16", "--set", "memory.geometry=owned"},
+                       tmp);
+  EXPECT_EQ(o.status, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("(bound from its fp64 stage, on records stored as rec-fp16)"),
+            std::string::npos)
+      << o.out;
+}
+
 TEST(StabilityCommand, RunsTheConfiguredDatapathToo) {
   tb::TempDir tmp;
   const tb::Outcome o = tb::run_raycross(
@@ -228,12 +310,14 @@ TEST(StabilityCommand, RunsTheConfiguredDatapathToo) {
                        "its fp16 stage)"),
             std::string::npos)
       << o.out;
-  EXPECT_NE(o.out.find("20 cases x 5 formats and the config's datapath: 0 unexpected failures"),
-            std::string::npos);
-  EXPECT_NE(o.out.find("thin_slabs            config 4     fail (allowed)"), std::string::npos)
+  EXPECT_NE(
+      o.out.find("20 cases x 5 formats, 3 record formats and the config's datapath: 0 unexpected "
+                 "failures"),
+      std::string::npos);
+  EXPECT_NE(o.out.find("thin_slabs            config    4     fail (allowed)"), std::string::npos)
       << o.out;
   const std::string csv = tb::slurp(tmp / "stability.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 6);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 * 9);
   // --set belongs to --config; a bad key is the config's input error.
   const tb::Outcome lone = tb::run_raycross({"stability", "--set", "arith.format=fp16"}, tmp);
   EXPECT_EQ(lone.status, 2);

@@ -63,8 +63,11 @@ def mark(rows):
 
 
 def label(row):
-    """Stored-record points are labelled with their datapath; the others by their marker."""
-    return f"{row['arith.format']} on {records(row)} records" if records(row) != "fp64" else ""
+    """Stored-record points with exact sin/cos are labelled with their datapath (their table-ROM
+    twins, hollow, would print over them); the others are named by their marker."""
+    if records(row) == "fp64" or row.get("rom.values") == "table":
+        return ""
+    return f"{row['arith.format']} on {records(row)} records"
 
 
 def front(rows):

@@ -37,7 +37,8 @@ def test_stored_records_take_their_format_marker_and_colour(tmp_path):
     assert by_id["a"]["colour"] != by_id["c"]["colour"]
     assert plot_numerics.records(by_id["a"]) == "fp64"
     assert plot_numerics.label(by_id["a"]) == ""
-    assert plot_numerics.label(by_id["d"]) == "fp32 on fp16 records"
+    assert plot_numerics.label(by_id["c"]) == "fp64 on fp16 records"
+    assert plot_numerics.label(by_id["d"]) == ""  # a table-ROM twin: its marker says it
     # Three record markers, all different from the datapath formats' markers.
     assert len(set(plot_numerics.RECORD_MARKERS.values())) == 3
     assert not set(plot_numerics.RECORD_MARKERS.values()) & set(plot_numerics.MARKERS.values())

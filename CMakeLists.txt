@@ -113,7 +113,7 @@ raycross_layer(engine
 raycross_layer(cli
   SOURCES sc_models/cli/run.cpp sc_models/cli/reference_cache.cpp sc_models/cli/run_stats.cpp sc_models/cli/run_summary.cpp
           sc_models/cli/sweep.cpp sc_models/cli/sweep_definition.cpp
-          sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp
+          sc_models/cli/sweep_table.cpp sc_models/cli/sweep_runner.cpp sc_models/cli/sweep_launch.cpp
           sc_models/cli/scene_command.cpp sc_models/cli/import_command.cpp
           sc_models/cli/stability.cpp sc_models/cli/diff_command.cpp
           sc_models/cli/explore_space.cpp sc_models/cli/explore_command.cpp
@@ -259,7 +259,7 @@ if(RAYCROSS_FUZZ)
   # time.
   add_executable(raycross_fuzz tb/fuzz/fuzz_inputs.cpp sc_models/cli/sweep.cpp
                  sc_models/cli/sweep_definition.cpp sc_models/cli/sweep_table.cpp
-                 sc_models/cli/sweep_runner.cpp)
+                 sc_models/cli/sweep_runner.cpp sc_models/cli/sweep_launch.cpp)
   target_link_libraries(raycross_fuzz PRIVATE raycross::architecture)
   target_link_options(raycross_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

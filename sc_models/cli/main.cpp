@@ -259,6 +259,7 @@ int sc_main(int argc, char* argv[]) {
     if (*sweep_cmd) {
       sweep.self_binary = "/proc/self/exe";
       sweep.progress_bar = isatty(STDERR_FILENO) != 0;
+      sweep.run_point = raycross::run_command;
       return raycross::sweep_command(sweep, std::cout, std::cerr);
     }
     if (*scene_cmd) return raycross::scene_command(scene, std::cout, std::cerr);

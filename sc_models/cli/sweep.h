@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/run.h"
+
 namespace raycross {
 
 struct SweepOptions {
@@ -19,6 +21,9 @@ struct SweepOptions {
   int slices = 4;                        // --slices N: array size of --emit-slurm without --shard
   std::string self_binary;               // the raycross executable to run points with
   bool progress_bar = false;             // a terminal: progress bar with ETA; else plain lines
+  // Runs a point inside a forked sweep process (run_command); null: every point is its own
+  // `raycross run` process, scenes loaded by each (docs/sweeps.md, "Points that share a scene").
+  int (*run_point)(const RunOptions&, std::ostream&, std::ostream&) = nullptr;
 };
 
 // Validates a sweep file's text as `raycross sweep` would before running anything (its config

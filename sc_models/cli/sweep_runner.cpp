@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cli/run.h"
+#include "cli/sweep_launch.h"
 #include "cli/sweep_table.h"
 #include "input/scene.h"
 #include "util/atomic_file.h"
@@ -104,111 +105,11 @@ std::string status_text(int status) {
 // ---------------------------------------------------------------------------------------------
 // Running points
 
-std::vector<std::string> point_args(const Sweep& s, const Point& p, const std::string& self,
-                                    const fs::path& out) {
-  std::vector<std::string> args = {self,      "run",        "--config", s.config_path,
-                                   "--scene", s.scene_path, "--out",    out.string()};
-  const auto add = [&args](const Setting& st) {
-    if (starts_with(st.key, kSceneScope)) {
-      args.push_back("--scene-set");
-      args.push_back(st.key.substr(std::strlen(kSceneScope)) + "=" + st.value);
-    } else {
-      args.push_back("--set");
-      args.push_back(st.key + "=" + st.value);
-    }
-  };
-  // Fixed keys first: a point's own value of the same key comes later and wins.
-  for (const Setting& st : s.fixed) add(st);
-  for (const Setting& st : p.settings) add(st);
-  return args;
-}
-
-// The point's own run, as `raycross run` with point_args() would do it, on a scene already
-// loaded: its scene-scope settings must be the ones the scene was loaded with.
-RunOptions point_options(const Sweep& s, const Point& p, const fs::path& out, const Scene& scene) {
-  RunOptions o;
-  o.config_path = s.config_path;
-  o.scene_path = s.scene_path;
-  o.out_dir = out.string();
-  const auto add = [&o](const Setting& st) {
-    if (starts_with(st.key, kSceneScope))
-      o.scene_overrides.push_back(st.key.substr(std::strlen(kSceneScope)) + "=" + st.value);
-    else
-      o.overrides.push_back(st.key + "=" + st.value);
-  };
-  for (const Setting& st : s.fixed) add(st);
-  for (const Setting& st : p.settings) add(st);
-  o.loaded_scene = &scene;
-  o.reference_cache_dir = (out.parent_path().parent_path() / "shared").string();
-  return o;
-}
-
-// The scene-scope settings of a point, in order: points with equal keys run on the same scene.
-std::vector<std::string> scene_key(const Sweep& s, const Point& p) {
-  std::vector<std::string> key;
-  for (const std::vector<Setting>* list : {&s.fixed, &p.settings})
-    for (const Setting& st : *list)
-      if (starts_with(st.key, kSceneScope)) key.push_back(st.key + "=" + st.value);
-  return key;
-}
-
 struct Child {
   pid_t pid = -1;
   std::size_t slot = 0;  // index into the shard's point list
   Clock::time_point start;
 };
-
-// Starts `args` with stdout and stderr appended to `log_fd`. The child gets SIGTERM when the
-// sweep dies, even by SIGKILL, so no orphan keeps writing into a point directory.
-pid_t spawn(const std::vector<std::string>& args, int log_fd, int null_fd,
-            const sigset_t& child_mask) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  // Child: async-signal-safe calls only until exec.
-  if (dup2(null_fd, STDIN_FILENO) < 0 || dup2(log_fd, STDOUT_FILENO) < 0 ||
-      dup2(log_fd, STDERR_FILENO) < 0)
-    _exit(127);
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);
-  sigprocmask(SIG_SETMASK, &child_mask, nullptr);
-  execv(argv[0], argv.data());
-  const char msg[] = "error: cannot execute the raycross binary\n";
-  ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
-  (void)ignored;
-  _exit(127);
-}
-
-// Runs `options` in a child process, as spawn() runs `raycross run`, but without exec: the child
-// starts with the parent's loaded scene (copy-on-write, so neither time nor memory is spent on a
-// second copy). The sweep is single-threaded, so the child may run any code after fork.
-pid_t fork_run(const RunOptions& options, int log_fd, int null_fd, const sigset_t& child_mask) {
-  std::cout.flush();
-  std::cerr.flush();
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  if (dup2(null_fd, STDIN_FILENO) < 0 || dup2(log_fd, STDOUT_FILENO) < 0 ||
-      dup2(log_fd, STDERR_FILENO) < 0)
-    _exit(127);
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);
-  // exec would have reset the sweep's handlers; without it they are reset here.
-  for (int sig : {SIGCHLD, SIGINT, SIGTERM}) std::signal(sig, SIG_DFL);
-  sigprocmask(SIG_SETMASK, &child_mask, nullptr);
-  int status = 3;
-  try {
-    status = run_command(options, std::cout, std::cerr);
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  std::cout.flush();
-  std::cerr.flush();
-  _exit(status);
-}
 
 void noop_handler(int) {}
 
@@ -391,6 +292,7 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
   std::optional<std::vector<std::string>> shared_key;
   std::optional<Scene> shared_scene;  // none when fewer than two points share it, or it failed
   const auto scene_for = [&](std::size_t slot) -> const Scene* {
+    if (o.run_point == nullptr) return nullptr;
     if (shared_key != keys[slot]) {
       shared_key = keys[slot];
       shared_scene.reset();
@@ -431,9 +333,9 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
           header += "# on the scene the sweep loaded once for the points sharing it\n";
         ssize_t ignored = write(log_fd, header.data(), header.size());
         (void)ignored;
-        pid = scene != nullptr
-                  ? fork_run(point_options(s, p, pdir, *scene), log_fd, null_fd, signals.old_mask())
-                  : spawn(args, log_fd, null_fd, signals.old_mask());
+        pid = scene != nullptr ? fork_run(o.run_point, point_options(s, p, pdir, *scene), log_fd,
+                                          null_fd, signals.old_mask())
+                               : spawn(args, log_fd, null_fd, signals.old_mask());
         close(log_fd);
       }
       if (pid < 0) {

@@ -12,7 +12,6 @@ namespace raycross {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Bounds on a double, or on the double an exact computation rounds to: correctly rounded
 // operations are monotone, so the same operation on the bounds' endpoints bounds its result.

@@ -1,0 +1,116 @@
+#include "cli/sweep_launch.h"
+
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <exception>
+#include <iostream>
+
+namespace raycross::sweep_detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool starts_with(const std::string& s, const char* prefix) {
+  return s.compare(0, std::strlen(prefix), prefix) == 0;
+}
+
+}  // namespace
+
+std::vector<std::string> point_args(const Sweep& s, const Point& p, const std::string& self,
+                                    const fs::path& out) {
+  std::vector<std::string> args = {self,      "run",        "--config", s.config_path,
+                                   "--scene", s.scene_path, "--out",    out.string()};
+  const auto add = [&args](const Setting& st) {
+    if (starts_with(st.key, kSceneScope)) {
+      args.push_back("--scene-set");
+      args.push_back(st.key.substr(std::strlen(kSceneScope)) + "=" + st.value);
+    } else {
+      args.push_back("--set");
+      args.push_back(st.key + "=" + st.value);
+    }
+  };
+  // Fixed keys first: a point's own value of the same key comes later and wins.
+  for (const Setting& st : s.fixed) add(st);
+  for (const Setting& st : p.settings) add(st);
+  return args;
+}
+
+RunOptions point_options(const Sweep& s, const Point& p, const fs::path& out, const Scene& scene) {
+  RunOptions o;
+  o.config_path = s.config_path;
+  o.scene_path = s.scene_path;
+  o.out_dir = out.string();
+  const auto add = [&o](const Setting& st) {
+    if (starts_with(st.key, kSceneScope))
+      o.scene_overrides.push_back(st.key.substr(std::strlen(kSceneScope)) + "=" + st.value);
+    else
+      o.overrides.push_back(st.key + "=" + st.value);
+  };
+  for (const Setting& st : s.fixed) add(st);
+  for (const Setting& st : p.settings) add(st);
+  o.loaded_scene = &scene;
+  o.reference_cache_dir = (out.parent_path().parent_path() / "shared").string();
+  return o;
+}
+
+std::vector<std::string> scene_key(const Sweep& s, const Point& p) {
+  std::vector<std::string> key;
+  for (const std::vector<Setting>* list : {&s.fixed, &p.settings})
+    for (const Setting& st : *list)
+      if (starts_with(st.key, kSceneScope)) key.push_back(st.key + "=" + st.value);
+  return key;
+}
+
+pid_t spawn(const std::vector<std::string>& args, int log_fd, int null_fd,
+            const sigset_t& child_mask) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // Child: async-signal-safe calls only until exec.
+  if (dup2(null_fd, STDIN_FILENO) < 0 || dup2(log_fd, STDOUT_FILENO) < 0 ||
+      dup2(log_fd, STDERR_FILENO) < 0)
+    _exit(127);
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);
+  sigprocmask(SIG_SETMASK, &child_mask, nullptr);
+  execv(argv[0], argv.data());
+  const char msg[] = "error: cannot execute the raycross binary\n";
+  ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)ignored;
+  _exit(127);
+}
+
+pid_t fork_run(int (*run_point)(const RunOptions&, std::ostream&, std::ostream&),
+               const RunOptions& options, int log_fd, int null_fd, const sigset_t& child_mask) {
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  if (dup2(null_fd, STDIN_FILENO) < 0 || dup2(log_fd, STDOUT_FILENO) < 0 ||
+      dup2(log_fd, STDERR_FILENO) < 0)
+    _exit(127);
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);
+  // exec would have reset the sweep's handlers; without it they are reset here.
+  for (int sig : {SIGCHLD, SIGINT, SIGTERM}) std::signal(sig, SIG_DFL);
+  sigprocmask(SIG_SETMASK, &child_mask, nullptr);
+  int status = 3;
+  try {
+    status = run_point(options, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  _exit(status);
+}
+
+}  // namespace raycross::sweep_detail

@@ -8,7 +8,7 @@ namespace raycross {
 SinCos sincos_degrees(double degrees) {
   // fmod is exact; each subtraction below is exact by Sterbenz's lemma, so the octant folding
   // adds no rounding and multiples of 90 degrees land exactly on 0.
-  double r = std::fmod(degrees, 360.0);
+  double r = fmod_360(degrees);
   if (r < 0) r += 360.0;
   if (r >= 360.0) r = 0.0;  // r + 360 may round up to 360 for tiny negative angles
   int quadrant = 0;
@@ -64,16 +64,16 @@ SinCosRom::SinCosRom(const RomConfig& config)
 
 std::uint32_t SinCosRom::index_of(double degrees) const {
   const double n = static_cast<double>(m_table.size());
-  double turns = std::fmod(degrees, 360.0) / 360.0;  // (-1, 1)
-  double idx = std::nearbyint(turns * n);            // round half to even
-  idx = std::fmod(idx, n);
+  double turns = fmod_360(degrees) / 360.0;            // (-1, 1)
+  double idx = std::nearbyint(turns * n);              // round half to even
+  if (!(std::fabs(idx) < n)) idx = std::fmod(idx, n);  // fmod(x, n) == x for |x| < n
   if (idx < 0) idx += n;
   return static_cast<std::uint32_t>(idx);
 }
 
 std::uint32_t SinCosRom::lower_node(double degrees, double& fraction) const {
   const double n = static_cast<double>(m_table.size());
-  double position = std::fmod(degrees, 360.0) / 360.0 * n;  // (-n, n)
+  double position = fmod_360(degrees) / 360.0 * n;  // (-n, n)
   if (position < 0) position += n;
   double node = std::floor(position);
   fraction = position - node;  // exact: both lie in the same binade range as position

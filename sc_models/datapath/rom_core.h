@@ -4,6 +4,7 @@
 // rounded to `word_frac_bits` fractional bits with SystemC's sc_fix.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -15,6 +16,12 @@ struct SinCos {
   double sin = 0.0;
   double cos = 0.0;
 };
+
+// std::fmod(degrees, 360) bit for bit, without the call for an angle already inside (-360, 360)
+// (fmod returns such an x itself, exactly): most angles are, and the ROM reads three an object.
+inline double fmod_360(double degrees) {
+  return std::fabs(degrees) < 360.0 ? degrees : std::fmod(degrees, 360.0);
+}
 
 // sin and cos of an angle in degrees, reduced exactly to [0, 90) so that sin(180) == 0 and
 // cos(90) == 0 hold bit for bit (std::sin(M_PI) does not).

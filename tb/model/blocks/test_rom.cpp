@@ -1,6 +1,9 @@
 // Block ROM: sin/cos values (ideal and table, index rounding and wrap, word quantisation) and
 // the shared-port arbitration (lane order, contention, latency).
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "common/bench.h"
 #include "model/blocks/rom.h"
@@ -43,6 +46,33 @@ RomConfig table(int entries, int frac_bits = 0) {
   c.entries = entries;
   c.word_frac_bits = frac_bits;
   return c;
+}
+
+// The ROM's angle reduction skips fmod inside (-360, 360): bit for bit fmod's result there and
+// everywhere else, signed zeros, the edges and huge angles included.
+TEST(SinCosDegrees, Fmod360IsFmodBitForBit) {
+  std::vector<double> angles = {0.0,
+                                -0.0,
+                                360.0,
+                                -360.0,
+                                359.99999999999994,
+                                -359.99999999999994,
+                                720.0,
+                                1e300,
+                                -1e300,
+                                5e-324,
+                                -5e-324,
+                                180.0,
+                                90.0,
+                                1e16,
+                                -7e15};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1500.0, 1500.0);
+  for (int i = 0; i < 100000; ++i) angles.push_back(u(rng));
+  for (double a : angles) {
+    const double want = std::fmod(a, 360.0), got = fmod_360(a);
+    ASSERT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << a;
+  }
 }
 
 TEST(SinCosTable, IndexRoundsToNearestNodeAndWraps) {

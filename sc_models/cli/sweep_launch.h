@@ -19,15 +19,15 @@ std::vector<std::string> point_args(const Sweep& s, const Point& p, const std::s
                                     const std::filesystem::path& out);
 
 // The point's own run, as `raycross run` with point_args() would do it, on a scene already
-// loaded: its scene-scope settings must be the ones the scene was loaded with.
+// loaded (null: the run loads it); its scene-scope settings must be the ones it was loaded with.
 RunOptions point_options(const Sweep& s, const Point& p, const std::filesystem::path& out,
-                         const Scene& scene);
+                         const Scene* scene);
 
-// The scene-scope settings of a point, in order: points with equal keys run on the same scene.
+// The scene overrides of a point, in order: points with equal keys run on the same scene.
 std::vector<std::string> scene_key(const Sweep& s, const Point& p);
 
-// Starts `args` with stdout and stderr appended to `log_fd`. The child gets SIGTERM when the
-// sweep dies, even by SIGKILL, so no orphan keeps writing into a point directory.
+// Starts `args` with stdout and stderr appended to `log_fd`; the child gets SIGTERM when the
+// sweep dies.
 pid_t spawn(const std::vector<std::string>& args, int log_fd, int null_fd,
             const sigset_t& child_mask);
 

@@ -302,7 +302,7 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
       if (sharing > 1) {
         std::vector<KeyOverride> overrides;
         try {
-          for (const std::string& kv : point_options(s, *mine[slot], {}, Scene{}).scene_overrides)
+          for (const std::string& kv : keys[slot])
             overrides.push_back(parse_override(kv, "--scene-set"));
           shared_scene = load_scene(s.scene_path, overrides);
         } catch (const InputError&) {
@@ -333,7 +333,7 @@ int run_sweep(const SweepOptions& o, const Sweep& s, std::ostream& out, std::ost
           header += "# on the scene the sweep loaded once for the points sharing it\n";
         ssize_t ignored = write(log_fd, header.data(), header.size());
         (void)ignored;
-        pid = scene != nullptr ? fork_run(o.run_point, point_options(s, p, pdir, *scene), log_fd,
+        pid = scene != nullptr ? fork_run(o.run_point, point_options(s, p, pdir, scene), log_fd,
                                           null_fd, signals.old_mask())
                                : spawn(args, log_fd, null_fd, signals.old_mask());
         close(log_fd);

@@ -15,6 +15,11 @@
 
 namespace raycross {
 
+// What the ROM returns for one object's yaw, pitch and roll.
+inline PoseSinCos rom_words(const SinCosRom& rom, const Object& o) {
+  return {rom.read(o.angles_deg.x), rom.read(o.angles_deg.y), rom.read(o.angles_deg.z)};
+}
+
 class RomLookups {
  public:
   RomLookups(const Scene& scene, const SinCosRom& rom)
@@ -27,8 +32,7 @@ class RomLookups {
 
   PoseSinCos operator[](std::size_t object) const {
     if (!m_held.empty() || m_scene == nullptr) return m_held[object];
-    const Object& o = m_scene->objects[object];
-    return {m_rom.read(o.angles_deg.x), m_rom.read(o.angles_deg.y), m_rom.read(o.angles_deg.z)};
+    return rom_words(m_rom, m_scene->objects[object]);
   }
   std::size_t size() const { return m_size; }
   bool empty() const { return m_size == 0; }

@@ -8,10 +8,7 @@ namespace raycross {
 std::vector<PoseSinCos> rom_lookups(const Scene& scene, const SinCosRom& rom) {
   std::vector<PoseSinCos> out;
   out.reserve(scene.objects.size());
-  for (const Object& obj : scene.objects) {
-    out.push_back(
-        {rom.read(obj.angles_deg.x), rom.read(obj.angles_deg.y), rom.read(obj.angles_deg.z)});
-  }
+  for (const Object& obj : scene.objects) out.push_back(rom_words(rom, obj));
   return out;
 }
 

@@ -1,11 +1,10 @@
 #include "util/line_reader.h"
 
-#include <sys/stat.h>
-
 #include <cerrno>
 #include <cstring>
 
 #include "util/input_error.h"
+#include "util/yaml_input.h"
 
 namespace raycross {
 
@@ -13,23 +12,10 @@ namespace {
 
 constexpr std::size_t kBlock = std::size_t{1} << 20;
 
-std::FILE* open_text(const std::string& path) {
-  // A folder opens like a file and then fails oddly; a device such as /dev/zero never ends.
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0)
-    throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
-  if (S_ISDIR(info.st_mode)) throw InputError(path, 0, path + " is a folder, not a file");
-  if (!S_ISREG(info.st_mode) && !S_ISFIFO(info.st_mode))
-    throw InputError(path, 0, path + " is not a regular file");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
-  return f;
-}
-
 }  // namespace
 
 LineReader::LineReader(const std::string& path)
-    : m_path(path), m_file(open_text(path)), m_buffer(kBlock) {}
+    : m_path(path), m_file(open_text_file(path)), m_buffer(kBlock) {}
 
 LineReader::~LineReader() { std::fclose(m_file); }
 
@@ -85,7 +71,7 @@ bool LineReader::next(std::string_view& line) {
 }
 
 std::uint64_t count_lines(const std::string& path) {
-  std::FILE* f = open_text(path);
+  std::FILE* f = open_text_file(path);
   std::vector<char> buffer(kBlock);
   std::uint64_t lines = 0;
   bool after_cr = false;  // the previous block ended with a CR

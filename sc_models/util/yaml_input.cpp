@@ -171,9 +171,8 @@ YAML::Node yaml_load_text(const std::string& raw_text, const std::string& file) 
   return root;
 }
 
-std::string read_text_file(const std::string& path) {
+std::FILE* open_text_file(const std::string& path) {
   // A folder opens like a file and then fails oddly; a device such as /dev/zero never ends.
-  // Regular files and pipes are read.
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0)
     throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
@@ -182,6 +181,11 @@ std::string read_text_file(const std::string& path) {
     throw InputError(path, 0, path + " is not a regular file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw InputError(path, 0, "cannot open " + path + ": " + std::strerror(errno));
+  return f;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::FILE* f = open_text_file(path);
   // Object tables can be hundreds of megabytes: read a regular file in one call into a buffer
   // of its size; the loop then picks up anything else (pipes, a file that grew meanwhile).
   std::string text;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <initializer_list>
 #include <string>
 #include <utility>
@@ -26,6 +27,10 @@ YAML::Node yaml_load_text(const std::string& text, const std::string& file);
 // Old Mac files end lines with a lone CR, which yaml-cpp does not take as a line break (the
 // whole file would read as one line): each becomes a LF, so lines still count. CRLF stays.
 std::string normalise_line_ends(std::string text);
+
+// Opens a regular file or a pipe for reading; anything else (a folder, a device), or a file
+// that cannot be opened, is an InputError with line 0.
+std::FILE* open_text_file(const std::string& path);
 
 // Reads a whole file at once; a file that cannot be read is an InputError with line 0.
 std::string read_text_file(const std::string& path);

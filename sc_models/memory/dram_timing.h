@@ -16,6 +16,7 @@
 // a slot freed in cycle t is taken in cycle t.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -27,13 +28,29 @@ namespace raycross {
 
 class DramTiming {
  public:
+  // How one channel answers a burst: its transfer starts when the channel is free (at the issue
+  // cycle at the earliest); its data is ready `latency` cycles after the transfer ends.
+  struct ChannelTiming {
+    static constexpr std::uint64_t kUnits = 65536;  // per cycle
+    std::uint64_t transfer_units, latency;
+    Cycles respond(std::uint64_t& channel_free, Cycles issue) const {
+      channel_free = std::max(issue * kUnits, channel_free) + transfer_units;
+      return (channel_free + kUnits - 1) / kUnits + latency;
+    }
+  };
+
   explicit DramTiming(const MemoryConfig& memory);
   // The cycle the data of a request issued in cycle `issue` for the burst at `address` is ready.
-  Cycles respond(Cycles issue, std::uint64_t address);
+  Cycles respond(Cycles issue, std::uint64_t address) {
+    return m_timing.respond(m_channel_free[(address / m_burst) % m_channel_free.size()], issue);
+  }
+  std::size_t channels() const { return m_channel_free.size(); }
+  const ChannelTiming& channel_timing() const { return m_timing; }
+  std::uint64_t* channel_free() { return m_channel_free.data(); }  // in units, per channel
 
  private:
-  static constexpr std::uint64_t kUnits = 65536;  // per cycle
-  std::uint64_t m_burst, m_latency, m_transfer_units;
+  std::uint64_t m_burst;
+  ChannelTiming m_timing;
   std::vector<std::uint64_t> m_channel_free;  // in units
 };
 
@@ -63,7 +80,10 @@ class RecordStream {
   std::uint64_t m_burst, m_bursts;
 };
 
-// The fetch unit and the memory for the fast engine, driven in dispatch order.
+// The fetch unit and the memory for the fast engine, driven in dispatch order. A record spans
+// many bursts in owned geometry, so the per-burst step is kept to a few operations: the rings
+// are powers of two indexed by the burst's number, and start at cycle 0, so that a burst too
+// early to wait on anything reads a slot no burst has written yet.
 class FetchTimes {
  public:
   // `trace` (may be null) gets every request.
@@ -76,18 +96,28 @@ class FetchTimes {
   FetchStats stats;
 
  private:
-  void issue_next();
+  void issue_through(std::uint64_t last);  // every request up to burst `last`
+  // A ring of at least `slots` cycles, indexed by a burst's number.
+  struct Ring {
+    explicit Ring(std::uint64_t slots);
+    Cycles& operator[](std::uint64_t burst) { return cycles[burst & mask]; }
+    std::vector<Cycles> cycles;
+    std::uint64_t mask;
+  };
   const RecordStream& m_stream;
   MemoryTrace* m_trace;
   DramTiming m_dram;
   std::uint64_t m_outstanding, m_buffer_bursts;
   bool m_buffer_binds;         // false when the buffer holds every burst of the run
   std::uint64_t m_issued = 0;  // requests issued so far (global burst index)
-  Cycles m_last_issue = 0;
-  std::vector<Cycles> m_complete;   // ring of max_outstanding
-  std::vector<Cycles> m_freed;      // ring of buffer bursts
-  std::vector<Cycles> m_done_upto;  // ring: max completion of bursts <= g
+  Cycles m_next_issue = 0;     // the earliest cycle of the next request
+  Ring m_complete;             // when each of the last max_outstanding requests returned
+  Ring m_freed;                // when each of the last buffer bursts left the buffer
+  Ring m_done_upto;            // the latest completion of the bursts up to each one
   Cycles m_done_max = 0;
+  // Where request m_issued falls in its pass and on the memory's channels.
+  std::uint64_t m_burst_in_pass = 0;
+  std::size_t m_channel = 0;
 };
 
 }  // namespace raycross

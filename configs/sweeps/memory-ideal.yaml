@@ -2,7 +2,6 @@
 # against (docs/memory.md).
 config: ../paper.yaml
 scene: ../../scenes/paper/fig7.yaml
-scene_set: {objects.generate.count: 1000000}
 grid:
-  scene.objects.generate.faces: [4, 36]
+  scene.objects.generate.faces: [4, 8, 12, 24, 36]
   kpr: [1, 4, 16, 64, 256, 1024]

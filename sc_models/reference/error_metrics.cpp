@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 
 #include <boost/math/distributions/binomial.hpp>
@@ -209,15 +210,23 @@ nlohmann::json error_report(const Config& config, const Scene& scene, const RomL
                                : "rays x objects exceeds error.max_pairs for one ray";
     return j;
   }
-  const ExactReference datapath_exact(scene, lookups.all());
-  const ExactReference total_exact(scene);
-  // t is held in the divider stage's format: its ulps.
-  ErrorMetrics datapath_error(config.format(Stage::divider)), total(config.format(Stage::divider));
-  for (std::uint64_t i = 0; i < sample.rays; ++i) {
-    const std::size_t r = static_cast<std::size_t>(i * rays / sample.rays);
-    datapath_error.add(model[r], datapath_exact.trace(scene.rays[r]));
-    total.add(model[r], total_exact.trace(scene.rays[r]));
-  }
+  // The two comparisons read only the scene, the ROM's words and the model's results, so they
+  // run on both cores at once; each fills its own metrics, in ray order, so the report is the
+  // same as one after the other. The words are read here: a ROM read may use SystemC's
+  // fixed-point types, which are not safe across threads.
+  const std::vector<PoseSinCos> rom_words = lookups.all();
+  const auto compare_rays = [&](const ExactReference& exact) {
+    ErrorMetrics metrics(config.format(Stage::divider));  // t is held in the divider's format
+    for (std::uint64_t i = 0; i < sample.rays; ++i) {
+      const std::size_t r = static_cast<std::size_t>(i * rays / sample.rays);
+      metrics.add(model[r], exact.trace(scene.rays[r]));
+    }
+    return metrics;
+  };
+  std::future<ErrorMetrics> datapath_part = std::async(
+      std::launch::async, [&] { return compare_rays(ExactReference(scene, rom_words)); });
+  const ErrorMetrics total = compare_rays(ExactReference(scene));
+  const ErrorMetrics datapath_error = datapath_part.get();
   j["datapath"] = datapath_error.to_json();  // ROM values taken as exact: the arithmetic's error
   j["total"] = total.to_json();              // exact sin/cos: arithmetic and ROM together
   return j;

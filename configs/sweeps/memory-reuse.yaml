@@ -10,4 +10,4 @@ set: {memory.kind: dram, memory.latency: 100, memory.max_outstanding: 64, memory
       cross.comparator: tree, cross.distribution_width: 64}
 grid:
   memory.preset: [ddr4_3200, gddr6]
-  dataflow.ray_batch: [1, 2, 4, 8, 16, 32, 64]
+  dataflow.ray_batch: [1, 2, 4, 8, 16, 32, 64, 128, 256]

@@ -10,9 +10,13 @@ in the same invocation, so on the same machine at the same moment) and the peak 
 Every run's answer is checked against the plain program's.
 
 With --sweep it also times the paper's Fig. 7 grid (configs/sweeps/paper-fig7.yaml, 2 jobs);
-with --real the error check on the imported 2CylinderEngine model (docs/real-scenes.md).
+with --real the error check on the imported 2CylinderEngine model (docs/real-scenes.md); with
+--memory what records in memory cost the fast engine: the simulation's time with ideal memory
+against DDR4 and GDDR6 in both geometries, for 4- and 36-face objects at kpr 1024, where owned
+records bind (docs/memory.md).
 
-usage: tools/bench.py [--repeat 3] [--objects 5000000] [--sweep] [--real] [--build build]
+usage: tools/bench.py [--repeat 3] [--objects 5000000] [--sweep] [--real] [--memory]
+                      [--build build]
 """
 import argparse
 import json
@@ -57,6 +61,8 @@ def main() -> int:
     ap.add_argument("--build", default="build")
     ap.add_argument("--sweep", action="store_true", help="also time the Fig. 7 grid")
     ap.add_argument("--real", action="store_true", help="also time the error check on 2CylinderEngine")
+    ap.add_argument("--memory", action="store_true",
+                    help="also time memory-bound runs against ideal memory (fast engine)")
     a = ap.parse_args()
     build = ROOT / a.build
     raycross, plain = build / "raycross", build / "raycross_plain"
@@ -135,7 +141,50 @@ def main() -> int:
             print(f"\n2CylinderEngine (34 hulls, 400 rays), configs/default.yaml: whole "
                   f"{statistics.median(walls):.2f} s, simulation {sim:.3f} s, error check "
                   f"{err:.3f} s ({err / sim:.2f}x the simulation)")
+
+        if a.memory:
+            memory_costs(raycross, Path(tmp), a.objects, a.repeat)
     return 0
+
+
+MEMORY_RUNS = [  # (label, --set), the first the baseline
+    ("ideal memory", ["memory.kind=ideal"]),
+    ("DDR4, instanced", ["memory.kind=dram", "memory.preset=ddr4_3200", "memory.geometry=instanced"]),
+    ("DDR4, owned", ["memory.kind=dram", "memory.preset=ddr4_3200", "memory.geometry=owned"]),
+    ("GDDR6, instanced", ["memory.kind=dram", "memory.preset=gddr6", "memory.geometry=instanced"]),
+    ("GDDR6, owned", ["memory.kind=dram", "memory.preset=gddr6", "memory.geometry=owned"]),
+]
+
+
+def memory_costs(raycross, tmp, objects, repeat):
+    """The simulation's median time per memory system, runs interleaved so that a change in the
+    machine's load falls on all of them alike, and its ratio to ideal memory's."""
+    print(f"\nrecords in memory, fast engine: one ray, {objects} objects, configs/paper.yaml, "
+          f"kpr 1024, latency 100, 64 in flight, 16 KB buffer, median of {repeat}")
+    print(f"{'faces':>5} {'memory':18} {'sim s':>7} {'ratio':>6} {'cycles':>11} {'stall cycles':>12}")
+    for faces in (4, 36):
+        sims = {label: [] for label, _ in MEMORY_RUNS}
+        figures = {}
+        for _ in range(repeat):
+            for label, sets in MEMORY_RUNS:
+                out_dir = tmp / "memory"
+                cmd = [str(raycross), "run", "--config", str(ROOT / "configs/paper.yaml"), "--scene",
+                       str(ROOT / "scenes/paper/fig7.yaml"), "--scene-set",
+                       f"objects.generate.count={objects}", "--scene-set",
+                       f"objects.generate.faces={faces}", "--set", "kpr=1024", "--set",
+                       "memory.latency=100", "--set", "memory.max_outstanding=64", "--set",
+                       "memory.buffer=16384", "--set", "sim.engine=fast", "--out", str(out_dir)]
+                for x in sets:
+                    cmd += ["--set", x]
+                measure(cmd, 1)
+                stats = json.loads((out_dir / "stats.json").read_text())
+                sims[label].append(stats["simulation_seconds"])
+                figures[label] = (stats["cycles"], stats["memory"].get("stall_cycles", 0))
+        base = statistics.median(sims[MEMORY_RUNS[0][0]])
+        for label, _ in MEMORY_RUNS:
+            sim = statistics.median(sims[label])
+            print(f"{faces:>5} {label:18} {sim:>7.3f} {sim / base:>6.2f} {figures[label][0]:>11} "
+                  f"{figures[label][1]:>12}")
 
 
 if __name__ == "__main__":

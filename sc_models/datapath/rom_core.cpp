@@ -64,8 +64,8 @@ SinCosRom::SinCosRom(const RomConfig& config)
 
 std::uint32_t SinCosRom::index_of(double degrees) const {
   const double n = static_cast<double>(m_table.size());
-  double turns = fmod_360(degrees) / 360.0;            // (-1, 1)
-  double idx = std::nearbyint(turns * n);              // round half to even
+  double turns = fmod_360(degrees) / 360.0;  // (-1, 1)
+  double idx = round_half_even(turns * n);
   if (!(std::fabs(idx) < n)) idx = std::fmod(idx, n);  // fmod(x, n) == x for |x| < n
   if (idx < 0) idx += n;
   return static_cast<std::uint32_t>(idx);

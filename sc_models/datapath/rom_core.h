@@ -23,6 +23,16 @@ inline double fmod_360(double degrees) {
   return std::fabs(degrees) < 360.0 ? degrees : std::fmod(degrees, 360.0);
 }
 
+// std::nearbyint(x) bit for bit in the default rounding mode (to nearest, ties to even), without
+// the call: glibc's nearbyint saves and restores the floating-point environment, and the ROM
+// rounds three angles an object. Adding and taking away 2^52 leaves no bits below the unit, so
+// the addition itself rounds; copysign keeps nearbyint's zero of x's sign.
+inline double round_half_even(double x) {
+  constexpr double k = 4503599627370496.0;  // 2^52: every double from here on is an integer
+  if (!(std::fabs(x) < k)) return x;        // an integer already, an infinity or a NaN
+  return std::copysign(x >= 0.0 ? (x + k) - k : (x - k) + k, x);
+}
+
 // sin and cos of an angle in degrees, reduced exactly to [0, 90) so that sin(180) == 0 and
 // cos(90) == 0 hold bit for bit (std::sin(M_PI) does not).
 SinCos sincos_degrees(double degrees);

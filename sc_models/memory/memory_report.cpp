@@ -18,11 +18,13 @@ double memory_energy_pj(const Config& config, std::uint64_t bytes_read) {
 
 nlohmann::json memory_report(const Config& config, const Scene& scene, const RecordLayout& layout,
                              std::uint64_t passes, const FetchStats& fetch, Cycles cycles) {
-  const std::vector<std::uint64_t> offsets = record_offsets(layout, scene);
-  const std::uint64_t pass_bytes = offsets.back();
-  std::uint64_t widest = 0;
-  for (std::size_t k = 0; k + 1 < offsets.size(); ++k)
-    widest = std::max(widest, offsets[k + 1] - offsets[k]);
+  // Summed here, not from record_offsets(): a table of 5 million offsets only to add them up.
+  std::uint64_t pass_bytes = 0, widest = 0;
+  for (const Object& o : scene.objects) {
+    const std::uint64_t bytes = layout.bytes(scene.prototypes[o.prototype].faces.size());
+    pass_bytes += bytes;
+    widest = std::max(widest, bytes);
+  }
   const bool dram = config.memory.kind == MemoryKind::dram;
   // Ideal memory moves no bursts: the records' own bytes, once per pass.
   const std::uint64_t bytes = dram ? fetch.bytes_read : pass_bytes * passes;

@@ -2,6 +2,7 @@
 // the shared-port arbitration (lane order, contention, latency).
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -72,6 +73,39 @@ TEST(SinCosDegrees, Fmod360IsFmodBitForBit) {
   for (double a : angles) {
     const double want = std::fmod(a, 360.0), got = fmod_360(a);
     ASSERT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << a;
+  }
+}
+
+TEST(SinCosDegrees, RoundHalfEvenIsNearbyintBitForBit) {
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            0.5,
+                            -0.5,
+                            1.5,
+                            -1.5,
+                            2.5,
+                            -2.5,
+                            0.49999999999999994,
+                            -0.49999999999999994,
+                            4503599627370495.5,
+                            -4503599627370495.5,
+                            4503599627370496.0,
+                            9007199254740993.0,
+                            1e300,
+                            -1e300,
+                            5e-324,
+                            -5e-324,
+                            std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity()};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-70000.0, 70000.0);
+  for (int i = 0; i < 100000; ++i) {
+    xs.push_back(u(rng));
+    xs.push_back(std::floor(u(rng)) + 0.5);  // a tie
+  }
+  for (double x : xs) {
+    const double want = std::nearbyint(x), got = round_half_even(x);
+    ASSERT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << x;
   }
 }
 

@@ -88,13 +88,10 @@ TEST(ExploreSpace, EveryMistakeIsAnErrorAtItsLine) {
   };
   for (const Case& c : cases) {
     TempDir tmp;
-    const Outcome o = explore(tmp, replaced(space_text(), c.from, c.to), "/bin/true");
-    EXPECT_EQ(o.status, 2) << c.to;
-    const std::string where =
-        "error: " + (tmp / "space.yaml").string() + ":" + std::to_string(c.line);
-    EXPECT_EQ(o.err.rfind(where + ": ", 0), 0u) << c.to << "\n" << o.err;
-    EXPECT_NE(o.err.find(c.fragment), std::string::npos) << c.to << "\n" << o.err;
-    EXPECT_FALSE(tb::fs::exists(tmp / "out")) << c.to;
+    SCOPED_TRACE(c.to);
+    EXPECT_REFUSED(explore(tmp, replaced(space_text(), c.from, c.to), "/bin/true"),
+                   (tmp / "space.yaml").string() + ":" + std::to_string(c.line), c.fragment,
+                   tmp / "out");
   }
 }
 

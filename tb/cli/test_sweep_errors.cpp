@@ -49,12 +49,8 @@ TEST_P(RefusedSweep, NamesFileAndLineAndRunsNothing) {
   const std::string scene = source_path("scenes/cube.yaml");
   const fs::path file = tmp / "bad.yaml";
   tb::write_file(file, c.whole ? c.text : "config: " + cfg + "\nscene: " + scene + "\n" + c.text);
-  const Outcome o = run_raycross(sweep_args(file, tmp / "out"), tmp);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_EQ(o.err.rfind("error: " + file.string() + ":" + std::to_string(c.line) + ": ", 0), 0u)
-      << o.err;
-  EXPECT_NE(o.err.find(c.reason), std::string::npos) << o.err;
-  EXPECT_FALSE(fs::exists(tmp / "out"));
+  EXPECT_REFUSED(run_raycross(sweep_args(file, tmp / "out"), tmp),
+                 file.string() + ":" + std::to_string(c.line), c.reason, tmp / "out");
 }
 
 std::vector<BadSweep> bad_sweeps() {

@@ -75,3 +75,14 @@ inline std::string source_path(const std::string& relative) {
 }
 
 }  // namespace raycross::tb
+
+// A command refused its input: exit 2, stderr opening with `error: WHERE: ` (a file, or
+// FILE:LINE) and giving the reason, and `not_made` (its output) not written.
+#define EXPECT_REFUSED(outcome, where, fragment, not_made)                           \
+  do {                                                                               \
+    const ::raycross::tb::Outcome& o_ = (outcome);                                   \
+    EXPECT_EQ(o_.status, 2) << o_.err;                                               \
+    EXPECT_EQ(o_.err.rfind("error: " + std::string(where) + ": ", 0), 0u) << o_.err; \
+    EXPECT_NE(o_.err.find(fragment), std::string::npos) << o_.err;                   \
+    EXPECT_FALSE(::raycross::tb::fs::exists(not_made)) << (not_made);                \
+  } while (0)

@@ -1,8 +1,9 @@
 // Checking a rejection: the InputError a loader throws must name the file and line and give
-// the reason. Shared by the scene and config tests.
+// the reason. Shared by the scene and config tests, which list their refused texts as Refusals.
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -19,6 +20,21 @@ std::optional<InputError> input_error_of(Load&& load) {
     return e;
   }
   return std::nullopt;
+}
+
+// One refused input text, a parameter of a TEST_P list: the line its error must name and a
+// fragment of the reason.
+struct Refusal {
+  std::string name;  // the case's name in the test list
+  std::string text;
+  int line = 0;
+  std::string fragment;
+};
+
+inline std::ostream& operator<<(std::ostream& os, const Refusal& r) { return os << r.name; }
+
+inline std::string refusal_name(const ::testing::TestParamInfo<Refusal>& info) {
+  return info.param.name;
 }
 
 }  // namespace raycross::tb

@@ -9,23 +9,14 @@
 #include <vector>
 
 #include "common/config_text.h"
+#include "common/expect_input_error.h"
 #include "input/config.h"
 #include "util/input_error.h"
 
 namespace raycross {
 namespace {
 
-// One refused configuration text: the line its error must name and a fragment of the reason.
-struct Refusal {
-  std::string name;  // the case's name in the test list
-  std::string text;
-  int line = 0;
-  std::string fragment;
-};
-
-std::ostream& operator<<(std::ostream& os, const Refusal& r) { return os << r.name; }
-
-std::string case_name(const ::testing::TestParamInfo<Refusal>& info) { return info.param.name; }
+using tb::Refusal;
 
 class RefusedConfig : public ::testing::TestWithParam<Refusal> {};
 
@@ -52,7 +43,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"TraceLanesAMap", "trace:\n  lanes: {a: 1}\n", 2,
                 "trace.lanes must be a lane count"},
         Refusal{"TraceLanesAWord", "trace:\n  lanes: abc\n", 2, "trace.lanes must be an integer"}),
-    case_name);
+    tb::refusal_name);
 
 INSTANTIATE_TEST_SUITE_P(
     Enums, RefusedConfig,
@@ -73,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "needs the divider stage's int_bits >= 3"},
         Refusal{"LatencyOfAnUnknownFormat", "latency:\n  by_format:\n    fp8: {mul: 1}\n", 3,
                 "latency.by_format"}),
-    case_name);
+    tb::refusal_name);
 
 std::vector<Refusal> ranges() {
   std::vector<Refusal> out = {
@@ -122,7 +113,7 @@ std::vector<Refusal> ranges() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Ranges, RefusedConfig, ::testing::ValuesIn(ranges()), case_name);
+INSTANTIATE_TEST_SUITE_P(Ranges, RefusedConfig, ::testing::ValuesIn(ranges()), tb::refusal_name);
 
 INSTANTIATE_TEST_SUITE_P(
     Keys, RefusedConfig,
@@ -143,7 +134,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "duplicate key 'kpr'"},
         Refusal{"DuplicateKeyInAFlowMap", "rom: {ports: 1, ports: 2}\n", 1,
                 "duplicate key 'ports'"}),
-    case_name);
+    tb::refusal_name);
 
 // Per-stage formats (arith.stages).
 INSTANTIATE_TEST_SUITE_P(
@@ -161,7 +152,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "arith: {stages: {divider: {format: fixed, int_bits: 2}}}\n"
                 "divider: {kind: newton_raphson}\n",
                 2, "needs the divider stage's int_bits >= 3"}),
-    case_name);
+    tb::refusal_name);
 
 // ---- rejections whose line is not one number -------------------------------------------------
 

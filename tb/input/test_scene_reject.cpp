@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/cube_scene.h"
+#include "common/expect_input_error.h"
 #include "input/scene.h"
 #include "util/input_error.h"
 
@@ -20,17 +21,7 @@ using tb::CubeScene;
 using tb::kCameraLine;
 using tb::scene_error;
 
-// One refused scene text: the line its error must name and a fragment of the reason.
-struct Refusal {
-  std::string name;  // the case's name in the test list
-  std::string text;
-  int line = 0;
-  std::string fragment;
-};
-
-std::ostream& operator<<(std::ostream& os, const Refusal& r) { return os << r.name; }
-
-std::string case_name(const ::testing::TestParamInfo<Refusal>& info) { return info.param.name; }
+using tb::Refusal;
 
 class RefusedScene : public ::testing::TestWithParam<Refusal> {};
 
@@ -120,7 +111,7 @@ std::vector<Refusal> geometry() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Geometry, RefusedScene, ::testing::ValuesIn(geometry()), case_name);
+INSTANTIATE_TEST_SUITE_P(Geometry, RefusedScene, ::testing::ValuesIn(geometry()), tb::refusal_name);
 
 // ---- numbers, names, objects and rays --------------------------------------------------------
 
@@ -170,7 +161,7 @@ std::vector<Refusal> values() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Values, RefusedScene, ::testing::ValuesIn(values()), case_name);
+INSTANTIATE_TEST_SUITE_P(Values, RefusedScene, ::testing::ValuesIn(values()), tb::refusal_name);
 
 // ---- keys ------------------------------------------------------------------------------------
 
@@ -208,7 +199,7 @@ std::vector<Refusal> keys() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Keys, RefusedScene, ::testing::ValuesIn(keys()), case_name);
+INSTANTIATE_TEST_SUITE_P(Keys, RefusedScene, ::testing::ValuesIn(keys()), tb::refusal_name);
 
 // ---- the document's structure ----------------------------------------------------------------
 
@@ -241,7 +232,8 @@ std::vector<Refusal> structure() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Structure, RefusedScene, ::testing::ValuesIn(structure()), case_name);
+INSTANTIATE_TEST_SUITE_P(Structure, RefusedScene, ::testing::ValuesIn(structure()),
+                         tb::refusal_name);
 
 // ---- the camera ------------------------------------------------------------------------------
 
@@ -286,7 +278,7 @@ std::vector<Refusal> camera() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Camera, RefusedScene, ::testing::ValuesIn(camera()), case_name);
+INSTANTIATE_TEST_SUITE_P(Camera, RefusedScene, ::testing::ValuesIn(camera()), tb::refusal_name);
 
 // ---- rejections whose line is not one number -------------------------------------------------
 

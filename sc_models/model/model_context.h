@@ -82,6 +82,12 @@ struct ModelContext {
     const std::uint64_t target = (at / period.value() + n) * period.value();
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
+  // From now to the start of cycle `cycle`; zero once it has begun.
+  sc_core::sc_time until_cycle(Cycles cycle) const {
+    const std::uint64_t at = sc_core::sc_time_stamp().value();
+    const std::uint64_t target = cycle * period.value();
+    return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
+  }
   bool lane_traced(std::size_t lane) const {
     return tracer && lane < traced_lanes.size() && traced_lanes[lane];
   }

@@ -81,6 +81,14 @@ void Comparator::sequential_thread() {
   // Each ray's best so far: object-stationary rays take turns (the ray buffer).
   DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
   std::vector<NearestHit> best(order.batch());
+  // The cycle the last compare is done. Untraced, the next result is waited for first and that
+  // cycle second, so a comparator ahead of its lanes wakes once per result; a group is resolved
+  // (and its slot freed) at the cycle its last compare is done. Traced, the VCD shows the best
+  // hit after each compare, so the comparator waits for every compare.
+  Cycles done = m_ctx.now();
+  const auto wait_until_done = [&] {
+    if (m_ctx.now() < done) wait(m_ctx.until_cycle(done));
+  };
   for (GroupVisit visit; order.next(visit);) {
     NearestHit& ray_best = best[visit.ray % best.size()];
     if (visit.group == 0) ray_best = NearestHit{};
@@ -88,13 +96,18 @@ void Comparator::sequential_thread() {
     const std::uint64_t first = visit.group * kpr;
     const std::uint64_t n = std::min(kpr, objects - first);
     for (std::uint64_t j = 0; j < n; ++j) {
-      const CrossingJob r = take(static_cast<std::size_t>(j), visit.ray, first + j);
-      wait(m_ctx.until(cmp));
+      const auto lane = static_cast<std::size_t>(j);
+      while (result_in[lane]->num_available() == 0) wait(result_in[lane]->data_written_event());
+      wait_until_done();
+      const CrossingJob r = take(lane, visit.ray, first + j);
+      done = m_ctx.now() + cmp;
+      if (m_ctx.tracer) wait_until_done();
       stats.busy += cmp;
       ++stats.items;
       offer(ray_best, static_cast<std::int64_t>(first + j), r.result);
       show(ray_best);
     }
+    wait_until_done();
     group_resolved(visit.ray, visit.last_of_ray, ray_best);
   }
 }

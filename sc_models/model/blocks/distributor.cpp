@@ -33,17 +33,33 @@ void Distributor::thread() {
   stats.busy += d1;
   groups = group_count(objects, kpr);
 
+  // The distributor's own cycle. Untraced, it runs ahead of the kernel's and the kernel catches
+  // up only where a job is handed over (or a group slot or record is waited for): a dispatch
+  // blocked on a full lane FIFO then costs one wake-up, when room is made, at the cycle it
+  // would have had. Traced, the VCD shows every cycle's object, so it keeps up at every step.
+  Cycles at = m_ctx.now();
+  const bool eager = m_ctx.tracer != nullptr;
+  const auto catch_up = [&] {
+    if (m_ctx.now() < at) wait(m_ctx.until_cycle(at));
+    at = m_ctx.now();
+  };
+  const auto advance = [&](Cycles n) {
+    at += n;
+    if (eager) catch_up();
+  };
+
   std::uint64_t global_group = 0;
   DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
   for (GroupVisit visit; order.next(visit); ++global_group) {
     {
       const std::uint64_t g = visit.group;
       if (m_group_slots) {
-        const Cycles before = m_ctx.now();
+        catch_up();
         m_group_slots->wait();
-        stats.stall_out += m_ctx.now() - before;
+        stats.stall_out += m_ctx.now() - at;
+        at = m_ctx.now();
       }
-      if (overhead > 0) wait(m_ctx.until(overhead));
+      advance(overhead);
       stats.busy += overhead;
       m_group.set(static_cast<std::int64_t>(global_group));
       const std::uint64_t first = g * kpr;
@@ -51,24 +67,31 @@ void Distributor::thread() {
       unsigned sent_this_cycle = 0;
       for (std::uint64_t j = 0; j < n; ++j) {
         if (sent_this_cycle == width) {
-          wait(m_ctx.until(1));
+          advance(1);
           ++stats.busy;
           sent_this_cycle = 0;
         }
         const ObjectJob job{visit.ray, static_cast<std::uint32_t>(first + j), global_group,
                             !visit.fetch};
         m_object.set(static_cast<std::int64_t>(job.object));
-        const Cycles planned = m_ctx.now();
-        if (fetch && visit.fetch) fetch->wait_record(visit.pass, job.object);
-        const Cycles before = m_ctx.now();
-        job_out[static_cast<std::size_t>(j)]->write(job);
-        stats.stall_out += m_ctx.now() - before;
+        const Cycles planned = at;
+        if (fetch && visit.fetch) {
+          catch_up();
+          fetch->wait_record(visit.pass, job.object);
+          at = m_ctx.now();
+        }
+        sc_core::sc_fifo_out<ObjectJob>& lane = job_out[static_cast<std::size_t>(j)];
+        const Cycles before = at;
+        while (lane.num_free() == 0) wait(lane.data_read_event());
+        catch_up();
+        lane.write(job);
+        stats.stall_out += at - before;
         if (fetch && visit.fetch) fetch->dispatched(visit.pass, job.object);
-        if (m_ctx.now() != planned) sent_this_cycle = 0;  // it left later than planned
+        if (at != planned) sent_this_cycle = 0;  // it left later than planned
         ++sent_this_cycle;
         ++stats.items;
       }
-      wait(m_ctx.until(1));  // the group's last dispatch cycle
+      advance(1);  // the group's last dispatch cycle
       ++stats.busy;
     }
   }

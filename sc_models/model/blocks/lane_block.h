@@ -10,6 +10,10 @@
 //   in order, at most one per cycle. The pipeline holds ceil(L / II) + 1 transactions; a full
 //   output fills it and then stalls the input (an elastic pipeline).
 // The simulator does O(1) work per transaction: it waits whole latencies, never clock edges.
+// Untraced, a block holding a result waits for room in its output first and for the result's
+// cycle second: a block behind a full FIFO (the usual case in front of a slow CR) then wakes
+// once per transaction, when room is made, and hands over in the same cycle as it would have.
+// A VCD shows when busy falls, so a traced block wakes at the result's cycle as well.
 #pragma once
 
 #include <algorithm>
@@ -47,6 +51,9 @@ class LaneBlock : public LaneBlockBase {
     Cycles latency = 1;
     Cycles interval = 1;
     Cycles wait = 0;  // of the latency, cycles spent waiting for ROM grants before any work
+    // The latency is only a lower bound, at least one cycle, until settle() gives it: the
+    // block asked for something (ROM grants) that is decided later in the cycle.
+    bool unsettled = false;
   };
 
  protected:
@@ -73,6 +80,8 @@ class LaneBlock : public LaneBlockBase {
   }
 
   virtual Timed process(const In& input) = 0;
+  // Completes an unsettled result accepted in cycle `accepted`; called in a later cycle.
+  virtual void settle(Timed&, Cycles /*accepted*/) {}
 
   const ModelContext& m_ctx;
 
@@ -85,8 +94,9 @@ class LaneBlock : public LaneBlockBase {
   void sequential_thread() {
     for (;;) {
       const In input = in.read();
+      const Cycles accepted = m_ctx.now();
       m_object.set(input_object(input));
-      const Timed r = process(input);
+      Timed r = process(input);
       if (m_traced) {
         // busy rises once the ROM's grants are in.
         if (r.wait > 0) wait(m_ctx.until(r.wait));
@@ -94,19 +104,26 @@ class LaneBlock : public LaneBlockBase {
         wait(m_ctx.until(r.latency - r.wait));
         m_busy.set(false);
       } else {
-        wait(m_ctx.until(r.latency));  // one wake-up: nothing is shown between the two parts
+        wait_for_room();
+        if (r.unsettled) {
+          wait_for_cycle(accepted + r.latency);
+          settle(r, accepted);
+        }
+        wait_for_cycle(accepted + r.latency);
       }
       stats.wait_rom += r.wait;
       stats.busy += r.latency - r.wait;
-      const Cycles before = m_ctx.now();
       out.write(r.value);
-      stats.stall_out += m_ctx.now() - before;
+      stats.stall_out += m_ctx.now() - (accepted + r.latency);
       ++stats.items;
     }
   }
 
   void accept_thread() {
+    Cycles next_accept = 0;  // the cycle the initiation interval of the last object ends
     for (;;) {
+      while (in.num_available() == 0) wait(in.data_written_event());
+      wait_for_cycle(next_accept);
       const In input = in.read();
       m_object.set(input_object(input));
       const Timed r = process(input);
@@ -114,7 +131,7 @@ class LaneBlock : public LaneBlockBase {
       m_in_flight.write({r.value, before + r.latency});
       stats.stall_out += m_ctx.now() - before;
       m_busy.set(++m_inside > 0);
-      wait(m_ctx.until(r.interval));
+      next_accept = m_ctx.now() + r.interval;
       stats.busy += r.interval;
     }
   }
@@ -123,14 +140,21 @@ class LaneBlock : public LaneBlockBase {
     Cycles next_slot = 0;  // at most one result leaves per cycle
     for (;;) {
       const InFlight item = m_in_flight.read();
-      const Cycles leave = std::max(item.ready, next_slot);
-      const Cycles now = m_ctx.now();
-      if (leave > now) wait(m_ctx.until(leave - now));
+      wait_for_room();
+      wait_for_cycle(std::max(item.ready, next_slot));
       out.write(item.value);
       next_slot = m_ctx.now() + 1;
       m_busy.set(--m_inside > 0);
       ++stats.items;
     }
+  }
+
+  // The output has room from here on: this block is its only writer.
+  void wait_for_room() {
+    while (out.num_free() == 0) wait(out.data_read_event());
+  }
+  void wait_for_cycle(Cycles cycle) {
+    if (m_ctx.now() < cycle) wait(m_ctx.until_cycle(cycle));
   }
 
   static std::int64_t input_object(const ObjectJob& j) { return j.object; }

@@ -22,17 +22,37 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   // Object-stationary: the lane holds the object and the matrix MTR2 made for it; handing it on
   // is one register read, with no ROM reads.
   if (job.held) return {{job, m_held}, 1, 1, 0};
+  const PoseSinCos& pose = rom->lookup(job.object);
+  m_held =
+      with_datapath(m_ctx.datapath, [&](const auto& s) { return mtr2_matrix(s.matrix, pose); });
+  const bool pipelined = m_ctx.config.mtr2.pipelined;
+  const unsigned reads = m_ctx.timing.rom_reads_per_object;
+  if (!pipelined && !m_ctx.tracer && m_ctx.timing.rom_ports > 0) {
+    // The result leaves rom_latency + compute cycles after the grants at the earliest: by then
+    // this cycle's arbitration is over, and settle() reads it.
+    m_request.lane = m_lane;
+    m_request.reads = reads;
+    rom->ask(m_request);
+    const Cycles earliest = m_ctx.timing.rom_latency + m_ctx.timing.mtr2_compute();
+    Timed r{{job, m_held}, earliest, earliest, 0};
+    r.unsettled = true;
+    return r;
+  }
   const Cycles now = m_ctx.now();  // still this cycle after a shared ROM's arbitration
-  const Cycles data_ready = rom->read(m_lane, m_ctx.timing.rom_reads_per_object);
+  const Cycles data_ready = rom->read(m_lane, reads);
   const Cycles latency = data_ready - now + m_ctx.timing.mtr2_compute();
   // Cycles until the last read is granted: waiting for ports, not computing. A pipelined MTR2
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
-  const bool pipelined = m_ctx.config.mtr2.pipelined;
-  const PoseSinCos& pose = rom->lookup(job.object);
-  m_held =
-      with_datapath(m_ctx.datapath, [&](const auto& s) { return mtr2_matrix(s.matrix, pose); });
   return {{job, m_held}, latency, pipelined ? 1 : latency, pipelined ? 0 : granted_after};
+}
+
+void Mtr2::settle(Timed& result, Cycles accepted) {
+  const Cycles data_ready = rom->granted(m_request);
+  result.latency = data_ready - accepted + m_ctx.timing.mtr2_compute();
+  result.interval = result.latency;
+  result.wait = data_ready - accepted - m_ctx.timing.rom_latency;
+  result.unsettled = false;
 }
 
 }  // namespace raycross

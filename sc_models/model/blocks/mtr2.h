@@ -6,7 +6,9 @@
 // rom.h for grants and contention). Not pipelined by default; `mtr2.pipelined` accepts one
 // object per cycle. The cycles a sequential MTR2 holds an object until its last read is granted
 // are its wait_rom, not busy (block_stats.h). A held object (object_stationary, after the first
-// ray of its batch) reuses the matrix in one cycle.
+// ray of its batch) reuses the matrix in one cycle. Untraced, a sequential MTR2 behind shared
+// ports asks the ROM without waiting for the arbitration and learns its grants when it next
+// wakes, a cycle or more later (rom.h); the cycles are the same.
 #pragma once
 
 #include "model/blocks/lane_block.h"
@@ -25,7 +27,9 @@ class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
 
  private:
   Timed process(const ObjectJob& job) override;
+  void settle(Timed& result, Cycles accepted) override;
   std::size_t m_lane;
+  RomRequest m_request;     // the reads of the object being built, until settle()
   RotationMatrix m_held{};  // the last object's matrix, for the rays that reuse it
 };
 

@@ -3,6 +3,7 @@
 #include "model/systemc.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace raycross {
 
@@ -23,23 +24,47 @@ Cycles Rom::read(std::size_t lane, unsigned reads) {
     stats.port_cycles_used += reads;
     return m_ctx.now() + m_ctx.timing.rom_latency;
   }
-  Request request{lane, reads, 0, false};
-  m_pending.push_back(&request);
+  RomRequest request;
+  request.lane = lane;
+  request.reads = reads;
+  ask(request);
   // Half a cycle on: every lane that asks in this cycle has asked by then. The first of them to
   // resume arbitrates for all; the wait is the caller's, as in a TLM-2.0 b_transport, so the
   // arbitration costs no process switch of its own.
   wait(m_half_cycle);
-  if (!request.granted) arbitrate();
+  return granted(request);
+}
+
+void Rom::ask(RomRequest& request) {
+  request.cycle = m_ctx.now();
+  request.granted = false;
+  if (m_ctx.timing.rom_ports == 0) {
+    request.ready = read(request.lane, request.reads);
+    request.granted = true;
+    return;
+  }
+  const std::uint64_t at = sc_core::sc_time_stamp().value();
+  // Requests of an earlier time are all in: they are granted before this cycle's.
+  if (!m_pending.empty() && m_pending_at < at) arbitrate();
+  if (m_pending.empty()) m_pending_at = at;
+  m_pending.push_back(&request);
+}
+
+Cycles Rom::granted(RomRequest& request) {
+  if (!request.granted) {
+    if (sc_core::sc_time_stamp().value() == m_pending_at)
+      throw std::logic_error("Rom::granted: called in the cycle of the request");
+    arbitrate();
+  }
   return request.ready;
 }
 
 void Rom::arbitrate() {
   // In lane order, whatever order the kernel ran the lanes in.
   std::sort(m_pending.begin(), m_pending.end(),
-            [](const Request* a, const Request* b) { return a->lane < b->lane; });
-  const Cycles now = m_ctx.now();
-  for (Request* r : m_pending) {
-    r->ready = book(now, r->reads);
+            [](const RomRequest* a, const RomRequest* b) { return a->lane < b->lane; });
+  for (RomRequest* r : m_pending) {
+    r->ready = book(r->cycle, r->reads);
     r->granted = true;
   }
   m_pending.clear();

@@ -10,7 +10,11 @@
 // kernel counts two ticks a cycle, model_context.h), when every request of that cycle is in
 // whatever order the kernel ran the lanes; it books a grant calendar, so no process wakes on
 // idle cycles. The lanes' MTR2s reach the ROM through a port on RomReadIf; a read waits for its
-// grant in the asking lane's thread.
+// grant in the asking lane's thread. A lane that needs its grants only in a later cycle asks
+// without waiting (ask(), then granted()): the cycle's requests are then booked together once
+// the cycle is over, by the first ask of a later cycle or the first granted() call, whichever
+// comes first, still in lane order. A traced run books at the half cycle, when the VCD shows
+// the ports in use.
 #pragma once
 
 #include <cstdint>
@@ -32,9 +36,23 @@ struct RomStats {
   std::uint64_t max_wait = 0;
 };
 
+// One lane's request for reads in one cycle, held by the lane until it is granted.
+struct RomRequest {
+  std::size_t lane = 0;
+  unsigned reads = 0;
+  Cycles cycle = 0;  // when it was asked
+  Cycles ready = 0;  // once granted: the cycle the last read's data is ready
+  bool granted = false;
+};
+
 // What MTR2 asks of the ROM.
 class RomReadIf : public virtual sc_core::sc_interface {
  public:
+  // Asks for request.reads reads in this cycle and returns at once; `request` must stay alive
+  // until granted() has returned.
+  virtual void ask(RomRequest& request) = 0;
+  // Called in a later cycle than the ask: the cycle the last read's data is ready.
+  virtual Cycles granted(RomRequest& request) = 0;
   // Called from a lane's thread at the start of a cycle: asks for `reads` reads in that cycle
   // and returns, within it, the cycle at which the last one's data is ready (at least one
   // cycle later: rom.latency >= 1).
@@ -48,19 +66,15 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   Rom(sc_core::sc_module_name name, const ModelContext& ctx);
 
   Cycles read(std::size_t lane, unsigned reads) override;
+  void ask(RomRequest& request) override;
+  Cycles granted(RomRequest& request) override;
   PoseSinCos lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
 
   RomStats stats;
   ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }
 
  private:
-  struct Request {
-    std::size_t lane;
-    unsigned reads;
-    Cycles ready;
-    bool granted;
-  };
-  void arbitrate();  // books every pending request of the cycle, in lane order
+  void arbitrate();  // books every pending request, all of one cycle, in lane order
   void trace_thread();
   Cycles book(Cycles now, unsigned reads);
 
@@ -69,7 +83,8 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   std::deque<std::uint32_t> m_used;  // ports granted per cycle from m_base on
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
-  std::vector<Request*> m_pending;  // requests of the current cycle
+  std::vector<RomRequest*> m_pending;  // requests of one cycle, not yet booked
+  std::uint64_t m_pending_at = 0;      // their kernel time
   sc_core::sc_time m_half_cycle;
   sc_core::sc_event m_booked;
   Traced<std::uint32_t> m_ports_in_use;

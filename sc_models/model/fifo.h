@@ -9,9 +9,16 @@
 // Both sides still block in the kernel, on the channel's events. Cycle counts cannot change:
 // every delta of a time stamp is the same cycle, so an item sc_fifo hands over one delta later is
 // handed over in the same cycle here.
+//
+// A writer with room may also post an item for a later time (post(), as a TLM-2.0 annotated
+// write): it is readable, and the reader is woken, from that time on. With room now and no other
+// writer the write could not have blocked, so only the reader could tell the difference, and it
+// cannot read the item before then. The writer need not wake at that time to write.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include <systemc>
@@ -24,7 +31,9 @@ class Fifo : public sc_core::sc_prim_channel,
              public sc_core::sc_fifo_out_if<T> {
  public:
   Fifo(const char* name, int depth)
-      : sc_core::sc_prim_channel(name), m_items(static_cast<std::size_t>(depth)) {}
+      : sc_core::sc_prim_channel(name),
+        m_items(static_cast<std::size_t>(depth)),
+        m_readable_at(static_cast<std::size_t>(depth), 0) {}
 
   void write(const T& value) override {
     while (m_count == m_items.size()) sc_core::wait(m_read_event);
@@ -35,8 +44,23 @@ class Fifo : public sc_core::sc_prim_channel,
     put(value);
     return true;
   }
+  // Needs room (num_free() > 0); `at` is now or later, and no earlier than the items posted
+  // before it.
+  virtual void post(const T& value, const sc_core::sc_time& at) {
+    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    if (at.value() <= now) return put(value);
+    if (m_count == m_items.size()) throw std::logic_error("Fifo::post: no room");
+    if (m_posted > 0 && at.value() < m_readable_at[slot(m_count - 1)])
+      throw std::logic_error("Fifo::post: before an item posted earlier");
+    const std::size_t tail = slot(m_count);
+    m_items[tail] = value;
+    m_readable_at[tail] = at.value();
+    ++m_count;
+    if (m_posted++ == 0) m_written_event.notify(sc_core::sc_time::from_value(at.value() - now));
+  }
+
   void read(T& value) override {
-    while (m_count == 0) sc_core::wait(m_written_event);
+    while (readable() == 0) sc_core::wait(m_written_event);
     take(value);
   }
   T read() override {
@@ -45,35 +69,64 @@ class Fifo : public sc_core::sc_prim_channel,
     return value;
   }
   bool nb_read(T& value) override {
-    if (m_count == 0) return false;
+    if (readable() == 0) return false;
     take(value);
     return true;
   }
 
-  int num_available() const override { return static_cast<int>(m_count); }
+  int num_available() const override { return static_cast<int>(readable()); }
   int num_free() const override { return static_cast<int>(m_items.size() - m_count); }
   const sc_core::sc_event& data_written_event() const override { return m_written_event; }
   const sc_core::sc_event& data_read_event() const override { return m_read_event; }
   const char* kind() const override { return "raycross_fifo"; }
 
  private:
+  std::size_t slot(std::size_t i) const {  // of the i-th item from the oldest
+    const std::size_t at = m_head + i;
+    return at >= m_items.size() ? at - m_items.size() : at;
+  }
+  // Items readable now: all but the posted ones whose time has not come.
+  std::size_t readable() const {
+    if (m_posted == 0) return m_count;
+    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    std::size_t n = m_count - m_posted;
+    while (n < m_count && m_readable_at[slot(n)] <= now) ++n;
+    return n;
+  }
   void put(const T& value) {
-    std::size_t tail = m_head + m_count;
-    if (tail >= m_items.size()) tail -= m_items.size();
-    m_items[tail] = value;
+    if (m_posted > 0) settle_posted();
+    if (m_posted > 0) throw std::logic_error("Fifo: a write before an item posted for later");
+    m_items[slot(m_count)] = value;
     ++m_count;
     m_written_event.notify();
   }
   void take(T& value) {
     value = m_items[m_head];
     if (++m_head == m_items.size()) m_head = 0;
+    const bool was_posted = m_posted == m_count;  // and readable, since it was read
     --m_count;
+    if (was_posted) --m_posted;
+    if (m_posted > 0) settle_posted(was_posted);
     m_read_event.notify();
   }
+  // Posted items whose time has come are ordinary items. The event holds one notification, for
+  // the oldest posted item: once that one is no longer posted, it is set for the next.
+  void settle_posted(bool oldest_gone = false) {
+    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) {
+      --m_posted;
+      oldest_gone = true;
+    }
+    if (m_posted > 0 && oldest_gone)
+      m_written_event.notify(
+          sc_core::sc_time::from_value(m_readable_at[slot(m_count - m_posted)] - now));
+  }
 
-  std::vector<T> m_items;  // a ring of `depth` slots
-  std::size_t m_head = 0;  // the oldest item
+  std::vector<T> m_items;                    // a ring of `depth` slots
+  std::vector<std::uint64_t> m_readable_at;  // per slot, for posted items: kernel time
+  std::size_t m_head = 0;                    // the oldest item
   std::size_t m_count = 0;
+  std::size_t m_posted = 0;  // the newest m_posted items were posted and may not be readable yet
   sc_core::sc_event m_written_event, m_read_event;
 };
 

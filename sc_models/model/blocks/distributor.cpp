@@ -22,6 +22,12 @@ Distributor::Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
   m_object.set(-1);
 }
 
+void Distributor::end_of_elaboration() {
+  if (m_ctx.tracer) return;  // the VCD shows each job's cycle as it is dispatched
+  for (std::size_t i = 0; i < job_out.size(); ++i)
+    m_post_lanes.push_back(dynamic_cast<Fifo<ObjectJob>*>(job_out[i].get_interface()));
+}
+
 void Distributor::thread() {
   const Cycles d1 = static_cast<Cycles>(m_ctx.config.cross.d1_latency);
   const Cycles overhead = static_cast<Cycles>(m_ctx.config.cross.group_overhead);
@@ -80,11 +86,19 @@ void Distributor::thread() {
           fetch->wait_record(visit.pass, job.object);
           at = m_ctx.now();
         }
-        sc_core::sc_fifo_out<ObjectJob>& lane = job_out[static_cast<std::size_t>(j)];
+        const auto lane_index = static_cast<std::size_t>(j);
+        sc_core::sc_fifo_out<ObjectJob>& lane = job_out[lane_index];
+        Fifo<ObjectJob>* posted =
+            m_post_lanes.empty() || (fetch && visit.fetch) ? nullptr : m_post_lanes[lane_index];
         const Cycles before = at;
         while (lane.num_free() == 0) wait(lane.data_read_event());
-        catch_up();
-        lane.write(job);
+        if (posted) {
+          at = std::max(at, m_ctx.now());
+          posted->post(job, m_ctx.cycles(at));
+        } else {
+          catch_up();
+          lane.write(job);
+        }
         stats.stall_out += at - before;
         if (fetch && visit.fetch) fetch->dispatched(visit.pass, job.object);
         if (at != planned) sent_this_cycle = 0;  // it left later than planned

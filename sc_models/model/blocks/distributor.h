@@ -9,12 +9,16 @@
 // the comparator; G = 0 leaves the overlap of groups to the FIFOs alone. Groups go out in the
 // dataflow's order (dispatch_order.h). With records in memory, an object that has to be fetched
 // leaves once its record is in the buffer (fetch_unit.h); the cycles waited are the memory's
-// stall cycles, not stall_out.
+// stall cycles, not stall_out. Untraced, a job for a lane FIFO with room is posted for its
+// cycle (fifo.h): the distributor wakes only to wait for room, a group slot or a record.
 #pragma once
+
+#include <vector>
 
 #include <systemc>
 
 #include "model/block_stats.h"
+#include "model/fifo.h"
 #include "model/memory/record_source.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
@@ -35,10 +39,12 @@ class Distributor : public sc_core::sc_module, public ResourceReporter {
   ResourceCount resources() const override { return distributor_resources(m_ctx.plan); }
 
  private:
+  void end_of_elaboration() override;
   void thread();
 
   const ModelContext& m_ctx;
   sc_core::sc_semaphore* m_group_slots;
+  std::vector<Fifo<ObjectJob>*> m_post_lanes;  // per lane: its FIFO, when it takes posted jobs
   Traced<std::int64_t> m_group;
   Traced<std::int64_t> m_object;
 };

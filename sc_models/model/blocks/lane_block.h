@@ -14,6 +14,10 @@
 // cycle second: a block behind a full FIFO (the usual case in front of a slow CR) then wakes
 // once per transaction, when room is made, and hands over in the same cycle as it would have.
 // A VCD shows when busy falls, so a traced block wakes at the result's cycle as well.
+// An untraced sequential block is a method process (no thread to switch to): each call runs
+// until the block has to wait, and says what for with next_trigger(). When its output has room
+// before the result's cycle and no next input waits, it posts the result for that cycle
+// (fifo.h) instead of waking then, and takes its next input from that cycle on.
 #pragma once
 
 #include <algorithm>
@@ -63,14 +67,16 @@ class LaneBlock : public LaneBlockBase {
         in("in"),
         out("out"),
         m_ctx(ctx),
-        m_pipelined(pipelined),
         m_traced(traced),
+        m_pipelined(pipelined),
         m_in_flight("in_flight", pipelined ? static_cast<int>(pipeline_slots) : 1) {
     if (pipelined) {
       RAYCROSS_THREAD(LaneBlock, accept_thread);
       RAYCROSS_THREAD(LaneBlock, emit_thread);
-    } else {
+    } else if (traced) {
       RAYCROSS_THREAD(LaneBlock, sequential_thread);
+    } else {
+      RAYCROSS_METHOD(LaneBlock, sequential_method);
     }
     if (traced) {
       m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");
@@ -84,6 +90,7 @@ class LaneBlock : public LaneBlockBase {
   virtual void settle(Timed&, Cycles /*accepted*/) {}
 
   const ModelContext& m_ctx;
+  const bool m_traced;
 
  private:
   struct InFlight {
@@ -91,32 +98,67 @@ class LaneBlock : public LaneBlockBase {
     Cycles ready = 0;
   };
 
+  // Traced: busy rises once the ROM's grants are in and falls at the result's cycle.
   void sequential_thread() {
     for (;;) {
       const In input = in.read();
       const Cycles accepted = m_ctx.now();
       m_object.set(input_object(input));
-      Timed r = process(input);
-      if (m_traced) {
-        // busy rises once the ROM's grants are in.
-        if (r.wait > 0) wait(m_ctx.until(r.wait));
-        m_busy.set(true);
-        wait(m_ctx.until(r.latency - r.wait));
-        m_busy.set(false);
-      } else {
-        wait_for_room();
-        if (r.unsettled) {
-          wait_for_cycle(accepted + r.latency);
-          settle(r, accepted);
-        }
-        wait_for_cycle(accepted + r.latency);
-      }
+      const Timed r = process(input);
+      if (r.wait > 0) wait(m_ctx.until(r.wait));
+      m_busy.set(true);
+      wait(m_ctx.until(r.latency - r.wait));
+      m_busy.set(false);
       stats.wait_rom += r.wait;
       stats.busy += r.latency - r.wait;
       out.write(r.value);
       stats.stall_out += m_ctx.now() - (accepted + r.latency);
       ++stats.items;
     }
+  }
+
+  void end_of_elaboration() override {
+    if (!m_pipelined && !m_traced) m_post_out = dynamic_cast<Fifo<Out>*>(out.get_interface());
+  }
+
+  void sequential_method() {
+    for (;;) {
+      if (!m_holding) {
+        if (in.num_available() == 0) return next_trigger(in.data_written_event());
+        if (!reached(m_free_at)) return;
+        In input;
+        in.nb_read(input);
+        m_accepted = m_ctx.now();
+        m_result = process(input);
+        m_holding = true;
+      }
+      if (out.num_free() == 0) return next_trigger(out.data_read_event());
+      if (m_result.unsettled) {
+        if (!reached(m_accepted + m_result.latency)) return;
+        settle(m_result, m_accepted);
+      }
+      const Cycles ready = m_accepted + m_result.latency;
+      // Posted only when no input waits: with one there, the block wakes at `ready` anyway.
+      if (m_post_out && m_ctx.now() < ready && in.num_available() == 0) {
+        m_post_out->post(m_result.value, m_ctx.cycles(ready));
+        m_free_at = ready;
+      } else {
+        if (!reached(ready)) return;
+        out.nb_write(m_result.value);
+        m_free_at = m_ctx.now();
+        stats.stall_out += m_free_at - ready;
+      }
+      stats.wait_rom += m_result.wait;
+      stats.busy += m_result.latency - m_result.wait;
+      ++stats.items;
+      m_holding = false;
+    }
+  }
+  // Whether cycle `cycle` has begun; if not, the method runs again when it does.
+  bool reached(Cycles cycle) {
+    if (m_ctx.now() >= cycle) return true;
+    next_trigger(m_ctx.until_cycle(cycle));
+    return false;
   }
 
   void accept_thread() {
@@ -164,7 +206,13 @@ class LaneBlock : public LaneBlockBase {
   }
 
   bool m_pipelined;
-  bool m_traced;
+  // The method's state: the result it holds, from the cycle it accepted its input, and the
+  // cycle its last result left (or leaves, when posted).
+  bool m_holding = false;
+  Cycles m_accepted = 0;
+  Timed m_result;
+  Cycles m_free_at = 0;
+  Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
   Fifo<InFlight> m_in_flight;
   int m_inside = 0;
   Traced<bool> m_busy;

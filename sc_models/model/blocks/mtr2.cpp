@@ -27,7 +27,7 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
       with_datapath(m_ctx.datapath, [&](const auto& s) { return mtr2_matrix(s.matrix, pose); });
   const bool pipelined = m_ctx.config.mtr2.pipelined;
   const unsigned reads = m_ctx.timing.rom_reads_per_object;
-  if (!pipelined && !m_ctx.tracer && m_ctx.timing.rom_ports > 0) {
+  if (!pipelined && !m_traced && m_ctx.timing.rom_ports > 0) {
     // The result leaves rom_latency + compute cycles after the grants at the earliest: by then
     // this cycle's arbitration is over, and settle() reads it.
     m_request.lane = m_lane;

@@ -8,7 +8,7 @@
 // are its wait_rom, not busy (block_stats.h). A held object (object_stationary, after the first
 // ray of its batch) reuses the matrix in one cycle. Untraced, a sequential MTR2 behind shared
 // ports asks the ROM without waiting for the arbitration and learns its grants when it next
-// wakes, a cycle or more later (rom.h); the cycles are the same.
+// runs, a cycle or more later (rom.h); the cycles are the same.
 #pragma once
 
 #include "model/blocks/lane_block.h"

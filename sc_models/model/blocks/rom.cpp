@@ -14,6 +14,9 @@ Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
     RAYCROSS_THREAD(Rom, trace_thread);
+    RAYCROSS_METHOD(Rom, half_cycle_method);
+    sensitive << m_asked;
+    dont_initialize();
   }
 }
 
@@ -46,8 +49,15 @@ void Rom::ask(RomRequest& request) {
   const std::uint64_t at = sc_core::sc_time_stamp().value();
   // Requests of an earlier time are all in: they are granted before this cycle's.
   if (!m_pending.empty() && m_pending_at < at) arbitrate();
-  if (m_pending.empty()) m_pending_at = at;
+  if (m_pending.empty()) {
+    m_pending_at = at;
+    if (m_ctx.tracer) m_asked.notify(m_half_cycle);
+  }
   m_pending.push_back(&request);
+}
+
+void Rom::half_cycle_method() {
+  if (!m_pending.empty()) arbitrate();
 }
 
 Cycles Rom::granted(RomRequest& request) {

@@ -13,8 +13,8 @@
 // grant in the asking lane's thread. A lane that needs its grants only in a later cycle asks
 // without waiting (ask(), then granted()): the cycle's requests are then booked together once
 // the cycle is over, by the first ask of a later cycle or the first granted() call, whichever
-// comes first, still in lane order. A traced run books at the half cycle, when the VCD shows
-// the ports in use.
+// comes first, still in lane order. In a traced run the ROM books them itself at the half
+// cycle, so that the VCD shows the ports in use in the cycle they are used.
 #pragma once
 
 #include <cstdint>
@@ -76,6 +76,7 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
  private:
   void arbitrate();  // books every pending request, all of one cycle, in lane order
   void trace_thread();
+  void half_cycle_method();  // traced runs: books the cycle's requests
   Cycles book(Cycles now, unsigned reads);
 
   const ModelContext& m_ctx;
@@ -87,6 +88,7 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   std::uint64_t m_pending_at = 0;      // their kernel time
   sc_core::sc_time m_half_cycle;
   sc_core::sc_event m_booked;
+  sc_core::sc_event m_asked;  // traced runs: notified for the half cycle after a first ask
   Traced<std::uint32_t> m_ports_in_use;
 };
 

@@ -2,6 +2,7 @@
 // the cycles of the fast engine's FIFO recurrences (engine/stage_times.h) whatever the pacing of
 // its two ends, with the high-water mark those recurrences give.
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,31 @@ struct Writer : sc_core::sc_module {
   tb::Pacer m_pace;
 };
 
+// The same writer, posting (fifo.h): an item whose cycle has not come yet is posted for it when
+// the FIFO has room, so the writer wakes only to wait for room.
+struct PostingWriter : sc_core::sc_module {
+  std::vector<Cycles> at;
+  PostingWriter(sc_core::sc_module_name name, const ModelContext& ctx, StatFifo<ObjectJob>& fifo,
+                std::size_t n, tb::Pacer pace)
+      : sc_module(name), m_ctx(ctx), m_fifo(fifo), m_n(n), m_pace(pace) {
+    RAYCROSS_THREAD(PostingWriter, thread);
+  }
+  void thread() {
+    Cycles next = 0;
+    for (std::size_t i = 0; i < m_n; ++i) {
+      while (m_fifo.num_free() == 0) wait(m_fifo.data_read_event());
+      const Cycles cycle = std::max(next, m_ctx.now());
+      m_fifo.post({0, static_cast<std::uint32_t>(i), i}, m_ctx.cycles(cycle));
+      at.push_back(cycle);
+      next = cycle + 1 + m_pace.next();
+    }
+  }
+  const ModelContext& m_ctx;
+  StatFifo<ObjectJob>& m_fifo;
+  std::size_t m_n;
+  tb::Pacer m_pace;
+};
+
 struct Reader : sc_core::sc_module {
   sc_core::sc_fifo_in<ObjectJob> in{"in"};
   std::vector<ObjectJob> items;
@@ -55,28 +81,33 @@ struct Reader : sc_core::sc_module {
 
 struct FifoBench {
   FifoBench(const std::string& name, const ModelContext& ctx, int depth, std::size_t n,
-            tb::Pacer source_pace, tb::Pacer sink_pace)
+            tb::Pacer source_pace, tb::Pacer sink_pace, bool posting = false)
       : depth(depth), source_pace(source_pace), sink_pace(sink_pace) {
-    src = std::make_unique<Writer>((name + "_src").c_str(), ctx, n, source_pace);
     fifo = std::make_unique<StatFifo<ObjectJob>>((name + "_fifo").c_str(), depth);
+    if (posting) {
+      poster = std::make_unique<PostingWriter>((name + "_src").c_str(), ctx, *fifo, n, source_pace);
+    } else {
+      src = std::make_unique<Writer>((name + "_src").c_str(), ctx, n, source_pace);
+      src->out(*fifo);
+    }
     sink = std::make_unique<Reader>((name + "_sink").c_str(), ctx, sink_pace);
-    src->out(*fifo);
     sink->in(*fifo);
   }
+  const std::vector<Cycles>& sent_at() const { return src ? src->at : poster->at; }
 
   void check(std::size_t n) {
     // Each end waits 1 + its gap after a transfer, then for room or for the item.
     FifoTimes times(depth);
     Cycles sent = 0, received = 0;
     ASSERT_EQ(sink->items.size(), n);
-    ASSERT_EQ(src->at.size(), n);
+    ASSERT_EQ(sent_at().size(), n);
     for (std::size_t i = 0; i < n; ++i) {
       sent = std::max(i == 0 ? 0 : sent + 1 + source_pace.next(), times.space());
       times.wrote(sent);
       received = std::max(i == 0 ? 0 : received + 1 + sink_pace.next(), sent);
       times.read(received);
       EXPECT_EQ(sink->items[i].object, i);
-      EXPECT_EQ(src->at[i], sent) << "item " << i;
+      EXPECT_EQ(sent_at()[i], sent) << "item " << i;
       EXPECT_EQ(sink->at[i], received) << "item " << i;
     }
     EXPECT_EQ(fifo->high_water(), times.high_water()) << "depth " << depth;
@@ -85,12 +116,13 @@ struct FifoBench {
 
   int depth;
   tb::Pacer source_pace, sink_pace;  // copies: the same draws as the bench's ends
-  std::unique_ptr<Writer> src;
   std::unique_ptr<StatFifo<ObjectJob>> fifo;
+  std::unique_ptr<Writer> src;
+  std::unique_ptr<PostingWriter> poster;
   std::unique_ptr<Reader> sink;
 };
 
-TEST(Fifo, HandsOverInTheCyclesOfTheRecurrences) {
+void hands_over_in_the_cycles_of_the_recurrences(bool posting) {
   const Config config = tb::timing_config();
   const Scene scene = tb::cube_row_scene(1);
   const SinCosRom values(config.rom);
@@ -104,12 +136,75 @@ TEST(Fifo, HandsOverInTheCyclesOfTheRecurrences) {
          std::vector<std::pair<unsigned, unsigned>>{{0, 3}, {3, 0}, {2, 2}, {0, 0}}) {
       benches.push_back(std::make_unique<FifoBench>("b" + std::to_string(benches.size()), ctx,
                                                     depth, n, tb::Pacer(seed, source_gap),
-                                                    tb::Pacer(seed + 1, sink_gap)));
+                                                    tb::Pacer(seed + 1, sink_gap), posting));
       seed += 2;
     }
   }
   sc_core::sc_start();
   for (auto& b : benches) b->check(n);
+}
+
+TEST(Fifo, HandsOverInTheCyclesOfTheRecurrences) {
+  hands_over_in_the_cycles_of_the_recurrences(false);
+}
+
+// Posted items: read in the same cycles, with the same high-water mark, as written ones.
+TEST(Fifo, PostedItemsHandOverInTheCyclesOfTheRecurrences) {
+  hands_over_in_the_cycles_of_the_recurrences(true);
+}
+
+// A reader blocked on an empty FIFO is woken at each posted item's cycle, not before, however
+// many are posted at once.
+TEST(Fifo, PostedItemsAreReadableFromTheirCycle) {
+  const Config config = tb::timing_config();
+  const Scene scene = tb::cube_row_scene(1);
+  const SinCosRom values(config.rom);
+  const ModelContext ctx(config, scene, values, tb::period());
+  Fifo<ObjectJob> fifo("fifo", 3);
+  struct Poster : sc_core::sc_module {
+    Fifo<ObjectJob>& fifo;
+    const ModelContext& ctx;
+    bool refused_no_room = false, refused_out_of_order = false;
+    Poster(sc_core::sc_module_name name, Fifo<ObjectJob>& f, const ModelContext& c)
+        : sc_module(name), fifo(f), ctx(c) {
+      RAYCROSS_THREAD(Poster, thread);
+    }
+    void thread() {
+      wait(ctx.until(1));
+      fifo.post({0, 0, 0}, ctx.cycles(5));
+      try {
+        fifo.post({0, 1, 0}, ctx.cycles(4));
+      } catch (const std::logic_error&) {
+        refused_out_of_order = true;
+      }
+      fifo.post({0, 1, 0}, ctx.cycles(8));
+      fifo.post({0, 2, 0}, ctx.cycles(8));
+      try {
+        fifo.post({0, 3, 0}, ctx.cycles(9));
+      } catch (const std::logic_error&) {
+        refused_no_room = true;
+      }
+    }
+  } poster("poster", fifo, ctx);
+  struct Taker : sc_core::sc_module {
+    sc_core::sc_fifo_in<ObjectJob> in{"in"};
+    const ModelContext& ctx;
+    std::vector<Cycles> at;
+    Taker(sc_core::sc_module_name name, const ModelContext& c) : sc_module(name), ctx(c) {
+      RAYCROSS_THREAD(Taker, thread);
+    }
+    void thread() {
+      for (;;) {
+        EXPECT_EQ(in.read().object, at.size());
+        at.push_back(ctx.now());
+      }
+    }
+  } taker("taker", ctx);
+  taker.in(fifo);
+  sc_core::sc_start();
+  EXPECT_EQ(taker.at, (std::vector<Cycles>{5, 8, 8}));
+  EXPECT_TRUE(poster.refused_no_room);
+  EXPECT_TRUE(poster.refused_out_of_order);
 }
 
 TEST(Fifo, ImmediateItemsAndSlots) {

@@ -271,6 +271,72 @@ TEST(RomModule, PrivateRomsNeverContend) {
   EXPECT_EQ(rom.stats.reads, 6u);
 }
 
+// Asks without waiting (Rom::ask) and reads its grants `after` cycles later (Rom::granted).
+class Asker : public sc_core::sc_module {
+ public:
+  Asker(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
+        std::uint64_t at, unsigned reads, Cycles after)
+      : sc_core::sc_module(name), m_ctx(ctx), m_rom(rom), m_at(at), m_after(after) {
+    m_request.lane = lane;
+    m_request.reads = reads;
+    RAYCROSS_THREAD(Asker, thread);
+  }
+  std::uint64_t ready = 0;
+
+ private:
+  void thread() {
+    wait(m_ctx.until(m_at));
+    m_rom.ask(m_request);
+    wait(m_ctx.until(m_after));
+    ready = m_rom.granted(m_request);
+  }
+  const ModelContext& m_ctx;
+  Rom& m_rom;
+  std::uint64_t m_at;
+  Cycles m_after;
+  RomRequest m_request;
+};
+
+// Lanes that ask without waiting are served in lane order with those that wait for their grants,
+// whenever they read them; a later cycle's request is booked after them even when it is asked
+// before any of them has read its grants.
+TEST(RomModule, AskingWithoutWaitingGivesTheSameGrantsInLaneOrder) {
+  RomBench b(2);
+  Rom rom("rom", b.ctx);
+  Asker r2("r2", b.ctx, rom, 2, 10, 3, 1);
+  Requester r1("r1", b.ctx, rom, 1, 10, 3, 5);
+  Asker r0("r0", b.ctx, rom, 0, 10, 3, 7);
+  Asker late("late", b.ctx, rom, 0, 11, 1, 1);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(r0.ready, 11u + 2);
+  EXPECT_EQ(r1.ready, 12u + 2);
+  EXPECT_EQ(r2.ready, 14u + 2);
+  EXPECT_EQ(late.ready, 14u + 2);  // cycle 14's second port
+  EXPECT_EQ(rom.stats.reads, 10u);
+}
+
+TEST(RomModule, ALaterAskBooksTheEarlierCycleFirst) {
+  RomBench b(2);
+  Rom rom("rom", b.ctx);
+  // Nobody reads cycle 10's grants before `late` asks in cycle 11.
+  Asker r2("r2", b.ctx, rom, 2, 10, 3, 2);
+  Asker r1("r1", b.ctx, rom, 1, 10, 3, 5);
+  Asker r0("r0", b.ctx, rom, 0, 10, 3, 7);
+  Asker late("late", b.ctx, rom, 0, 11, 1, 1);
+  sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
+  EXPECT_EQ(r0.ready, 11u + 2);
+  EXPECT_EQ(r1.ready, 12u + 2);
+  EXPECT_EQ(r2.ready, 14u + 2);
+  EXPECT_EQ(late.ready, 14u + 2);
+}
+
+TEST(RomModule, GrantsAreNotKnownInTheCycleOfTheRequest) {
+  RomBench b(1);
+  Rom rom("rom", b.ctx);
+  Asker early("early", b.ctx, rom, 0, 3, 3, 0);
+  EXPECT_THROW(sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS)), std::exception);
+}
+
 // Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing
 // the ROM"), node words unchanged on nodes, and the word format applied to the interpolated value.
 TEST(RomTable, LinearInterpolationSquaresTheStepError) {

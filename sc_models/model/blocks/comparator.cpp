@@ -19,8 +19,13 @@ Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
   if (ctx.config.cross.comparator == ComparatorKind::tree) {
     RAYCROSS_THREAD(Comparator, tree_collect_thread);
     RAYCROSS_THREAD(Comparator, tree_merge_thread);
-  } else {
+  } else if (ctx.tracer || ctx.scene.objects.empty()) {
     RAYCROSS_THREAD(Comparator, sequential_thread);
+  } else {
+    m_sequence = std::make_unique<Sequence>(
+        ctx.config, ctx.scene.rays.size(),
+        group_count(ctx.scene.objects.size(), static_cast<std::uint64_t>(ctx.config.kpr)));
+    RAYCROSS_METHOD(Comparator, sequential_method);
   }
   if (ctx.tracer) {
     const std::string base = this->name();
@@ -81,14 +86,7 @@ void Comparator::sequential_thread() {
   // Each ray's best so far: object-stationary rays take turns (the ray buffer).
   DispatchOrder order(m_ctx.config, m_ctx.scene.rays.size(), groups);
   std::vector<NearestHit> best(order.batch());
-  // The cycle the last compare is done. Untraced, the next result is waited for first and that
-  // cycle second, so a comparator ahead of its lanes wakes once per result; a group is resolved
-  // (and its slot freed) at the cycle its last compare is done. Traced, the VCD shows the best
-  // hit after each compare, so the comparator waits for every compare.
-  Cycles done = m_ctx.now();
-  const auto wait_until_done = [&] {
-    if (m_ctx.now() < done) wait(m_ctx.until_cycle(done));
-  };
+  // Traced: the VCD shows the best hit after each compare.
   for (GroupVisit visit; order.next(visit);) {
     NearestHit& ray_best = best[visit.ray % best.size()];
     if (visit.group == 0) ray_best = NearestHit{};
@@ -96,19 +94,52 @@ void Comparator::sequential_thread() {
     const std::uint64_t first = visit.group * kpr;
     const std::uint64_t n = std::min(kpr, objects - first);
     for (std::uint64_t j = 0; j < n; ++j) {
-      const auto lane = static_cast<std::size_t>(j);
-      while (result_in[lane]->num_available() == 0) wait(result_in[lane]->data_written_event());
-      wait_until_done();
-      const CrossingJob r = take(lane, visit.ray, first + j);
-      done = m_ctx.now() + cmp;
-      if (m_ctx.tracer) wait_until_done();
+      const CrossingJob r = take(static_cast<std::size_t>(j), visit.ray, first + j);
+      wait(m_ctx.until(cmp));
       stats.busy += cmp;
       ++stats.items;
       offer(ray_best, static_cast<std::int64_t>(first + j), r.result);
       show(ray_best);
     }
-    wait_until_done();
     group_resolved(visit.ray, visit.last_of_ray, ray_best);
+  }
+}
+
+// Untraced: the next result is waited for first and the end of the last compare second, so a
+// comparator ahead of its lanes runs once per result; a group is resolved (and its slot freed)
+// in the cycle its last compare is done.
+void Comparator::sequential_method() {
+  Sequence& q = *m_sequence;
+  const auto reached = [&](Cycles cycle) {
+    if (m_ctx.now() >= cycle) return true;
+    next_trigger(m_ctx.until_cycle(cycle));
+    return false;
+  };
+  for (;;) {
+    if (!q.in_group) {
+      if (!q.order.next(q.visit)) return;  // every ray resolved: no trigger, never runs again
+      if (q.visit.group == 0) q.best[q.visit.ray % q.best.size()] = NearestHit{};
+      const std::uint64_t kpr = static_cast<std::uint64_t>(m_ctx.config.kpr);
+      q.first = q.visit.group * kpr;
+      q.n = std::min(kpr, m_ctx.scene.objects.size() - q.first);
+      q.next = 0;
+      q.in_group = true;
+    }
+    NearestHit& ray_best = q.best[q.visit.ray % q.best.size()];
+    for (; q.next < q.n; ++q.next) {
+      const auto lane = static_cast<std::size_t>(q.next);
+      if (result_in[lane]->num_available() == 0)
+        return next_trigger(result_in[lane]->data_written_event());
+      if (!reached(q.done)) return;
+      const CrossingJob r = take(lane, q.visit.ray, q.first + q.next);
+      q.done = m_ctx.now() + m_ctx.timing.cmp;
+      stats.busy += m_ctx.timing.cmp;
+      ++stats.items;
+      offer(ray_best, static_cast<std::int64_t>(q.first + q.next), r.result);
+    }
+    if (!reached(q.done)) return;
+    group_resolved(q.visit.ray, q.visit.last_of_ray, ray_best);
+    q.in_group = false;
   }
 }
 

@@ -12,10 +12,12 @@
 // D1 has found so, `cross.d1_latency` cycles into the run.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <systemc>
 
+#include "architecture/dispatch_order.h"
 #include "datapath/comparator_core.h"
 #include "model/block_stats.h"
 #include "model/fifo.h"
@@ -53,6 +55,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   };
 
   void sequential_thread();
+  void sequential_method();  // untraced: the same comparator as a method process
   void tree_collect_thread();
   void tree_merge_thread();
   CrossingJob take(std::size_t lane, std::uint32_t ray, std::uint64_t object);
@@ -64,6 +67,19 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   sc_core::sc_semaphore* m_group_slots;
   RayOutcomes& m_outcomes;
   Fifo<GroupMin> m_tree;  // groups inside the tree
+  // The sequential method's state: the group it is comparing, the next lane to take, the cycle
+  // the last compare is done, and each ray's best so far.
+  struct Sequence {
+    Sequence(const Config& config, std::uint64_t rays, std::uint64_t groups)
+        : order(config, rays, groups), best(order.batch()) {}
+    DispatchOrder order;
+    std::vector<NearestHit> best;
+    GroupVisit visit;
+    bool in_group = false;
+    std::uint64_t first = 0, n = 0, next = 0;
+    Cycles done = 0;
+  };
+  std::unique_ptr<Sequence> m_sequence;
   std::uint64_t m_groups_resolved = 0;
   Traced<std::int64_t> m_group;
   Traced<double> m_best_t;

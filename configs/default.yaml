@@ -12,7 +12,7 @@ clock_period_ns: 1.0    # length of one cycle: the VCD's time axis, and stats.js
                         # depends on it
 
 sim:
-  engine: auto          # threads: a SystemC thread per block; fast: the same model as exact
+  engine: auto          # threads: a SystemC process per block; fast: the same model as exact
                         # recurrences (no VCD, same cycles); auto: fast unless tracing
 
 arith:                  # the datapath's number format, rounded after every operation

@@ -23,7 +23,7 @@ namespace raycross {
 
 enum class CrTiming { sequential, pipelined };   // paper's CR, or one face per cycle
 enum class ComparatorKind { sequential, tree };  // one result per compare, or a pipelined tree
-// Which simulator evaluates the model: a SystemC thread per block, the exact recurrences of
+// Which simulator evaluates the model: a SystemC process per block, the exact recurrences of
 // fast_engine.h, or the fast one whenever it supports the configuration.
 enum class SimEngine { automatic, threads, fast };
 

@@ -267,7 +267,7 @@ std::vector<ConfigKey> make_schema() {
 
   s.push_back(choice_key(
       "sim.engine", {"auto", "threads", "fast"},
-      "threads: a SystemC thread per block; fast: the same model as exact "
+      "threads: a SystemC process per block; fast: the same model as exact "
       "recurrences (no VCD); auto: fast unless tracing",
       [](auto& c) -> auto& { return c.sim_engine; }));
   s.push_back(boolean_key(

@@ -16,10 +16,28 @@ DramTiming::DramTiming(const MemoryConfig& m)
   m_timing.latency = static_cast<std::uint64_t>(m.latency);
 }
 
+namespace {
+int shift_of(std::uint64_t burst) {
+  if ((burst & (burst - 1)) != 0) return -1;
+  int shift = 0;
+  while ((std::uint64_t{1} << shift) < burst) ++shift;
+  return shift;
+}
+}  // namespace
+
 RecordStream::RecordStream(std::vector<std::uint64_t> offsets, std::uint64_t burst)
     : m_offset(std::move(offsets)),
+      m_records(m_offset.size() - 1),
       m_burst(burst),
-      m_bursts((m_offset.back() + burst - 1) / burst) {}
+      m_bursts((m_offset.back() + burst - 1) / burst),
+      m_shift(shift_of(burst)) {}
+
+RecordStream::RecordStream(std::uint64_t records, std::uint64_t record_bytes, std::uint64_t burst)
+    : m_records(records),
+      m_record_bytes(record_bytes),
+      m_burst(burst),
+      m_bursts((records * record_bytes + burst - 1) / burst),
+      m_shift(shift_of(burst)) {}
 
 namespace {
 std::uint64_t buffer_bursts(const MemoryConfig& m) {

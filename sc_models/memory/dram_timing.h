@@ -63,21 +63,33 @@ struct FetchStats {
   Cycles last_response = 0;
 };
 
-// Where the bursts of one pass lie: record k occupies bytes [offset[k], offset[k + 1]).
+// Where the bursts of one pass lie: record k occupies bytes [offset(k), offset(k + 1)).
 class RecordStream {
  public:
   RecordStream(std::vector<std::uint64_t> offsets, std::uint64_t burst);
-  std::uint64_t records() const { return m_offset.size() - 1; }
+  // Records of one size (instanced geometry, or owned with one face count) need no table of
+  // offsets: record k starts at k x record_bytes.
+  RecordStream(std::uint64_t records, std::uint64_t record_bytes, std::uint64_t burst);
+  std::uint64_t records() const { return m_records; }
   std::uint64_t bursts_per_pass() const { return m_bursts; }
-  std::uint64_t first_burst(std::uint64_t k) const { return m_offset[k] / m_burst; }
+  std::uint64_t first_burst(std::uint64_t k) const { return burst_of(offset(k)); }
   std::uint64_t last_burst(std::uint64_t k) const {
-    return (std::max(m_offset[k + 1], m_offset[k] + 1) - 1) / m_burst;
+    return burst_of(std::max(offset(k + 1), offset(k) + 1) - 1);
   }
   std::uint64_t burst_bytes() const { return m_burst; }
 
  private:
-  std::vector<std::uint64_t> m_offset;
-  std::uint64_t m_burst, m_bursts;
+  std::uint64_t offset(std::uint64_t k) const {
+    return m_offset.empty() ? k * m_record_bytes : m_offset[k];
+  }
+  // The burst holding byte `b`: a shift for the usual power-of-two bursts, since a 64-bit
+  // division costs more than the rest of a record's bookkeeping.
+  std::uint64_t burst_of(std::uint64_t b) const {
+    return m_shift >= 0 ? b >> m_shift : b / m_burst;
+  }
+  std::vector<std::uint64_t> m_offset;  // empty when every record has m_record_bytes
+  std::uint64_t m_records, m_record_bytes = 0, m_burst, m_bursts;
+  int m_shift = -1;  // log2 of the burst when it is a power of two
 };
 
 // The fetch unit and the memory for the fast engine, driven in dispatch order. A record spans

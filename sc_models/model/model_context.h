@@ -46,8 +46,15 @@ struct ModelContext {
                                                     const Scene& s) {
     if (c.memory.kind != MemoryKind::dram) return nullptr;
     check_record_buffer(c, s, l);
-    return std::make_unique<RecordStream>(record_offsets(l, s),
-                                          static_cast<std::uint64_t>(c.memory.burst));
+    const auto burst = static_cast<std::uint64_t>(c.memory.burst);
+    // Records of one size whatever the prototype need no table of offsets.
+    bool one_size = true;
+    for (const Prototype& p : s.prototypes)
+      one_size = one_size && l.bytes(p.faces.size()) == l.bytes(s.prototypes[0].faces.size());
+    if (one_size && !s.prototypes.empty())
+      return std::make_unique<RecordStream>(s.objects.size(), l.bytes(s.prototypes[0].faces.size()),
+                                            burst);
+    return std::make_unique<RecordStream>(record_offsets(l, s), burst);
   }
 
   // The configuration as built: the user's, with the fixed-point words the plan chose.

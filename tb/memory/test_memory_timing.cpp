@@ -62,6 +62,26 @@ TEST(RecordStream, RecordsLieBackToBackAcrossBursts) {
   EXPECT_EQ(s.last_burst(3), 1u);
 }
 
+TEST(RecordStream, RecordsOfOneSizeLieWhereTheirOffsetsSay) {
+  // Without a table of offsets, for bursts that are powers of two (a shift) and that are not.
+  for (std::uint64_t burst : {1u, 7u, 32u, 64u, 100u, 4096u}) {
+    for (std::uint64_t size : {1u, 29u, 64u, 157u, 1181u}) {
+      const std::uint64_t records = 1000;
+      std::vector<std::uint64_t> offsets(records + 1);
+      for (std::uint64_t k = 0; k <= records; ++k) offsets[k] = k * size;
+      const RecordStream table(offsets, burst), uniform(records, size, burst);
+      ASSERT_EQ(uniform.records(), table.records());
+      ASSERT_EQ(uniform.bursts_per_pass(), table.bursts_per_pass()) << burst << " " << size;
+      for (std::uint64_t k = 0; k < records; ++k) {
+        ASSERT_EQ(uniform.first_burst(k), offsets[k] / burst) << burst << " " << size << " " << k;
+        ASSERT_EQ(uniform.last_burst(k), (offsets[k + 1] - 1) / burst) << burst << " " << size;
+        ASSERT_EQ(table.first_burst(k), uniform.first_burst(k));
+        ASSERT_EQ(table.last_burst(k), uniform.last_burst(k));
+      }
+    }
+  }
+}
+
 TEST(FetchTimes, OneRequestACycleWithinTheOutstandingLimit) {
   // One record per burst, two in flight, latency 10, 64 bytes a cycle (one cycle a burst):
   // request g issues at max(g, done(g - 2)).

@@ -95,6 +95,13 @@ struct ModelContext {
     const std::uint64_t target = cycle * period.value();
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
+  // For a method process: whether cycle `cycle` has begun; if not, the method is triggered
+  // again when it does.
+  bool reached_or_triggered(Cycles cycle) const {
+    if (now() >= cycle) return true;
+    sc_core::next_trigger(until_cycle(cycle));
+    return false;
+  }
   bool lane_traced(std::size_t lane) const {
     return tracer && lane < traced_lanes.size() && traced_lanes[lane];
   }

@@ -214,7 +214,7 @@ nlohmann::json error_report(const Config& config, const Scene& scene, const RomL
   // run on both cores at once; each fills its own metrics, in ray order, so the report is the
   // same as one after the other. The words are read here: a ROM read may use SystemC's
   // fixed-point types, which are not safe across threads.
-  const std::vector<PoseSinCos> rom_words = lookups.all();
+  const std::vector<PoseSinCos> words = lookups.all();
   const auto compare_rays = [&](const ExactReference& exact) {
     ErrorMetrics metrics(config.format(Stage::divider));  // t is held in the divider's format
     for (std::uint64_t i = 0; i < sample.rays; ++i) {
@@ -223,8 +223,8 @@ nlohmann::json error_report(const Config& config, const Scene& scene, const RomL
     }
     return metrics;
   };
-  std::future<ErrorMetrics> datapath_part = std::async(
-      std::launch::async, [&] { return compare_rays(ExactReference(scene, rom_words)); });
+  std::future<ErrorMetrics> datapath_part =
+      std::async(std::launch::async, [&] { return compare_rays(ExactReference(scene, words)); });
   const ErrorMetrics total = compare_rays(ExactReference(scene));
   const ErrorMetrics datapath_error = datapath_part.get();
   j["datapath"] = datapath_error.to_json();  // ROM values taken as exact: the arithmetic's error

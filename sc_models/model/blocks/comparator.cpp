@@ -110,11 +110,6 @@ void Comparator::sequential_thread() {
 // in the cycle its last compare is done.
 void Comparator::sequential_method() {
   Sequence& q = *m_sequence;
-  const auto reached = [&](Cycles cycle) {
-    if (m_ctx.now() >= cycle) return true;
-    next_trigger(m_ctx.until_cycle(cycle));
-    return false;
-  };
   for (;;) {
     if (!q.in_group) {
       if (!q.order.next(q.visit)) return;  // every ray resolved: no trigger, never runs again
@@ -130,14 +125,14 @@ void Comparator::sequential_method() {
       const auto lane = static_cast<std::size_t>(q.next);
       if (result_in[lane]->num_available() == 0)
         return next_trigger(result_in[lane]->data_written_event());
-      if (!reached(q.done)) return;
+      if (!m_ctx.reached_or_triggered(q.done)) return;
       const CrossingJob r = take(lane, q.visit.ray, q.first + q.next);
       q.done = m_ctx.now() + m_ctx.timing.cmp;
       stats.busy += m_ctx.timing.cmp;
       ++stats.items;
       offer(ray_best, static_cast<std::int64_t>(q.first + q.next), r.result);
     }
-    if (!reached(q.done)) return;
+    if (!m_ctx.reached_or_triggered(q.done)) return;
     group_resolved(q.visit.ray, q.visit.last_of_ray, ray_best);
     q.in_group = false;
   }

@@ -125,7 +125,7 @@ class LaneBlock : public LaneBlockBase {
     for (;;) {
       if (!m_holding) {
         if (in.num_available() == 0) return next_trigger(in.data_written_event());
-        if (!reached(m_free_at)) return;
+        if (!m_ctx.reached_or_triggered(m_free_at)) return;
         In input;
         in.nb_read(input);
         m_accepted = m_ctx.now();
@@ -134,7 +134,7 @@ class LaneBlock : public LaneBlockBase {
       }
       if (out.num_free() == 0) return next_trigger(out.data_read_event());
       if (m_result.unsettled) {
-        if (!reached(m_accepted + m_result.latency)) return;
+        if (!m_ctx.reached_or_triggered(m_accepted + m_result.latency)) return;
         settle(m_result, m_accepted);
       }
       const Cycles ready = m_accepted + m_result.latency;
@@ -143,7 +143,7 @@ class LaneBlock : public LaneBlockBase {
         m_post_out->post(m_result.value, m_ctx.cycles(ready));
         m_free_at = ready;
       } else {
-        if (!reached(ready)) return;
+        if (!m_ctx.reached_or_triggered(ready)) return;
         out.nb_write(m_result.value);
         m_free_at = m_ctx.now();
         stats.stall_out += m_free_at - ready;
@@ -153,12 +153,6 @@ class LaneBlock : public LaneBlockBase {
       ++stats.items;
       m_holding = false;
     }
-  }
-  // Whether cycle `cycle` has begun; if not, the method runs again when it does.
-  bool reached(Cycles cycle) {
-    if (m_ctx.now() >= cycle) return true;
-    next_trigger(m_ctx.until_cycle(cycle));
-    return false;
   }
 
   void accept_thread() {

@@ -207,6 +207,15 @@ struct RomBench {
   ModelContext ctx{config, scene, values, tb::period()};
 };
 
+// Three lanes asking three reads each in cycle 10 of two ports of latency 2: lane 0 gets cycles
+// 10, 10, 11; lane 1 11, 12, 12; lane 2 13, 13, 14, whatever way each one asked.
+template <class L0, class L1, class L2>
+void expect_lane_order_grants(const L0& r0, const L1& r1, const L2& r2) {
+  EXPECT_EQ(r0.ready, 11u + 2);
+  EXPECT_EQ(r1.ready, 12u + 2);
+  EXPECT_EQ(r2.ready, 14u + 2);
+}
+
 TEST(RomModule, LanesAskingInOneCycleAreServedInLaneOrder) {
   RomBench b(2);
   Rom rom("rom", b.ctx);
@@ -215,10 +224,7 @@ TEST(RomModule, LanesAskingInOneCycleAreServedInLaneOrder) {
   Requester r1("r1", b.ctx, rom, 1, 10, 3);
   Requester r0("r0", b.ctx, rom, 0, 10, 3);
   sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
-  // Two ports: lane 0 gets cycles 10, 10, 11; lane 1 11, 12, 12; lane 2 13, 13, 14.
-  EXPECT_EQ(r0.ready, 11u + 2);
-  EXPECT_EQ(r1.ready, 12u + 2);
-  EXPECT_EQ(r2.ready, 14u + 2);
+  expect_lane_order_grants(r0, r1, r2);
   EXPECT_EQ(rom.stats.reads, 9u);
   EXPECT_EQ(rom.stats.wait_cycles, (0u + 0 + 1) + (1 + 2 + 2) + (3 + 3 + 4));
   EXPECT_EQ(rom.stats.max_wait, 4u);
@@ -233,9 +239,7 @@ TEST(RomModule, LanesAskingLaterInTheSameCycleStillComeFirstInLaneOrder) {
   Requester r1("r1", b.ctx, rom, 1, 10, 3, 5);
   Requester r0("r0", b.ctx, rom, 0, 10, 3, 20);
   sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
-  EXPECT_EQ(r0.ready, 11u + 2);
-  EXPECT_EQ(r1.ready, 12u + 2);
-  EXPECT_EQ(r2.ready, 14u + 2);
+  expect_lane_order_grants(r0, r1, r2);
   EXPECT_EQ(r0.asked_at, 10u);
 }
 
@@ -308,9 +312,7 @@ TEST(RomModule, AskingWithoutWaitingGivesTheSameGrantsInLaneOrder) {
   Asker r0("r0", b.ctx, rom, 0, 10, 3, 7);
   Asker late("late", b.ctx, rom, 0, 11, 1, 1);
   sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
-  EXPECT_EQ(r0.ready, 11u + 2);
-  EXPECT_EQ(r1.ready, 12u + 2);
-  EXPECT_EQ(r2.ready, 14u + 2);
+  expect_lane_order_grants(r0, r1, r2);
   EXPECT_EQ(late.ready, 14u + 2);  // cycle 14's second port
   EXPECT_EQ(rom.stats.reads, 10u);
 }
@@ -324,9 +326,7 @@ TEST(RomModule, ALaterAskBooksTheEarlierCycleFirst) {
   Asker r0("r0", b.ctx, rom, 0, 10, 3, 7);
   Asker late("late", b.ctx, rom, 0, 11, 1, 1);
   sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS));
-  EXPECT_EQ(r0.ready, 11u + 2);
-  EXPECT_EQ(r1.ready, 12u + 2);
-  EXPECT_EQ(r2.ready, 14u + 2);
+  expect_lane_order_grants(r0, r1, r2);
   EXPECT_EQ(late.ready, 14u + 2);
 }
 

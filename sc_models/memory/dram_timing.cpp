@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace raycross {
 
@@ -67,66 +68,96 @@ FetchTimes::FetchTimes(const MemoryConfig& memory, const RecordStream& stream, s
       m_buffer_binds(buffer_bursts(memory) < stream.bursts_per_pass() * passes),
       m_complete(m_outstanding),
       // Unbinding, it stays one slot at cycle 0: dispatched() never writes it.
-      m_freed(m_buffer_binds ? m_buffer_bursts : 1),
-      m_done_upto(std::min<std::uint64_t>(m_buffer_bursts, 1u << 20) + m_outstanding + 2) {}
+      m_freed(m_buffer_binds ? m_buffer_bursts : 1) {
+  // The traced variant is the general one: it reads every rule whatever the memory.
+  const bool one = m_dram.channels() == 1;
+  m_stretch = trace            ? &FetchTimes::issue_stretch<true, true, false>
+              : m_buffer_binds ? (one ? &FetchTimes::issue_stretch<false, true, true>
+                                      : &FetchTimes::issue_stretch<false, true, false>)
+                               : (one ? &FetchTimes::issue_stretch<false, false, true>
+                                      : &FetchTimes::issue_stretch<false, false, false>);
+}
 
-void FetchTimes::issue_through(std::uint64_t last) {
+template <bool kTraced, bool kBufferBinds, bool kOneChannel>
+void FetchTimes::issue_stretch(std::uint64_t end) {
   // The state lives in locals for the loop: the rings' stores cannot then alias it, and the
   // compiler keeps it in registers.
-  std::uint64_t g = m_issued, in_pass = m_burst_in_pass;
+  std::uint64_t g = m_issued;
   std::size_t channel = m_channel;
   Cycles next_issue = m_next_issue, done_max = m_done_max;
-  const std::uint64_t burst = m_stream.burst_bytes(), per_pass = m_stream.bursts_per_pass();
   const std::size_t channels = m_dram.channels();
   const DramTiming::ChannelTiming timing = m_dram.channel_timing();
   std::uint64_t* const channel_free = m_dram.channel_free();
+  std::uint64_t one_channel_free = channel_free[0];
   Cycles* const complete = m_complete.cycles.data();
-  Cycles* const done_upto = m_done_upto.cycles.data();
   const Cycles* const freed = m_freed.cycles.data();
   const std::uint64_t complete_mask = m_complete.mask, freed_mask = m_freed.mask;
-  const std::uint64_t done_mask = m_done_upto.mask;
   const std::uint64_t outstanding = m_outstanding, buffer_bursts = m_buffer_bursts;
-  for (; g <= last; ++g) {
+  const std::uint64_t burst = m_stream.burst_bytes();
+  const std::uint64_t address0 = m_burst_in_pass * burst - m_issued * burst;
+  for (; g < end; ++g) {
     // Request g waits for request g - max_outstanding to return and for burst g - B to leave
     // the buffer; before there are such requests, their slots still hold cycle 0.
-    const Cycles at = std::max({next_issue, complete[(g - outstanding) & complete_mask],
-                                freed[(g - buffer_bursts) & freed_mask]});
-    if (m_trace) m_trace->request(at, in_pass * burst, burst);
-    const Cycles done = timing.respond(channel_free[channel], at);
+    // The slots' maximum first, so that the chain from one request to the next is one max.
+    Cycles slots = complete[(g - outstanding) & complete_mask];
+    if (kBufferBinds) slots = std::max(slots, freed[(g - buffer_bursts) & freed_mask]);
+    const Cycles at = std::max(next_issue, slots);
+    if (kTraced) m_trace->request(at, address0 + g * burst, burst);
+    const Cycles done = timing.respond(kOneChannel ? one_channel_free : channel_free[channel], at);
     complete[g & complete_mask] = done;
     done_max = std::max(done_max, done);
-    done_upto[g & done_mask] = done_max;
     next_issue = at + 1;
-    // A pass starts again at address 0, on channel 0.
-    if (++in_pass == per_pass) {
-      in_pass = 0;
-      channel = 0;
-    } else if (++channel == channels) {
-      channel = 0;
-    }
+    if (!kOneChannel && ++channel == channels) channel = 0;
   }
-  stats.requests += g - m_issued;
-  stats.bytes_read += (g - m_issued) * burst;
-  stats.last_response = std::max(stats.last_response, done_max);
+  if (kOneChannel) channel_free[0] = one_channel_free;
+  m_burst_in_pass += g - m_issued;
   m_issued = g;
-  m_burst_in_pass = in_pass;
   m_channel = channel;
   m_next_issue = next_issue;
   m_done_max = done_max;
 }
 
+void FetchTimes::issue_through(std::uint64_t last) {
+  const std::uint64_t first = m_issued, per_pass = m_stream.bursts_per_pass();
+  while (m_issued <= last) {
+    // A stretch ends with its pass: the next pass starts again at address 0, on channel 0.
+    const std::uint64_t pass_end = m_issued + (per_pass - m_burst_in_pass);
+    (this->*m_stretch)(std::min(last + 1, pass_end));
+    if (m_burst_in_pass == per_pass) {
+      m_burst_in_pass = 0;
+      m_channel = 0;
+    }
+  }
+  stats.requests += m_issued - first;
+  stats.bytes_read += (m_issued - first) * m_stream.burst_bytes();
+  stats.last_response = std::max(stats.last_response, m_done_max);
+}
+
 Cycles FetchTimes::available(std::uint64_t pass, std::uint64_t k) {
   const std::uint64_t last = pass * m_stream.bursts_per_pass() + m_stream.last_burst(k);
-  if (m_issued <= last) issue_through(last);
+  if (m_issued <= last) {
+    issue_through(last);
+  } else if (last + 1 != m_issued) {
+    // Only the latest completion is kept: an earlier record's is gone.
+    throw std::logic_error("fetch unit: records asked for out of dispatch order");
+  }
   ++stats.records;
-  return m_done_upto[last];
+  // Records leave in order, so a record is in once every request up to its last burst is back.
+  return m_done_max;
 }
 
 void FetchTimes::dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle) {
   if (!m_buffer_binds) return;
   const std::uint64_t base = pass * m_stream.bursts_per_pass();
-  const std::uint64_t first = m_stream.first_burst(k), last = m_stream.last_burst(k);
-  for (std::uint64_t b = base + first; b <= base + last; ++b) m_freed[b] = cycle;
+  std::uint64_t b = base + m_stream.first_burst(k);
+  const std::uint64_t end = base + m_stream.last_burst(k) + 1;
+  // The record's bursts lie in at most two runs of the ring's slots.
+  while (b < end) {
+    const std::uint64_t slot = b & m_freed.mask;
+    const std::uint64_t n = std::min(end - b, m_freed.cycles.size() - slot);
+    std::fill_n(m_freed.cycles.begin() + static_cast<std::ptrdiff_t>(slot), n, cycle);
+    b += n;
+  }
 }
 
 }  // namespace raycross

@@ -93,15 +93,19 @@ class RecordStream {
 };
 
 // The fetch unit and the memory for the fast engine, driven in dispatch order. A record spans
-// many bursts in owned geometry, so the per-burst step is kept to a few operations: the rings
-// are powers of two indexed by the burst's number, and start at cycle 0, so that a burst too
-// early to wait on anything reads a slot no burst has written yet.
+// many bursts in owned geometry, so the per-burst step is kept to a few operations: the loop
+// runs over a stretch of one pass (no wrap of the address inside it), in one of a few variants
+// chosen once (one channel or several, a buffer that binds or not, traced or not), so that its
+// state fits in registers; the rings are powers of two indexed by the burst's number, and start
+// at cycle 0, so that a burst too early to wait on anything reads a slot no burst has written.
 class FetchTimes {
  public:
   // `trace` (may be null) gets every request.
   FetchTimes(const MemoryConfig& memory, const RecordStream& stream, std::uint64_t passes,
              MemoryTrace* trace = nullptr);
-  // The cycle record k of pass `pass` is in the buffer (issuing what it needs first).
+  // The cycle record k of pass `pass` is in the buffer (issuing what it needs first). Records
+  // are asked for in dispatch order, pass after pass: that is what lets the unit keep only the
+  // latest completion, not one per burst.
   Cycles available(std::uint64_t pass, std::uint64_t k);
   // Record k of pass `pass` was handed to its lane in `cycle`.
   void dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle);
@@ -109,6 +113,10 @@ class FetchTimes {
 
  private:
   void issue_through(std::uint64_t last);  // every request up to burst `last`
+  // Requests m_issued up to `end` (exclusive), all in the pass of m_issued.
+  template <bool kTraced, bool kBufferBinds, bool kOneChannel>
+  void issue_stretch(std::uint64_t end);
+  using Stretch = void (FetchTimes::*)(std::uint64_t);
   // A ring of at least `slots` cycles, indexed by a burst's number.
   struct Ring {
     explicit Ring(std::uint64_t slots);
@@ -121,12 +129,12 @@ class FetchTimes {
   DramTiming m_dram;
   std::uint64_t m_outstanding, m_buffer_bursts;
   bool m_buffer_binds;         // false when the buffer holds every burst of the run
+  Stretch m_stretch;           // the loop's variant for this memory and run
   std::uint64_t m_issued = 0;  // requests issued so far (global burst index)
   Cycles m_next_issue = 0;     // the earliest cycle of the next request
   Ring m_complete;             // when each of the last max_outstanding requests returned
   Ring m_freed;                // when each of the last buffer bursts left the buffer
-  Ring m_done_upto;            // the latest completion of the bursts up to each one
-  Cycles m_done_max = 0;
+  Cycles m_done_max = 0;       // the latest completion of every request issued
   // Where request m_issued falls in its pass and on the memory's channels.
   std::uint64_t m_burst_in_pass = 0;
   std::size_t m_channel = 0;

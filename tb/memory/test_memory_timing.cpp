@@ -3,6 +3,11 @@
 // FetchTimes (memory/dram_timing.h).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <random>
+#include <stdexcept>
+#include <string>
+
 #include "architecture/dispatch_order.h"
 #include "memory/dram_timing.h"
 #include "memory/record_layout.h"
@@ -106,6 +111,102 @@ TEST(FetchTimes, TheBufferHoldsBackRequestsUntilItsRecordsAreDispatched) {
   EXPECT_EQ(f.available(0, 2), 3u);
   f.dispatched(0, 2, 70);
   EXPECT_EQ(f.available(0, 3), 51u);  // issued at 50, when burst 0 was emptied
+}
+
+// The fetch rules of memory/dram_timing.h written out once more, a burst at a time, with a
+// completion kept for every burst: what FetchTimes's variants (one channel or several, a
+// binding buffer or not, traced or not) must all give.
+class FetchRules {
+ public:
+  FetchRules(const MemoryConfig& m, const RecordStream& s, std::uint64_t passes)
+      : m_dram(m),
+        m_stream(s),
+        m_outstanding(static_cast<std::uint64_t>(m.max_outstanding)),
+        m_buffer(static_cast<std::uint64_t>(m.buffer / m.burst)),
+        m_freed(s.bursts_per_pass() * passes, 0) {}
+  Cycles available(std::uint64_t pass, std::uint64_t k) {
+    const std::uint64_t per_pass = m_stream.bursts_per_pass();
+    const std::uint64_t last = pass * per_pass + m_stream.last_burst(k);
+    while (m_done.size() <= last) {
+      const std::uint64_t g = m_done.size();
+      Cycles at = m_next;
+      if (g >= m_outstanding) at = std::max(at, m_done[g - m_outstanding]);
+      if (g >= m_buffer) at = std::max(at, m_freed[g - m_buffer]);
+      const Cycles done = m_dram.respond(at, (g % per_pass) * m_stream.burst_bytes());
+      m_done.push_back(done);
+      m_done_upto.push_back(std::max(done, m_done_upto.empty() ? 0 : m_done_upto.back()));
+      m_next = at + 1;
+    }
+    return m_done_upto[last];
+  }
+  void dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle) {
+    const std::uint64_t base = pass * m_stream.bursts_per_pass();
+    for (std::uint64_t b = m_stream.first_burst(k); b <= m_stream.last_burst(k); ++b)
+      m_freed[base + b] = cycle;
+  }
+  std::uint64_t requests() const { return m_done.size(); }
+
+ private:
+  DramTiming m_dram;
+  const RecordStream& m_stream;
+  std::uint64_t m_outstanding, m_buffer;
+  std::vector<Cycles> m_freed, m_done, m_done_upto;
+  Cycles m_next = 0;
+};
+
+TEST(FetchTimes, EveryVariantFollowsTheRulesBurstForBurst) {
+  std::mt19937_64 rng(5);
+  const std::string trace_path = testing::TempDir() + "fetch_rules.stl";
+  for (int trial = 0; trial < 300; ++trial) {
+    const int burst = std::uniform_int_distribution<int>(0, 1)(rng) ? 64 : 48;
+    const int channels = std::array<int, 4>{1, 2, 3, 8}[rng() % 4];
+    const double bandwidth = std::array<double, 4>{64.0, 25.6, 7.3, 448.0}[rng() % 4];
+    const int latency = std::array<int, 3>{0, 7, 100}[rng() % 3];
+    const int outstanding = std::array<int, 4>{1, 3, 16, 64}[rng() % 4];
+    const std::uint64_t records = 1 + rng() % 300, passes = 1 + rng() % 3;
+    const std::uint64_t size = 1 + rng() % 700;  // up to 15 bursts a record
+    std::vector<std::uint64_t> offsets{0};
+    for (std::uint64_t k = 0; k < records; ++k) offsets.push_back(offsets.back() + 1 + rng() % 700);
+    const bool uniform = rng() % 2 != 0;
+    const RecordStream stream = uniform ? RecordStream(records, size, burst)
+                                        : RecordStream(offsets, static_cast<std::uint64_t>(burst));
+    // A buffer just big enough for the largest record, or one that holds the whole run.
+    std::uint64_t spans = 0;
+    for (std::uint64_t k = 0; k < records; ++k)
+      spans = std::max(spans, stream.last_burst(k) - stream.first_burst(k) + 1);
+    const std::uint64_t buffer_bursts =
+        rng() % 3 == 0 ? stream.bursts_per_pass() * passes : spans + 1 + rng() % 40;
+    const MemoryConfig m = memory(bandwidth, latency, burst, channels, outstanding,
+                                  static_cast<int>(buffer_bursts) * burst);
+    const bool traced = rng() % 4 == 0;
+    MemoryTrace trace(trace_path);
+    FetchTimes fetch(m, stream, passes, traced ? &trace : nullptr);
+    FetchRules rules(m, stream, passes);
+    Cycles distributor = 0;
+    for (std::uint64_t pass = 0; pass < passes; ++pass) {
+      for (std::uint64_t k = 0; k < records; ++k) {
+        const Cycles in_buffer = rules.available(pass, k);
+        ASSERT_EQ(fetch.available(pass, k), in_buffer)
+            << "trial " << trial << " pass " << pass << " record " << k;
+        // The lane takes it then or a few cycles later: back-pressure moves the buffer's slots.
+        distributor = std::max(distributor + 1, in_buffer) + rng() % 4;
+        fetch.dispatched(pass, k, distributor);
+        rules.dispatched(pass, k, distributor);
+      }
+    }
+    EXPECT_EQ(fetch.stats.requests, rules.requests()) << trial;
+    if (traced) {
+      EXPECT_EQ(trace.requests(), rules.requests()) << trial;
+    }
+  }
+}
+
+TEST(FetchTimes, ARecordAskedForOutOfOrderIsALogicError) {
+  const RecordStream s({0, 64, 128, 192, 256}, 64);
+  FetchTimes f(memory(64.0, 10, 64), s, 1);
+  f.available(0, 2);
+  EXPECT_EQ(f.available(0, 2), f.available(0, 2));  // the same record again is fine
+  EXPECT_THROW(f.available(0, 0), std::logic_error);
 }
 
 TEST(RecordLayout, FieldsFollowWhatTheArchitectureReads) {

@@ -62,15 +62,6 @@ SinCosRom::SinCosRom(const RomConfig& config)
   }
 }
 
-std::uint32_t SinCosRom::index_of(double degrees) const {
-  const double n = static_cast<double>(m_table.size());
-  double turns = fmod_360(degrees) / 360.0;  // (-1, 1)
-  double idx = round_half_even(turns * n);
-  if (!(std::fabs(idx) < n)) idx = std::fmod(idx, n);  // fmod(x, n) == x for |x| < n
-  if (idx < 0) idx += n;
-  return static_cast<std::uint32_t>(idx);
-}
-
 std::uint32_t SinCosRom::lower_node(double degrees, double& fraction) const {
   const double n = static_cast<double>(m_table.size());
   double position = fmod_360(degrees) / 360.0 * n;  // (-n, n)
@@ -81,9 +72,8 @@ std::uint32_t SinCosRom::lower_node(double degrees, double& fraction) const {
   return static_cast<std::uint32_t>(node);
 }
 
-SinCos SinCosRom::read(double degrees) const {
+SinCos SinCosRom::read_computed(double degrees) const {
   if (m_ideal) return sincos_degrees(degrees);
-  if (!m_linear) return m_table[index_of(degrees)];
   double f = 0.0;
   const std::uint32_t i0 = lower_node(degrees, f);
   const SinCos& a = m_table[i0];

@@ -42,12 +42,24 @@ class SinCosRom {
   explicit SinCosRom(const RomConfig& config);
 
   // Table index an angle reads: round(angle / 360 * entries) wrapped into [0, entries).
-  std::uint32_t index_of(double degrees) const;
+  // Inline, with read(): every object reads three angles, and the call cost as much as the
+  // arithmetic.
+  std::uint32_t index_of(double degrees) const {
+    const double n = static_cast<double>(m_table.size());
+    const double turns = fmod_360(degrees) / 360.0;  // (-1, 1)
+    double idx = round_half_even(turns * n);
+    if (!(std::fabs(idx) < n)) idx = std::fmod(idx, n);  // fmod(x, n) == x for |x| < n
+    if (idx < 0) idx += n;
+    return static_cast<std::uint32_t>(idx);
+  }
   // With linear interpolation: the lower node and the fraction of the step beyond it, in
   // [0, 1); an angle on a node has fraction 0 and reads that node's words unchanged.
   std::uint32_t lower_node(double degrees, double& fraction) const;
   bool linear() const { return m_linear; }
-  SinCos read(double degrees) const;
+  SinCos read(double degrees) const {
+    if (!m_ideal && !m_linear) return m_table[index_of(degrees)];
+    return read_computed(degrees);
+  }
 
   bool ideal() const { return m_ideal; }
   std::uint32_t entries() const { return static_cast<std::uint32_t>(m_table.size()); }
@@ -55,6 +67,7 @@ class SinCosRom {
   double step_degrees() const;
 
  private:
+  SinCos read_computed(double degrees) const;  // the ideal ROM's, or an interpolated word
   bool m_ideal;
   bool m_linear = false;
   int m_word_frac_bits = 0;

@@ -49,7 +49,6 @@ class FifoTimes {
   void read(Cycles at) {
     m_reads[m_read & (m_reads.size() - 1)] = at;
     ++m_read;
-    m_read_times.push_back(at);
     while (!m_pending_writes.empty() &&
            settle(m_pending_writes.front().item, m_pending_writes.front().at))
       m_pending_writes.pop_front();
@@ -61,12 +60,12 @@ class FifoTimes {
   // The occupancy after write k counts the reads of earlier items at or before it (a read at
   // the same time frees the slot the write takes); the item itself is inside. It is final once
   // every earlier read is known, or a known one is later than the write (reads are in order).
+  // The reads it counts are still in m_reads: write k came after read k - depth, which every
+  // earlier write counted, and no read beyond item k + 1 is known yet.
   bool settle(std::uint64_t k, Cycles at) {
-    while (m_counted < k && !m_read_times.empty() && m_read_times.front() <= at) {
-      m_read_times.pop_front();
-      ++m_counted;
-    }
-    if (m_counted < k && m_read_times.empty()) return false;  // an earlier read is unknown
+    const std::size_t mask = m_reads.size() - 1;
+    while (m_counted < k && m_counted < m_read && m_reads[m_counted & mask] <= at) ++m_counted;
+    if (m_counted < k && m_counted == m_read) return false;  // an earlier read is unknown
     m_high_water = std::max<std::uint64_t>(m_high_water, k + 1 - m_counted);
     return true;
   }
@@ -78,7 +77,6 @@ class FifoTimes {
   std::size_t m_depth;
   std::vector<Cycles> m_reads;  // read time of item m at m & (size - 1): the last depth + 1
   std::uint64_t m_written = 0, m_read = 0, m_counted = 0, m_high_water = 0;
-  Ring<Cycles> m_read_times;     // reads not yet counted
   Ring<Write> m_pending_writes;  // writes whose occupancy is not yet final
 };
 

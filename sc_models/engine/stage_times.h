@@ -87,7 +87,8 @@ class StageTimes {
       : m_pipelined(pipelined),
         m_slots(pipelined ? slots : 1),
         m_emit_reads(ring_size(m_slots + 1), 0),
-        m_inside(ring_size(m_slots + 2)) {}
+        m_inside(ring_size(m_slots + 2)),
+        m_inside_mask(m_inside.size() - 1) {}
 
   struct Pass {
     Cycles read;   // when the block took the item from its input FIFO
@@ -104,7 +105,7 @@ class StageTimes {
   // Accepts the next item (available at `available`); returns when the block took it.
   Cycles begin(Cycles available, Cycles interval, BlockStats& s) {
     ++s.items;
-    Inside& in = m_inside[m_begun & (m_inside.size() - 1)];
+    Inside& in = m_inside[m_begun & m_inside_mask];
     if (!m_pipelined) {
       in.accept = std::max(available, m_free);
     } else {
@@ -124,7 +125,7 @@ class StageTimes {
   }
   void enter(BlockStats& s) {
     const std::size_t slots = m_slots;
-    Inside& in = m_inside[m_entered & (m_inside.size() - 1)];
+    Inside& in = m_inside[m_entered & m_inside_mask];
     const Cycles emitter_took =
         m_entered >= slots ? m_emit_reads[(m_entered - slots) & (m_emit_reads.size() - 1)] : 0;
     in.entered = std::max(in.accept, emitter_took);
@@ -137,7 +138,7 @@ class StageTimes {
   // Finishes the oldest unfinished item: `latency` cycles from acceptance, of which the first
   // `wait` (sequential only) held the item without working.
   Pass finish(Cycles latency, Cycles wait, Cycles output_space, BlockStats& s) {
-    const Inside& in = m_inside[m_done & (m_inside.size() - 1)];
+    const Inside& in = m_inside[m_done & m_inside_mask];
     if (!m_pipelined) {
       const Cycles done = in.accept + latency;
       const Cycles wrote = std::max(done, output_space);
@@ -177,6 +178,7 @@ class StageTimes {
   std::size_t m_slots;
   std::vector<Cycles> m_emit_reads;  // when the emitter took item m, at m & (size - 1)
   std::vector<Inside> m_inside;      // item m at m & (size - 1): begun - done <= slots + 1
+  std::size_t m_inside_mask;         // kept: a vector's size divides by the element's size
 };
 
 }  // namespace raycross

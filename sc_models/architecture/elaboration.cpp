@@ -92,9 +92,15 @@ std::uint64_t used_prototypes(const std::vector<bool>& used) {
 std::uint64_t rom_nodes_read(const Config& config, const Scene& scene) {
   const SinCosRom rom(config.rom);
   std::vector<bool> read(rom.entries(), false);
-  for (const Object& o : scene.objects)
-    for (int a = 0; a < 3; ++a) read[rom.index_of(o.angles_deg[a])] = true;
-  return static_cast<std::uint64_t>(std::count(read.begin(), read.end(), true));
+  std::uint64_t nodes = 0;
+  // Random poses read every node within a few entries' worth of objects: the count stops there.
+  for (std::size_t i = 0; i < scene.objects.size() && nodes < read.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t node = rom.index_of(scene.objects[i].angles_deg[a]);
+      nodes += read[node] ? 0 : 1;
+      read[node] = true;
+    }
+  return nodes;
 }
 
 // The datapath with every result's magnitude recorded: the cores are templates over the

@@ -119,6 +119,12 @@ TEST(ElaborationRules, ATableRomKeepsOnlyTheNodesTheSceneReads) {
       posed_row(4, [](std::size_t i) { return glm::dvec3(90.0 * static_cast<double>(i), 0, 0); });
   all.objects[0].angles_deg.y = 1.0;  // two poses keep the ROM
   EXPECT_FALSE(has_rule(plan_of(c, all), "rom.entries"));
+  // Objects after the ones that read every node change nothing (the count stops there).
+  Scene more = posed_row(
+      9, [](std::size_t i) { return glm::dvec3(90.0 * static_cast<double>(i % 4), 45.0, 0); });
+  EXPECT_EQ(plan_of(c, more).rom_entries, 4u);
+  more.objects.resize(2);  // 0, 90 and 45 degrees (a tie, to the even node 0): nodes 0 and 1
+  EXPECT_EQ(plan_of(c, more).rom_entries, 2u);
   // The ideal ROM has no nodes to drop.
   c.rom.values = RomValues::ideal;
   EXPECT_FALSE(has_rule(plan_of(c, distinct_poses(3)), "rom.entries"));

@@ -25,7 +25,7 @@ namespace {
 // One object in a lane: dispatched, not yet taken by the comparator.
 struct LaneItem {
   std::uint64_t object;
-  std::uint32_t faces;
+  std::uint32_t prototype;
   bool held;                     // object_stationary: the lane has its matrix already
   Cycles at = 0;                 // dispatched, then when the last block to finish it wrote it
   bool latency_known = true;     // MTR2 after a shared ROM's grant
@@ -98,6 +98,11 @@ class Engine {
   const bool m_tree;
   std::vector<Block> m_chain;  // the blocks the plan builds, in lane order
   Cycles m_mtr2_latency, m_mtr2_interval, m_to_latency, m_to_interval;
+  // CR's interval and latency per prototype, looked up per object.
+  struct CrTimes {
+    Cycles interval, latency;
+  };
+  std::vector<CrTimes> m_cr_times;
   std::vector<LaneState> m_lanes;
   Ring<std::size_t> m_queue;  // lanes that may move, in the order they were woken
   bool m_distributor_may_move = true, m_comparator_may_move = false;
@@ -168,6 +173,7 @@ Engine<A>::Engine(const ModelContext& ctx, const A& arith)
     const auto f = static_cast<std::uint32_t>(p.faces.size());
     const Cycles l = m_t.cr_latency(f), ii = m_t.cr_interval(f);
     cr_slots = std::max(cr_slots, (l + ii - 1) / ii);
+    m_cr_times.push_back({ii, l});
   }
   m_lanes.reserve(plan.lanes);
   for (std::uint64_t j = 0; j < plan.lanes; ++j)
@@ -309,8 +315,7 @@ void Engine<A>::advance_distributor() {
       lane.job.wrote(dispatched);
       LaneItem item{};
       item.object = object;
-      item.faces = static_cast<std::uint32_t>(
-          m_scene.prototypes[m_scene.objects[object].prototype].faces.size());
+      item.prototype = m_scene.objects[object].prototype;
       item.held = !m_visit.fetch;
       item.at = dispatched;
       lane.items.push_back(item);
@@ -354,7 +359,7 @@ void Engine<A>::advance_lane(std::size_t j) {
           } else if (b == Block::to) {
             interval = m_to_interval;
           } else {
-            interval = m_t.cr_interval(item.faces);
+            interval = m_cr_times[item.prototype].interval;
           }
           const Cycles accepted = st.begin(item.at, interval, bs);
           in.read(accepted);
@@ -377,7 +382,7 @@ void Engine<A>::advance_lane(std::size_t j) {
           if (!item.latency_known) break;
           const Cycles latency = b == Block::mtr2 ? item.latency
                                  : b == Block::to ? m_to_latency
-                                                  : m_t.cr_latency(item.faces);
+                                                  : m_cr_times[item.prototype].latency;
           const Cycles wait = b == Block::mtr2 ? item.wait : 0;
           const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
           out.wrote(p.wrote);

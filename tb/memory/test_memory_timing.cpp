@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -132,7 +135,12 @@ class FetchRules {
       Cycles at = m_next;
       if (g >= m_outstanding) at = std::max(at, m_done[g - m_outstanding]);
       if (g >= m_buffer) at = std::max(at, m_freed[g - m_buffer]);
-      const Cycles done = m_dram.respond(at, (g % per_pass) * m_stream.burst_bytes());
+      const std::uint64_t address = (g % per_pass) * m_stream.burst_bytes();
+      const Cycles done = m_dram.respond(at, address);
+      char line[64];
+      std::snprintf(line, sizeof line, "%llu:\tread\t0x%llx\n", static_cast<unsigned long long>(at),
+                    static_cast<unsigned long long>(address));
+      trace += line;
       m_done.push_back(done);
       m_done_upto.push_back(std::max(done, m_done_upto.empty() ? 0 : m_done_upto.back()));
       m_next = at + 1;
@@ -145,6 +153,7 @@ class FetchRules {
       m_freed[base + b] = cycle;
   }
   std::uint64_t requests() const { return m_done.size(); }
+  std::string trace;  // every request as the memory trace writes it
 
  private:
   DramTiming m_dram;
@@ -196,7 +205,11 @@ TEST(FetchTimes, EveryVariantFollowsTheRulesBurstForBurst) {
     }
     EXPECT_EQ(fetch.stats.requests, rules.requests()) << trial;
     if (traced) {
-      EXPECT_EQ(trace.requests(), rules.requests()) << trial;
+      trace.publish();
+      std::ifstream in(trace_path);
+      const std::string written((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+      EXPECT_EQ(written, rules.trace) << trial;  // every request's cycle and address
     }
   }
 }

@@ -64,7 +64,8 @@ inline Dy dot(const Dy x[3], const Dy y[3]) {
 
 // The double nearest n / d (d != 0), ties to even.
 double ratio_to_double(const Dy& n, const Dy& d);
-double to_double(const Dy& x);
+// The double nearest x; *exact, when given: whether it equals x.
+double to_double(const Dy& x, bool* exact = nullptr);
 
 // t = num / den with den > 0.
 struct Frac {

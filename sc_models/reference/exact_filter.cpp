@@ -29,8 +29,9 @@ Bounds abs_bounds(const Bounds& b) {
 
 // An interval holding the exact value, a point when the value is a double.
 Interval enclose(const Dy& x) {
-  const double r = to_double(x);
-  if (std::isfinite(r) && sign(sub(from_double(r), x)) == 0) return Interval(r);
+  bool exact = false;
+  const double r = to_double(x, &exact);
+  if (exact) return Interval(r);
   return Interval(next_down(r), next_up(r));
 }
 
@@ -40,6 +41,56 @@ Bounds enclose(const Frac& t) {
 }
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
+
+// Prototypes of more than kBoundingMinFaces faces get bounding faces (ExactFilter::rejects): for
+// each of kBoundingDirections directions spread over the sphere (a Fibonacci lattice), the face
+// whose normal is nearest it, the first on a tie. Any choice is sound; this one encloses the
+// prototype about as tightly as 24 planes can, at a fraction of a large prototype's faces.
+constexpr std::size_t kBoundingDirections = 24;
+constexpr std::size_t kBoundingMinFaces = 12;
+
+template <class Face>
+std::vector<std::size_t> bounding_faces(const std::vector<Face>& faces) {
+  std::vector<std::array<double, 3>> unit(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const double* const n = faces[f].n;
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    unit[f] = {n[0] / len, n[1] / len, n[2] / len};  // NaN for a zero normal: never chosen
+  }
+  std::vector<std::size_t> chosen;
+  for (std::size_t k = 0; k < kBoundingDirections; ++k) {
+    const double z = 1.0 - (2.0 * static_cast<double>(k) + 1.0) / kBoundingDirections;
+    const double r = std::sqrt(1.0 - z * z);
+    const double phi = 2.399963229728653 * static_cast<double>(k);  // the golden angle
+    const double dir[3] = {r * std::cos(phi), r * std::sin(phi), z};
+    double best = -kInf;
+    std::size_t best_face = 0;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const double c = unit[f][0] * dir[0] + unit[f][1] * dir[1] + unit[f][2] * dir[2];
+      if (c > best) {
+        best = c;
+        best_face = f;
+      }
+    }
+    if (best > -kInf) chosen.push_back(best_face);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  return chosen;
+}
+
+// A lower bound on the margin finish_crossing() gives an object with t_in >= a > b >= t_out,
+// both t's below 2^1000 in magnitude (so that every value it rounds is finite): the margin is
+// at least g = |t_out - t_in| / max(|t_in|, |t_out|, 1) as rounded there. Exactly, g(t_in,
+// t_out) >= min(g(a, b), 1): where g < 1 and the scale is 1, every value lies in [-1, 1] and the
+// gap only grows; where the scale is t_in > 1, t_out > 0 and g = 1 - t_out / t_in >= 1 - b /
+// max(a, 1) >= g(a, b); where it is -t_out > 1, the mirror image. The roundings (of t_in, t_out,
+// the gap, the quotient) lose less than a factor 1 - 2^-50 while the quotient is above 2^-1000.
+double gap_margin_lo(double a, double b) {
+  const double g = next_down(next_down(a - b) / std::max({std::fabs(a), std::fabs(b), 1.0}));
+  const double m = std::min(g, 1.0);
+  return m < 0x1p-1000 ? 0.0 : next_down(m * (1.0 - 0x1p-48));
+}
 
 }  // namespace
 
@@ -69,6 +120,13 @@ struct ExactFilter::RayState {
   }
 };
 
+// The ray in the object's coordinates, o and v, as ball vectors, and an upper bound on |o|'s
+// largest component.
+struct ExactFilter::FrameBounds {
+  BallVector bo, bv;
+  double o_max = 0.0;
+};
+
 struct ExactFilter::Pair {
   std::size_t object = 0;
   // The face loop's outcome: has_in, has_out, gin, tie and the parallel faces exact; t_in
@@ -89,13 +147,21 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
   for (const ObjectData& obj : exact.objects) {
     FilterObject f;
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) f.d[r][c] = enclose(obj.d[r][c]);
+      for (int c = 0; c < 3; ++c) {
+        f.d[r][c] = enclose(obj.d[r][c]);
+        const double lo = f.d[r][c].lower(), hi = f.d[r][c].upper();
+        f.ball.m[r][c] = lo == hi ? lo : lo + (hi - lo) / 2;
+        f.ball.r[r][c] =
+            lo == hi ? 0.0 : next_up(std::max(hi - f.ball.m[r][c], f.ball.m[r][c] - lo));
+      }
     for (int k = 0; k < 3; ++k) f.p[k] = to_double(obj.p[k]);  // exact: scene doubles
     m_objects.push_back(f);
   }
   for (const std::vector<FaceData>& faces : exact.prototypes) {
     std::vector<FilterFace> out;
+    out.reserve(faces.size());
     FaceArrays a;
+    reserve_faces(a, faces.size());
     for (const FaceData& face : faces) {
       FilterFace f;
       for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
@@ -103,9 +169,89 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
       add_face(a, f.n, f.d);
       out.push_back(f);
     }
+    FaceArrays bounding;
+    if (faces.size() > kBoundingMinFaces)
+      for (std::size_t f : bounding_faces(out)) add_face(bounding, out[f].n, out[f].d);
     m_prototypes.push_back(std::move(out));
     m_face_arrays.push_back(std::move(a));
+    m_bounding.push_back(std::move(bounding));
   }
+}
+
+// In plain doubles with a bound on the error (ball_product): the intervals' outward rounding
+// after every operation costs several times more, and the pairs that the bounding faces settle
+// need nothing else.
+ExactFilter::FrameBounds ExactFilter::frame_bounds(std::size_t object, const Ray& r) const {
+  const FilterObject& fo = m_objects[object];
+  // origin - p, rounded: within half an ulp, exact where the difference is subnormal.
+  const double w[3] = {r.origin.x - fo.p[0], r.origin.y - fo.p[1], r.origin.z - fo.p[2]};
+  const double w_r[3] = {std::fabs(w[0]) * 0x1p-52, std::fabs(w[1]) * 0x1p-52,
+                         std::fabs(w[2]) * 0x1p-52};
+  const double dir[3] = {r.direction.x, r.direction.y, r.direction.z};
+  const double exact[3] = {0.0, 0.0, 0.0};
+  double o[3], o_r[3], v[3], v_r[3];
+  ball_product(fo.ball, w, w_r, o, o_r);
+  ball_product(fo.ball, dir, exact, v, v_r);
+  FrameBounds b;
+  b.bo = ball_vector(o, o_r);
+  b.bv = ball_vector(v, v_r);
+  for (int k = 0; k < 3; ++k) b.o_max = std::max(b.o_max, next_up(std::fabs(o[k]) + o_r[k]));
+  if (!b.bo.in_range) b.o_max = kInf;
+  return b;
+}
+
+// Intervals for the faces that the fast bounds cannot take (values beyond their range).
+void ExactFilter::frame_intervals(std::size_t object, const Ray& r, Interval o[3],
+                                  Interval v[3]) const {
+  const FilterObject& fo = m_objects[object];
+  const Interval w[3] = {Interval(r.origin.x) - fo.p[0], Interval(r.origin.y) - fo.p[1],
+                         Interval(r.origin.z) - fo.p[2]};
+  for (int k = 0; k < 3; ++k) {
+    o[k] = fo.d[k][0] * w[0] + fo.d[k][1] * w[1] + fo.d[k][2] * w[2];
+    v[k] = fo.d[k][0] * r.direction.x + fo.d[k][1] * r.direction.y + fo.d[k][2] * r.direction.z;
+  }
+}
+
+// The object's bounding faces prove that the ray neither crosses it nor starts inside it:
+// t_in is at least the t of every entering face and t_out at most that of every leaving one,
+// so t_in > t_out when some bounding entering face's t exceeds some leaving one's, and t_out
+// < 0 when a leaving one's t is negative. Faces whose bounds leave their side or t open are
+// left out: fewer faces prove less, never something false. `margin_lo`: a lower bound on the
+// object's margin where its t's are below 2^1000 (t_bounded()), 0 when none is known.
+bool ExactFilter::rejects(std::size_t object, const FrameBounds& b, RayState& ray,
+                          double& margin_lo) const {
+  const FaceArrays& fa = m_bounding[m_exact.objects[object].prototype];
+  const std::size_t n = fa.nx.size();
+  if (n == 0 || !fa.in_range || !b.bo.in_range || !b.bv.in_range) return false;
+  ray.side.resize(n);
+  ray.lo.resize(n);
+  ray.hi.resize(n);
+  const FaceSide* const side = ray.side.data();
+  const double* const lo = ray.lo.data();
+  const double* const hi = ray.hi.data();
+  fast_face_bounds(n, fa, b.bo, b.bv, ray.lo.data(), ray.hi.data(), ray.side.data());
+  double in_lo = -kInf, out_hi = kInf;
+  for (std::size_t f = 0; f < n; ++f) {
+    if (side[f] == kEntering) in_lo = std::max(in_lo, lo[f]);
+    if (side[f] == kLeaving) out_hi = std::min(out_hi, hi[f]);
+  }
+  if (in_lo > out_hi) {
+    margin_lo = gap_margin_lo(in_lo, out_hi);
+    return true;
+  }
+  margin_lo = 0.0;
+  return out_hi < 0.0;
+}
+
+// Every face's |t| is below 2^1000: |dev| <= sum |n_k| max |o_k| + |d| and |div| exceeds that
+// times 2^-1000. finish_crossing()'s t_in, t_out and gap are then finite and its margin a
+// number, as gap_margin_lo() needs.
+bool ExactFilter::t_bounded(std::size_t object, const FrameBounds& b) const {
+  const FaceArrays& fa = m_face_arrays[m_exact.objects[object].prototype];
+  if (!fa.in_range || !b.bv.in_range) return false;
+  const double dev_max = next_up(next_up(fa.n1_max * b.o_max) + fa.d_max);
+  if (!std::isfinite(dev_max)) return false;
+  return fast_all_div_above(fa.nx.size(), fa, b.bv, next_up(std::ldexp(dev_max, -1000)));
 }
 
 const ExactFrame& ExactFilter::frame(Pair& pair, RayState& ray) const {
@@ -148,20 +294,11 @@ const PairResult& ExactFilter::complete(Pair& pair, RayState& ray) const {
 
 // The face loop on bounds: each face's div sign and t, then the entering face with the
 // largest t and the leaving face with the smallest, exact only for faces whose bounds overlap.
-void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
-  const FilterObject& fo = m_objects[pair.object];
+void ExactFilter::decide_faces(Pair& pair, const FrameBounds& b, RayState& ray) const {
   const ObjectData& obj = m_exact.objects[pair.object];
   const std::vector<FilterFace>& faces = m_prototypes[obj.prototype];
   const std::vector<FaceData>& exact_faces = m_exact.prototypes[obj.prototype];
   const std::size_t n = faces.size();
-  const Ray& r = ray.ray;
-  const Interval w[3] = {Interval(r.origin.x) - fo.p[0], Interval(r.origin.y) - fo.p[1],
-                         Interval(r.origin.z) - fo.p[2]};
-  Interval o[3], v[3];
-  for (int k = 0; k < 3; ++k) {
-    o[k] = fo.d[k][0] * w[0] + fo.d[k][1] * w[1] + fo.d[k][2] * w[2];
-    v[k] = fo.d[k][0] * r.direction.x + fo.d[k][1] * r.direction.y + fo.d[k][2] * r.direction.z;
-  }
   FaceScan& s = pair.scan;
   ray.side.resize(n);
   ray.lo.resize(n);
@@ -170,12 +307,14 @@ void ExactFilter::decide_faces(Pair& pair, RayState& ray) const {
   FaceSide* const side = ray.side.data();
   double* const lo = ray.lo.data();
   double* const hi = ray.hi.data();
-  const BallVector bo = ball_vector(o), bv = ball_vector(v);
+  const BallVector &bo = b.bo, &bv = b.bv;
   const FaceArrays& fa = m_face_arrays[obj.prototype];
   const bool fast = bo.in_range && bv.in_range && fa.in_range;
   if (fast) {
     fast_face_bounds(n, fa, bo, bv, lo, hi, side);
   } else {
+    Interval o[3], v[3];
+    frame_intervals(pair.object, ray.ray, o, v);
     for (std::size_t f = 0; f < n; ++f) {
       const FilterFace& face = faces[f];
       const Interval dev = face.n[0] * o[0] + face.n[1] * o[1] + face.n[2] * o[2] + face.d;
@@ -346,11 +485,11 @@ void ExactFilter::decide_margin(Pair& pair) const {
   }
 }
 
-ExactFilter::Pair ExactFilter::decide(std::size_t object, RayState& ray) const {
-  ++m_pairs;
+ExactFilter::Pair ExactFilter::decide(std::size_t object, const FrameBounds& b,
+                                      RayState& ray) const {
   Pair pair;
   pair.object = object;
-  decide_faces(pair, ray);
+  decide_faces(pair, b, ray);
   FaceScan& s = pair.scan;
   if (!pair.result && ((s.has_in && !pair.t_in.finite()) || (s.has_out && !pair.t_out.finite())))
     complete(pair, ray);  // a t beyond the doubles: the margin may be NaN, so no bounds
@@ -398,7 +537,8 @@ ExactFilter::Pair ExactFilter::decide(std::size_t object, RayState& ray) const {
 
 ExactCrossing ExactFilter::object(std::size_t object, const Ray& ray) const {
   RayState state(ray);
-  Pair pair = decide(object, state);
+  ++m_pairs;
+  Pair pair = decide(object, frame_bounds(object, ray), state);
   return complete(pair, state).r;
 }
 
@@ -406,11 +546,23 @@ ExactNearestHit ExactFilter::trace(const Ray& ray) const {
   RayState state(ray);
   std::vector<Pair> pairs;
   pairs.reserve(m_objects.size());
+  std::vector<Rejected> rejected;
+  std::vector<FrameBounds> bounds;
+  bounds.reserve(m_objects.size());
   ExactNearestHit best;
-  for (std::size_t i = 0; i < m_objects.size(); ++i) {
-    pairs.push_back(decide(i, state));
+  auto add = [&](std::size_t object) {
+    pairs.push_back(decide(object, bounds[object], state));
     best.hits += pairs.back().cross ? 1 : 0;
     best.inside += pairs.back().inside ? 1 : 0;
+  };
+  m_pairs += m_objects.size();
+  for (std::size_t i = 0; i < m_objects.size(); ++i) {
+    bounds.push_back(frame_bounds(i, ray));
+    double margin_lo = 0.0;
+    if (rejects(i, bounds[i], state, margin_lo))
+      rejected.push_back({i, margin_lo});
+    else
+      add(i);
   }
   // The nearest object: among the crossed objects whose lower bound on t_in reaches the
   // smallest upper bound; objects come in index order, strict < keeps the lowest on a tie.
@@ -453,6 +605,28 @@ ExactNearestHit ExactFilter::trace(const Ray& ray) const {
   // from a number, so they are left out.
   const bool hit = best.hit;
   auto member = [&](const Pair& p) { return (!hit || p.cross) && !std::isnan(p.margin.lo); };
+  // A rejected object is not crossed, so only a missed ray's margin can be its own: it needs
+  // the object's bounds where its lower bound does not clear every other object's upper bound,
+  // or where it holds no bound (a t may overflow). In order of the lower bounds, so that the
+  // smallest upper bound falls early.
+  if (!hit && !rejected.empty()) {
+    double upper = kInf;
+    for (const Pair& p : pairs)
+      if (member(p)) upper = std::min(upper, p.margin.hi);
+    std::stable_sort(rejected.begin(), rejected.end(), [](const Rejected& a, const Rejected& b) {
+      return a.margin_lo < b.margin_lo;
+    });
+    std::size_t decided = 0;
+    for (const Rejected& r : rejected) {
+      if (r.margin_lo > upper && t_bounded(r.object, bounds[r.object])) continue;
+      add(r.object);
+      ++decided;
+      if (member(pairs.back())) upper = std::min(upper, pairs.back().margin.hi);
+    }
+    m_rejected += rejected.size() - decided;
+  } else {
+    m_rejected += rejected.size();
+  }
   double reach = hit ? 0.0 : kInf;
   for (const Pair& p : pairs)
     if (member(p)) reach = hit ? std::max(reach, p.margin.lo) : std::min(reach, p.margin.hi);
@@ -466,8 +640,17 @@ ExactNearestHit ExactFilter::trace(const Ray& ray) const {
   return best;
 }
 
+ExactReference::Rejection ExactFilter::rejection(std::size_t object, const Ray& ray) const {
+  RayState state(ray);
+  const FrameBounds b = frame_bounds(object, ray);
+  ExactReference::Rejection r;
+  r.rejected = rejects(object, b, state, r.margin_lo);
+  r.margin_holds = r.rejected && t_bounded(object, b);
+  return r;
+}
+
 ExactReference::FilterCounts ExactFilter::counts() const {
-  return {m_pairs.load(), m_fallbacks.load(), m_exact_faces.load()};
+  return {m_pairs.load(), m_fallbacks.load(), m_exact_faces.load(), m_rejected.load()};
 }
 
 }  // namespace raycross

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-
+#include <cstring>
 #include <optional>
+#include <unordered_map>
 
 #include <boost/math/constants/constants.hpp>
 
@@ -58,8 +59,10 @@ struct ExactReference::Impl {
   std::optional<ExactFilter> filter;  // built once the objects are in
 
   explicit Impl(const Scene& s) : scene(s) {
+    exact.prototypes.reserve(s.prototypes.size());
     for (const Prototype& proto : s.prototypes) {
       std::vector<FaceData> faces;
+      faces.reserve(proto.faces.size());
       for (const Face& face : proto.faces) faces.push_back(make_face(face));
       exact.prototypes.push_back(std::move(faces));
     }
@@ -99,10 +102,18 @@ ExactReference::ExactReference(const Scene& scene, const std::vector<PoseSinCos>
 
 ExactReference::ExactReference(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {
   m_impl->exact.objects.reserve(scene.objects.size());
+  // Objects often share angles (an imported model's parts): each angle's sin/cos once.
+  std::unordered_map<std::uint64_t, ExactSinCos> known;
+  auto sincos = [&](double degrees) -> const ExactSinCos& {
+    std::uint64_t key;
+    std::memcpy(&key, &degrees, sizeof key);
+    auto it = known.find(key);
+    if (it == known.end()) it = known.emplace(key, high_precision_sincos(degrees)).first;
+    return it->second;
+  };
   for (const Object& obj : scene.objects) {
-    m_impl->exact.objects.push_back(make_object(obj, high_precision_sincos(obj.angles_deg.x),
-                                                high_precision_sincos(obj.angles_deg.y),
-                                                high_precision_sincos(obj.angles_deg.z)));
+    m_impl->exact.objects.push_back(make_object(
+        obj, sincos(obj.angles_deg.x), sincos(obj.angles_deg.y), sincos(obj.angles_deg.z)));
   }
   m_impl->filter.emplace(m_impl->exact);
 }
@@ -117,6 +128,10 @@ ExactNearestHit ExactReference::trace(const Ray& ray) const { return m_impl->fil
 
 ExactReference::FilterCounts ExactReference::filter_counts() const {
   return m_impl->filter->counts();
+}
+
+ExactReference::Rejection ExactReference::rejection(std::size_t object, const Ray& ray) const {
+  return m_impl->filter->rejection(object, ray);
 }
 
 ExactCrossing ExactReference::object_unfiltered(std::size_t object, const Ray& ray) const {

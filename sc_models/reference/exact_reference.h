@@ -102,8 +102,19 @@ class ExactReference {
     std::uint64_t pairs = 0;        // ray-object pairs through the filter
     std::uint64_t fallbacks = 0;    // comparisons the intervals could not decide
     std::uint64_t exact_faces = 0;  // faces evaluated in exact arithmetic (decisions and values)
+    std::uint64_t rejected = 0;     // pairs of trace() settled by a few bounding faces alone
   };
   FilterCounts filter_counts() const;
+
+  // What the bounding faces say of one pair in trace() (exact_filter.h), for the tests:
+  // rejected, the ray neither crosses the object nor starts inside it; margin_lo, a lower bound
+  // on its margin, which trace() relies on only where margin_holds (every face's t is bounded).
+  struct Rejection {
+    bool rejected = false;
+    double margin_lo = 0.0;
+    bool margin_holds = false;
+  };
+  Rejection rejection(std::size_t object, const Ray& ray) const;
 
  private:
   struct Impl;

@@ -6,6 +6,11 @@
 
 namespace raycross {
 
+void reserve_faces(FaceArrays& a, std::size_t faces) {
+  for (std::vector<double>* v : {&a.nx, &a.ny, &a.nz, &a.ax, &a.ay, &a.az, &a.dc, &a.db})
+    v->reserve(faces);
+}
+
 void add_face(FaceArrays& a, const double n[3], const Interval& d) {
   const double lo = d.lower(), hi = d.upper();
   const double c = lo == hi ? lo : lo + (hi - lo) / 2;
@@ -21,6 +26,9 @@ void add_face(FaceArrays& a, const double n[3], const Interval& d) {
   a.az.push_back(std::fabs(n[2]));
   a.dc.push_back(c);
   a.db.push_back(std::fabs(c) * kBallGamma + r);
+  a.n1_max =
+      std::max(a.n1_max, next_up(next_up(std::fabs(n[0]) + std::fabs(n[1])) + std::fabs(n[2])));
+  a.d_max = std::max(a.d_max, next_up(std::fabs(c) + r));
 }
 
 // Per face of a prototype, from the ray in the object's coordinates: each face's side and
@@ -70,6 +78,27 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void fast_face_boun
     hi_out[f] = t + r;
     side_out[f] = decided ? known : kUndecided;
   }
+}
+
+// div as fast_face_bounds() has it, within e_div = safe_bound(|n| . bv.a) <= e of the exact
+// value, e = safe_bound(n1_max max_k bv.a_k) (safe_bound is monotone): |div| > floor + e then
+// proves |div_x| > floor, and a rounded sum or product exceeds a double only if the exact one
+// does (rounding is monotone). A flag, not a running minimum: a minimum of doubles vectorizes
+// only where NaN and -0 may be ignored.
+__attribute__((target_clones("avx512f", "avx2", "default"))) bool fast_all_div_above(
+    std::size_t n, const FaceArrays& fa, const BallVector& bv, double floor) {
+  const double e = safe_bound(next_up(fa.n1_max * std::max({bv.a[0], bv.a[1], bv.a[2]})));
+  const double above = next_up(floor + e);
+  const double vc0 = bv.c[0], vc1 = bv.c[1], vc2 = bv.c[2];
+  const double* __restrict nx = fa.nx.data();
+  const double* __restrict ny = fa.ny.data();
+  const double* __restrict nz = fa.nz.data();
+  std::int64_t below = 0;
+  for (std::size_t f = 0; f < n; ++f) {
+    const double div = nx[f] * vc0 + ny[f] * vc1 + nz[f] * vc2;
+    below |= !(std::fabs(div) > above);  // NaN counts as below
+  }
+  return below == 0;
 }
 
 }  // namespace raycross

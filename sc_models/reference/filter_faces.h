@@ -58,6 +58,40 @@ inline BallVector ball_vector(const Interval v[3]) {
   return b;
 }
 
+// The same from a centre and a radius (|exact - c| <= r).
+inline BallVector ball_vector(const double c[3], const double r[3]) {
+  BallVector b;
+  for (int k = 0; k < 3; ++k) {
+    b.c[k] = c[k];
+    b.a[k] = std::fabs(c[k]) * kBallGamma + r[k];
+    b.in_range = b.in_range && in_ball_range(c[k]) && r[k] <= kBallRangeHi && std::isfinite(c[k]);
+  }
+  return b;
+}
+
+// A 3 x 3 matrix known to within a radius per entry (m within r of the exact matrix).
+struct BallMatrix {
+  double m[3][3], r[3][3];
+};
+
+// The exact M x for x within xr of xc: centres M x in doubles and radii with Higham's bound on
+// the rounding (gamma_3 < kBallGamma times the sum of |products|) plus the inputs' radii
+// (|m| xr + r |x| + r xr), scaled by safe_bound() for their own roundings and underflows.
+inline void ball_product(const BallMatrix& a, const double xc[3], const double xr[3], double c[3],
+                         double r[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const double* m = a.m[k];
+    const double* mr = a.r[k];
+    c[k] = m[0] * xc[0] + m[1] * xc[1] + m[2] * xc[2];
+    const double rounding =
+        kBallGamma * (std::fabs(m[0] * xc[0]) + std::fabs(m[1] * xc[1]) + std::fabs(m[2] * xc[2]));
+    const double inputs = std::fabs(m[0]) * xr[0] + mr[0] * (std::fabs(xc[0]) + xr[0]) +
+                          std::fabs(m[1]) * xr[1] + mr[1] * (std::fabs(xc[1]) + xr[1]) +
+                          std::fabs(m[2]) * xr[2] + mr[2] * (std::fabs(xc[2]) + xr[2]);
+    r[k] = safe_bound(rounding + inputs);
+  }
+}
+
 // A face's side in the filter, as wide as a double so that the fast loop vectorizes.
 using FaceSide = std::int64_t;
 constexpr FaceSide kEntering = -1, kLeaving = 1, kUndecided = 0, kOutOfRange = 2, kParallel = 3;
@@ -67,13 +101,20 @@ constexpr FaceSide kEntering = -1, kLeaving = 1, kUndecided = 0, kOutOfRange = 2
 struct FaceArrays {
   std::vector<double> nx, ny, nz, ax, ay, az, dc, db;
   bool in_range = true;  // every value within the fast bound's range
+  // Upper bounds over the faces on |n_x| + |n_y| + |n_z| and on |d|.
+  double n1_max = 0.0, d_max = 0.0;
 };
 
 // Appends a face: its exact normal and an interval around its exact d.
 void add_face(FaceArrays& a, const double n[3], const Interval& d);
+void reserve_faces(FaceArrays& a, std::size_t faces);
 
 // Per face f < n: side[f], and lo[f] <= t <= hi[f] where the side is entering or leaving.
 void fast_face_bounds(std::size_t n, const FaceArrays& fa, const BallVector& bo,
                       const BallVector& bv, double* lo, double* hi, FaceSide* side);
+
+// Whether |div_f| > floor for every face f < n, div_f the exact n_f . v for v within bv: the
+// per-face bound of fast_face_bounds() on div, taken at its largest over the faces.
+bool fast_all_div_above(std::size_t n, const FaceArrays& fa, const BallVector& bv, double floor);
 
 }  // namespace raycross

@@ -2,13 +2,18 @@
 // evaluation agree bit for bit on every field, on random scenes, on stiff and degenerate ones
 // (rays in face planes, along edges, exact ties, huge and tiny coordinates, the stability
 // catalogue) and on an imported model; the filter falls back to exact arithmetic where its
-// bounds cannot decide, and only there.
+// bounds cannot decide, and only there. The bounding faces' rejection is sound pair by pair
+// (neither crossed nor inside, its margin bound below the exact margin) on rays grazing the
+// objects and on degenerate ones, where the bound comes within a hair of the margin, and the
+// trace needs the objects whose t's overflow even where the bound clears.
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -72,6 +77,36 @@ void expect_filter_agrees(const ExactReference& exact, const Scene& s, const std
                   at + " object " + std::to_string(i));
     if (::testing::Test::HasFailure()) return;  // one ray's report is enough
   }
+}
+
+// Every pair's rejection (ExactReference::rejection) against the unfiltered evaluation: a rejected
+// pair is neither crossed nor inside, and its margin bound, where it holds, is at most the exact
+// margin. Returns how many pairs were rejected, how many had a holding bound, and how many of
+// those bounds came within 1e-9 of the margin (a bound that much too tight would fail there).
+struct RejectionTally {
+  std::size_t rejected = 0, bounded = 0, tight = 0;
+};
+
+RejectionTally expect_rejections_sound(const ExactReference& exact, const Scene& s,
+                                       const std::string& what) {
+  RejectionTally n;
+  for (std::size_t r = 0; r < s.rays.size(); ++r)
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const ExactReference::Rejection rej = exact.rejection(i, s.rays[r]);
+      if (!rej.rejected) continue;
+      ++n.rejected;
+      const ExactCrossing want = exact.object_unfiltered(i, s.rays[r]);
+      SCOPED_TRACE(what + " ray " + std::to_string(r) + " object " + std::to_string(i));
+      EXPECT_FALSE(want.cross);
+      EXPECT_FALSE(want.inside);
+      EXPECT_GE(rej.margin_lo, 0.0);
+      if (!rej.margin_holds) continue;
+      ++n.bounded;
+      EXPECT_LE(rej.margin_lo, want.margin) << "margin bound above the margin";
+      if (rej.margin_lo >= want.margin * (1.0 - 1e-9)) ++n.tight;
+      if (::testing::Test::HasFailure()) return n;
+    }
+  return n;
 }
 
 // Both references: the ROM's sin/cos taken exactly, and high-precision ones.
@@ -293,6 +328,151 @@ TEST(ExactFilter, FallsBackWhereTheBoundsCannotDecide) {
   const ExactReference::FilterCounts n = exact.filter_counts();
   EXPECT_GE(n.fallbacks, 2u * 4u + 1u);  // 4 parallel faces per object, the object tie
   expect_same(e, exact.trace_unfiltered(s.rays[0]), "tie");
+}
+
+// A box [-a, a]^3 with its eight corners cut by planes through (+-c, +-c, +-c) (c < a, the
+// cut at distance 3c / sqrt(3) from the centre): 14 faces, more than the filter's threshold
+// for bounding faces, so that most or all of them bound it and its margin bounds are tight.
+Prototype cut_box(double a, double c) {
+  Prototype p = box(a);
+  p.name = "cut box";
+  for (int sx : {-1, 1})
+    for (int sy : {-1, 1})
+      for (int sz : {-1, 1})
+        p.faces.push_back(face({1.0 * sx, 1.0 * sy, 1.0 * sz}, {sx * c, sy * c, sz * c}));
+  return p;
+}
+
+// Rays grazing cut boxes: through their vertices and along their edges exactly (t_in = t_out),
+// and offset from them by 1 ulp to 1e-3 to either side (crossed and missed), and rays leaving
+// from those points (t_out = 0 or nearly), unrotated (exact data) and rotated (inexact: the
+// total reference's sin/cos); missed by a hair, the rejection's margin bound comes within a few
+// ulps of the exact margin.
+Scene grazing_scene() {
+  Scene s;
+  s.prototypes.push_back(cut_box(1.0, 2.0 / 3.0));  // corner cuts through (1, 1, 0) and its kin
+  s.prototypes.push_back(random_polyhedron(*std::make_unique<std::mt19937_64>(5), 1.0, 40));
+  const glm::dvec3 angles[] = {
+      {0.0, 0.0, 0.0}, {90.0, 0.0, 180.0}, {1e-7, -2e-7, 3e-7}, {33.0, -21.0, 12.0}};
+  for (int i = 0; i < 8; ++i) {
+    Object o;
+    o.prototype = static_cast<std::uint32_t>(i % 2 == 0 ? 0 : (i % 4 == 1 ? 1 : 0));
+    o.position = {4.0 * (i % 4), 5.0 * (i / 4), 0.0};
+    o.angles_deg = angles[static_cast<std::size_t>(i / 2)];
+    s.objects.push_back(o);
+  }
+  // Boundary points of the unrotated cut box at the origin, in its own coordinates: a vertex
+  // of a corner cut (1, 1, 0), the middle of an edge between the +x face and a cut (1, 0.5,
+  // 0.5), and a face's centre; rays through them (shifted to each object) from four sides.
+  const glm::dvec3 boundary[] = {
+      {1.0, 1.0, 0.0}, {1.0, 0.5, 0.5}, {1.0, 0.0, 0.0}, {1.0, 1.0 / 3.0, 2.0 / 3.0}};
+  const glm::dvec3 directions[] = {
+      {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}, {0.0, 1.0, -1.0}, {-1.0, 1.0, 0.25}};
+  const double offsets[] = {0.0, 0x1p-52, -0x1p-52, 1e-12, -1e-12, 1e-6, -1e-6, 1e-3, -1e-3};
+  for (const Object& o : s.objects)
+    for (const glm::dvec3& b : boundary)
+      for (const glm::dvec3& d : directions)
+        for (double off : offsets) {
+          const glm::dvec3 through = o.position + b + glm::dvec3{off, 0.5 * off, 0.0};
+          s.rays.push_back(Ray{through - 7.0 * d, d});
+          s.rays.push_back(Ray{through, glm::dvec3{1.0, 0.0, 0.0} - 0.5 * d});  // leaving, t ~ 0
+        }
+  return s;
+}
+
+TEST(ExactFilter, RejectsSoundlyAndTraceAgreesOnGrazingRays) {
+  const Scene s = grazing_scene();
+  for (int total = 0; total < 2; ++total) {
+    const std::string what = total ? "grazing (exact sin/cos)" : "grazing (ROM sin/cos)";
+    const ExactReference exact =
+        total ? ExactReference(s) : ExactReference(s, rom_lookups(s, SinCosRom{RomConfig{}}));
+    const RejectionTally n = expect_rejections_sound(exact, s, what);
+    // The case the bound exists for, and near the boundary: enough rejections with a bound to
+    // mean something, and bounds close enough to the margin that one too tight would show.
+    EXPECT_GT(n.rejected, s.rays.size());
+    EXPECT_GT(n.bounded, n.rejected / 2);
+    EXPECT_GT(n.tight, 10u) << what;
+    expect_filter_agrees(exact, s, what, 2000);
+    EXPECT_GT(exact.filter_counts().rejected, 0u);
+  }
+}
+
+TEST(ExactFilter, RejectsSoundlyOnStiffObjects) {
+  // A slab 1e-9 thick between nearly parallel faces (the normals 1e-9 apart), needles, boxes
+  // scaled to 1e-150 and 1e150 (beyond the fast bounds' range: no rejection there), rays almost
+  // parallel to a face (t's near 1e15) and in a face's plane (div exactly 0).
+  Scene s;
+  Prototype slab = cut_box(1.0, 0.9);
+  slab.name = "slab";
+  slab.faces[0] = face({0.0, 1e-9, 1.0}, {0.0, 0.0, 5e-10});
+  slab.faces[1] = face({0.0, 0.0, -1.0}, {0.0, 0.0, -5e-10});
+  s.prototypes.push_back(slab);
+  Prototype needle = cut_box(1.0, 0.999999);
+  needle.name = "needle";
+  for (Face& f : needle.faces) f.p0 *= glm::dvec3{1e-6, 1e-6, 1.0};
+  for (Face& f : needle.faces) f.d = plane_offset(f.normal, f.p0);
+  s.prototypes.push_back(needle);
+  for (double scale : {1e-150, 1e150}) {
+    Prototype p = cut_box(scale, 0.7 * scale);
+    s.prototypes.push_back(p);
+  }
+  s.objects = {
+      Object{0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, Object{0, {3.0, 0.0, 0.0}, {1e-9, 0.0, 0.0}},
+      Object{1, {0.0, 3.0, 0.0}, {0.0, 45.0, 0.0}}, Object{2, {0.0, 0.0, 0.0}, {10.0, 0.0, 0.0}},
+      Object{3, {0.0, 0.0, 3e150}, {0.0, 20.0, 0.0}}};
+  for (double z : {0.0, 5e-10, -5e-10, 1e-9, 1e-15, 2e-6, -2e-6})
+    for (const glm::dvec3& d : {glm::dvec3{1.0, 0.0, 0.0}, glm::dvec3{1.0, 0.0, 1e-15},
+                                glm::dvec3{1.0, 1e-12, -1e-16}, glm::dvec3{0.0, 1.0, 1e-9}})
+      s.rays.push_back(Ray{{-5.0, 0.25, z}, d});
+  s.rays.push_back(Ray{{0.0, -5.0, 0.0}, {0.0, 1.0, 0.0}});
+  s.rays.push_back(Ray{{-1e150, 0.0, 3e150}, {1.0, 0.0, 0.0}});
+  s.rays.push_back(Ray{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}});  // from inside the slab
+  const ExactReference rom(s, rom_lookups(s, SinCosRom{RomConfig{}}));
+  const ExactReference total(s);
+  EXPECT_GT(expect_rejections_sound(rom, s, "stiff (ROM sin/cos)").rejected, 0u);
+  EXPECT_GT(expect_rejections_sound(total, s, "stiff (exact sin/cos)").rejected, 0u);
+  expect_filter_agrees(s, "stiff");
+}
+
+TEST(ExactFilter, TraceDecidesRejectedObjectsWhoseTsOverflow) {
+  // An object whose bounding faces reject a missed ray with a margin bound well clear of the
+  // other objects' margins, but with one face outside them whose t overflows the doubles:
+  // normal 2^-399 (1 + 2^-52, 1, 0) with its plane 2^799 away, the ray's direction 2^-399 (1 -
+  // 2^-52, -1, 0.75), so div = -2^-902 exactly and t = 2^1302 (every value within the fast
+  // bounds' range, 2^-400 to 2^400). Its t_in rounds to infinity and
+  // its margin to 0, which is the ray's: the trace must decide it although its bound clears.
+  const double s = 0x1p-399;
+  Prototype p = box(1.0);
+  p.name = "box with a far face";
+  // Far faces that cut nothing, the first in the direction of the overflowing one (the bounding
+  // faces keep the first of equal directions, so that one is never among them).
+  p.faces.push_back(face({1.0 + 0x1p-52, 1.0, 0.0}, {100.0, 100.0, 0.0}));
+  for (const glm::dvec3& n : {glm::dvec3{1, -1, 0}, glm::dvec3{-1, 1, 0}, glm::dvec3{-1, -1, 0},
+                              glm::dvec3{1, 0, 1}, glm::dvec3{0, 1, -1}, glm::dvec3{-1, 0, -1}})
+    p.faces.push_back(face(n, 100.0 * n));
+  p.faces.push_back(face({s * (1.0 + 0x1p-52), s, 0.0}, {0.0, -0x1p799, 0.0}));
+  Scene sc;
+  sc.prototypes = {p, box(1.0)};
+  sc.objects = {Object{0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}},
+                Object{1, {20.0, -19.5, 17.3}, {0.0, 0.0, 0.0}}};  // missed by a hair
+  const glm::dvec3 direction = s * glm::dvec3{1.0 - 0x1p-52, -1.0, 0.75};
+  sc.rays = {Ray{{-5.0, 6.0, 0.0}, direction}};
+  for (int total = 0; total < 2; ++total) {
+    const ExactReference exact =
+        total ? ExactReference(sc) : ExactReference(sc, rom_lookups(sc, SinCosRom{RomConfig{}}));
+    const ExactCrossing far = exact.object_unfiltered(0, sc.rays[0]);
+    const ExactCrossing near = exact.object_unfiltered(1, sc.rays[0]);
+    ASSERT_FALSE(far.cross);
+    ASSERT_FALSE(near.cross);
+    EXPECT_EQ(far.t_in, std::numeric_limits<double>::infinity());  // the case meant
+    const ExactReference::Rejection rej = exact.rejection(0, sc.rays[0]);
+    EXPECT_TRUE(rej.rejected);
+    EXPECT_FALSE(rej.margin_holds);
+    EXPECT_GT(rej.margin_lo, near.margin);  // a bound that would clear, were it trusted
+    const ExactNearestHit got = exact.trace(sc.rays[0]);
+    expect_same(got, exact.trace_unfiltered(sc.rays[0]), total ? "exact sin/cos" : "ROM sin/cos");
+    EXPECT_EQ(got.margin, far.margin);
+  }
 }
 
 }  // namespace

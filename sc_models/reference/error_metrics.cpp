@@ -213,8 +213,12 @@ nlohmann::json error_report(const Config& config, const Scene& scene, const RomL
   // The two comparisons read only the scene, the ROM's words and the model's results, so they
   // run on both cores at once; each fills its own metrics, in ray order, so the report is the
   // same as one after the other. The words are read here: a ROM read may use SystemC's
-  // fixed-point types, which are not safe across threads.
+  // fixed-point types, which are not safe across threads. The prototypes' exact planes and
+  // bounds serve both references: they are made on a thread of their own while this one
+  // computes the objects' high-precision sin/cos, and the ROM's reference waits for them.
   const std::vector<PoseSinCos> words = lookups.all();
+  const ExactReference::SharedPrototypes prototypes =
+      std::async(std::launch::async, [&] { return exact_prototypes(scene); }).share();
   const auto compare_rays = [&](const ExactReference& exact) {
     ErrorMetrics metrics(config.format(Stage::divider));  // t is held in the divider's format
     for (std::uint64_t i = 0; i < sample.rays; ++i) {
@@ -223,9 +227,9 @@ nlohmann::json error_report(const Config& config, const Scene& scene, const RomL
     }
     return metrics;
   };
-  std::future<ErrorMetrics> datapath_part =
-      std::async(std::launch::async, [&] { return compare_rays(ExactReference(scene, words)); });
-  const ErrorMetrics total = compare_rays(ExactReference(scene));
+  std::future<ErrorMetrics> datapath_part = std::async(
+      std::launch::async, [&] { return compare_rays(ExactReference(scene, words, prototypes)); });
+  const ErrorMetrics total = compare_rays(ExactReference(scene, prototypes));
   const ErrorMetrics datapath_error = datapath_part.get();
   j["datapath"] = datapath_error.to_json();  // ROM values taken as exact: the arithmetic's error
   j["total"] = total.to_json();              // exact sin/cos: arithmetic and ROM together

@@ -143,8 +143,26 @@ struct ExactFilter::Pair {
   std::optional<PairResult> result;
 };
 
-ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
-  for (const ObjectData& obj : exact.objects) {
+FilterPrototype filter_prototype(const std::vector<FaceData>& faces) {
+  FilterPrototype p;
+  p.faces.reserve(faces.size());
+  reserve_faces(p.arrays, faces.size());
+  for (const FaceData& face : faces) {
+    FilterFace f;
+    for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
+    f.d = enclose(face.d);
+    add_face(p.arrays, f.n, f.d);
+    p.faces.push_back(f);
+  }
+  if (faces.size() > kBoundingMinFaces)
+    for (std::size_t f : bounding_faces(p.faces)) add_face(p.bounding, p.faces[f].n, p.faces[f].d);
+  return p;
+}
+
+ExactFilter::ExactFilter(const std::vector<ObjectData>& objects, const ExactPrototypes& prototypes)
+    : m_exact_objects(objects), m_prototypes(prototypes) {
+  m_objects.reserve(objects.size());
+  for (const ObjectData& obj : objects) {
     FilterObject f;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
@@ -156,25 +174,6 @@ ExactFilter::ExactFilter(const ExactScene& exact) : m_exact(exact) {
       }
     for (int k = 0; k < 3; ++k) f.p[k] = to_double(obj.p[k]);  // exact: scene doubles
     m_objects.push_back(f);
-  }
-  for (const std::vector<FaceData>& faces : exact.prototypes) {
-    std::vector<FilterFace> out;
-    out.reserve(faces.size());
-    FaceArrays a;
-    reserve_faces(a, faces.size());
-    for (const FaceData& face : faces) {
-      FilterFace f;
-      for (int k = 0; k < 3; ++k) f.n[k] = to_double(face.n[k]);  // exact: scene doubles
-      f.d = enclose(face.d);
-      add_face(a, f.n, f.d);
-      out.push_back(f);
-    }
-    FaceArrays bounding;
-    if (faces.size() > kBoundingMinFaces)
-      for (std::size_t f : bounding_faces(out)) add_face(bounding, out[f].n, out[f].d);
-    m_prototypes.push_back(std::move(out));
-    m_face_arrays.push_back(std::move(a));
-    m_bounding.push_back(std::move(bounding));
   }
 }
 
@@ -220,7 +219,7 @@ void ExactFilter::frame_intervals(std::size_t object, const Ray& r, Interval o[3
 // object's margin where its t's are below 2^1000 (t_bounded()), 0 when none is known.
 bool ExactFilter::rejects(std::size_t object, const FrameBounds& b, RayState& ray,
                           double& margin_lo) const {
-  const FaceArrays& fa = m_bounding[m_exact.objects[object].prototype];
+  const FaceArrays& fa = m_prototypes.filter[m_exact_objects[object].prototype].bounding;
   const std::size_t n = fa.nx.size();
   if (n == 0 || !fa.in_range || !b.bo.in_range || !b.bv.in_range) return false;
   ray.side.resize(n);
@@ -247,7 +246,7 @@ bool ExactFilter::rejects(std::size_t object, const FrameBounds& b, RayState& ra
 // times 2^-1000. finish_crossing()'s t_in, t_out and gap are then finite and its margin a
 // number, as gap_margin_lo() needs.
 bool ExactFilter::t_bounded(std::size_t object, const FrameBounds& b) const {
-  const FaceArrays& fa = m_face_arrays[m_exact.objects[object].prototype];
+  const FaceArrays& fa = m_prototypes.filter[m_exact_objects[object].prototype].arrays;
   if (!fa.in_range || !b.bv.in_range) return false;
   const double dev_max = next_up(next_up(fa.n1_max * b.o_max) + fa.d_max);
   if (!std::isfinite(dev_max)) return false;
@@ -256,14 +255,14 @@ bool ExactFilter::t_bounded(std::size_t object, const FrameBounds& b) const {
 
 const ExactFrame& ExactFilter::frame(Pair& pair, RayState& ray) const {
   if (!pair.exact_frame)
-    pair.exact_frame = exact_frame(m_exact.objects[pair.object], ray.origin(), ray.direction());
+    pair.exact_frame = exact_frame(m_exact_objects[pair.object], ray.origin(), ray.direction());
   return *pair.exact_frame;
 }
 
 Frac ExactFilter::exact_face_t(Pair& pair, RayState& ray, int face) const {
   ++m_exact_faces;
-  const ObjectData& obj = m_exact.objects[pair.object];
-  return face_t(face_terms(m_exact.prototypes[obj.prototype][static_cast<std::size_t>(face)],
+  const ObjectData& obj = m_exact_objects[pair.object];
+  return face_t(face_terms(m_prototypes.exact[obj.prototype][static_cast<std::size_t>(face)],
                            frame(pair, ray)));
 }
 
@@ -295,9 +294,10 @@ const PairResult& ExactFilter::complete(Pair& pair, RayState& ray) const {
 // The face loop on bounds: each face's div sign and t, then the entering face with the
 // largest t and the leaving face with the smallest, exact only for faces whose bounds overlap.
 void ExactFilter::decide_faces(Pair& pair, const FrameBounds& b, RayState& ray) const {
-  const ObjectData& obj = m_exact.objects[pair.object];
-  const std::vector<FilterFace>& faces = m_prototypes[obj.prototype];
-  const std::vector<FaceData>& exact_faces = m_exact.prototypes[obj.prototype];
+  const ObjectData& obj = m_exact_objects[pair.object];
+  const FilterPrototype& proto = m_prototypes.filter[obj.prototype];
+  const std::vector<FilterFace>& faces = proto.faces;
+  const std::vector<FaceData>& exact_faces = m_prototypes.exact[obj.prototype];
   const std::size_t n = faces.size();
   FaceScan& s = pair.scan;
   ray.side.resize(n);
@@ -308,7 +308,7 @@ void ExactFilter::decide_faces(Pair& pair, const FrameBounds& b, RayState& ray) 
   double* const lo = ray.lo.data();
   double* const hi = ray.hi.data();
   const BallVector &bo = b.bo, &bv = b.bv;
-  const FaceArrays& fa = m_face_arrays[obj.prototype];
+  const FaceArrays& fa = proto.arrays;
   const bool fast = bo.in_range && bv.in_range && fa.in_range;
   if (fast) {
     fast_face_bounds(n, fa, bo, bv, lo, hi, side);

@@ -31,9 +31,34 @@
 
 namespace raycross {
 
+// The filter's bounds on a face: its normal, exact in doubles, and an interval around its d.
+struct FilterFace {
+  double n[3];
+  Interval d;
+};
+
+// What the filter keeps of a prototype: its faces' bounds, the same as arrays for the fast
+// bounds, and its bounding faces (none for a prototype of few faces).
+struct FilterPrototype {
+  std::vector<FilterFace> faces;
+  FaceArrays arrays;
+  FaceArrays bounding;
+};
+
+// A scene's prototypes in exact form (exact_reference.h): per prototype its planes, exact, and
+// the filter's bounds on them. They depend on the prototypes alone, so references on one scene
+// share them.
+struct ExactPrototypes {
+  std::vector<std::vector<FaceData>> exact;
+  std::vector<FilterPrototype> filter;
+};
+
+FilterPrototype filter_prototype(const std::vector<FaceData>& faces);
+
 class ExactFilter {
  public:
-  explicit ExactFilter(const ExactScene& exact);
+  // Both must outlive the filter.
+  ExactFilter(const std::vector<ObjectData>& objects, const ExactPrototypes& prototypes);
 
   ExactCrossing object(std::size_t object, const Ray& ray) const;
   ExactNearestHit trace(const Ray& ray) const;
@@ -45,10 +70,6 @@ class ExactFilter {
     Interval d[3][3];
     BallMatrix ball;  // the same matrix as centres and radii
     double p[3];
-  };
-  struct FilterFace {
-    double n[3];  // exact
-    Interval d;
   };
   struct RayState;
   struct Pair;
@@ -71,12 +92,9 @@ class ExactFilter {
   const Frac& exact_t_out(Pair& pair, RayState& ray) const;
   const PairResult& complete(Pair& pair, RayState& ray) const;
 
-  const ExactScene& m_exact;
+  const std::vector<ObjectData>& m_exact_objects;
+  const ExactPrototypes& m_prototypes;
   std::vector<FilterObject> m_objects;
-  std::vector<std::vector<FilterFace>> m_prototypes;
-  std::vector<FaceArrays> m_face_arrays;
-  // Per prototype a few of its faces, empty where it has too few for them to save work.
-  std::vector<FaceArrays> m_bounding;
   mutable std::atomic<std::uint64_t> m_pairs{0}, m_fallbacks{0}, m_exact_faces{0}, m_rejected{0};
 };
 

@@ -31,12 +31,6 @@ struct FaceData {
   Dy abs_d;
 };
 
-// The scene in exact form: per object MTR2's matrix and position, per prototype its planes.
-struct ExactScene {
-  std::vector<ObjectData> objects;
-  std::vector<std::vector<FaceData>> prototypes;
-};
-
 ObjectData make_object(const Object& obj, const ExactSinCos& psi, const ExactSinCos& theta,
                        const ExactSinCos& gamma);
 FaceData make_face(const Face& face);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <stdexcept>
 #include <unordered_map>
 
 #include <boost/math/constants/constants.hpp>
@@ -55,25 +56,41 @@ void convert(const glm::dvec3& x, Dy out[3]) {
 
 struct ExactReference::Impl {
   const Scene& scene;
-  ExactScene exact;
-  std::optional<ExactFilter> filter;  // built once the objects are in
+  std::vector<ObjectData> objects;
+  std::shared_ptr<const ExactPrototypes> prototypes;
+  std::optional<ExactFilter> filter;  // built once the objects and the prototypes are in
 
-  explicit Impl(const Scene& s) : scene(s) {
-    exact.prototypes.reserve(s.prototypes.size());
-    for (const Prototype& proto : s.prototypes) {
-      std::vector<FaceData> faces;
-      faces.reserve(proto.faces.size());
-      for (const Face& face : proto.faces) faces.push_back(make_face(face));
-      exact.prototypes.push_back(std::move(faces));
-    }
+  explicit Impl(const Scene& s) : scene(s) {}
+
+  void finish(const SharedPrototypes& shared) {
+    prototypes = shared.valid() ? shared.get() : exact_prototypes(scene);
+    bool same = prototypes->exact.size() == scene.prototypes.size();
+    for (std::size_t i = 0; same && i < scene.prototypes.size(); ++i)
+      same = prototypes->exact[i].size() == scene.prototypes[i].faces.size();
+    if (!same) throw std::logic_error("exact prototypes of another scene");
+    filter.emplace(objects, *prototypes);
   }
 
   PairResult pair(std::size_t index, const Dy origin[3], const Dy direction[3]) const {
-    const ObjectData& obj = exact.objects[index];
+    const ObjectData& obj = objects[index];
     return finish_crossing(
-        scan_faces(exact.prototypes[obj.prototype], exact_frame(obj, origin, direction)));
+        scan_faces(prototypes->exact[obj.prototype], exact_frame(obj, origin, direction)));
   }
 };
+
+std::shared_ptr<const ExactPrototypes> exact_prototypes(const Scene& scene) {
+  auto p = std::make_shared<ExactPrototypes>();
+  p->exact.reserve(scene.prototypes.size());
+  p->filter.reserve(scene.prototypes.size());
+  for (const Prototype& proto : scene.prototypes) {
+    std::vector<FaceData> faces;
+    faces.reserve(proto.faces.size());
+    for (const Face& face : proto.faces) faces.push_back(make_face(face));
+    p->filter.push_back(filter_prototype(faces));
+    p->exact.push_back(std::move(faces));
+  }
+  return p;
+}
 
 NearestHit ExactNearestHit::nearest() const {
   NearestHit h;
@@ -86,22 +103,24 @@ NearestHit ExactNearestHit::nearest() const {
   return h;
 }
 
-ExactReference::ExactReference(const Scene& scene, const std::vector<PoseSinCos>& sincos)
+ExactReference::ExactReference(const Scene& scene, const std::vector<PoseSinCos>& sincos,
+                               SharedPrototypes prototypes)
     : m_impl(std::make_unique<Impl>(scene)) {
-  m_impl->exact.objects.reserve(scene.objects.size());
+  m_impl->objects.reserve(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     auto exact = [](const SinCos& sc) {
       return ExactSinCos{from_double(sc.sin), from_double(sc.cos)};
     };
     const PoseSinCos& p = sincos.at(i);
-    m_impl->exact.objects.push_back(
+    m_impl->objects.push_back(
         make_object(scene.objects[i], exact(p.psi), exact(p.theta), exact(p.gamma)));
   }
-  m_impl->filter.emplace(m_impl->exact);
+  m_impl->finish(prototypes);
 }
 
-ExactReference::ExactReference(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {
-  m_impl->exact.objects.reserve(scene.objects.size());
+ExactReference::ExactReference(const Scene& scene, SharedPrototypes prototypes)
+    : m_impl(std::make_unique<Impl>(scene)) {
+  m_impl->objects.reserve(scene.objects.size());
   // Objects often share angles (an imported model's parts): each angle's sin/cos once.
   std::unordered_map<std::uint64_t, ExactSinCos> known;
   auto sincos = [&](double degrees) -> const ExactSinCos& {
@@ -112,10 +131,10 @@ ExactReference::ExactReference(const Scene& scene) : m_impl(std::make_unique<Imp
     return it->second;
   };
   for (const Object& obj : scene.objects) {
-    m_impl->exact.objects.push_back(make_object(
-        obj, sincos(obj.angles_deg.x), sincos(obj.angles_deg.y), sincos(obj.angles_deg.z)));
+    m_impl->objects.push_back(make_object(obj, sincos(obj.angles_deg.x), sincos(obj.angles_deg.y),
+                                          sincos(obj.angles_deg.z)));
   }
-  m_impl->filter.emplace(m_impl->exact);
+  m_impl->finish(prototypes);
 }
 
 ExactReference::~ExactReference() = default;
@@ -148,7 +167,7 @@ ExactNearestHit ExactReference::trace_unfiltered(const Ray& ray) const {
   ExactNearestHit best;
   Frac best_t;
   double miss_margin = kInf, hit_margin = 0.0;
-  for (std::size_t i = 0; i < m_impl->exact.objects.size(); ++i) {
+  for (std::size_t i = 0; i < m_impl->objects.size(); ++i) {
     PairResult p = m_impl->pair(i, o, v);
     if (p.r.inside) ++best.inside;
     if (!p.r.cross) {

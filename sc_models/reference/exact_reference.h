@@ -25,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -74,14 +75,25 @@ struct ExactNearestHit {
   NearestHit nearest() const;  // as the comparator reports it (t rounded to double)
 };
 
+// A scene's prototypes in exact form, with the filter's bounds on their faces (exact_filter.h):
+// they depend on the prototypes alone, so references on one scene can share them.
+struct ExactPrototypes;
+std::shared_ptr<const ExactPrototypes> exact_prototypes(const Scene& scene);
+
 // Holds a reference to the scene (which must outlive it) and the exact per-object matrices and
 // per-prototype planes, computed once.
 class ExactReference {
  public:
+  // exact_prototypes() of the same scene, possibly still in the making on another thread: a
+  // reference computes its objects first and then waits for them. Without them (an invalid
+  // future), it makes its own.
+  using SharedPrototypes = std::shared_future<std::shared_ptr<const ExactPrototypes>>;
+
   // sin/cos are the given per-object values (e.g. rom_lookups(scene, rom)), taken exactly.
-  ExactReference(const Scene& scene, const std::vector<PoseSinCos>& sincos);
+  ExactReference(const Scene& scene, const std::vector<PoseSinCos>& sincos,
+                 SharedPrototypes prototypes = {});
   // sin/cos of every object's angles in high precision: the total-error reference.
-  explicit ExactReference(const Scene& scene);
+  explicit ExactReference(const Scene& scene, SharedPrototypes prototypes = {});
   ~ExactReference();
   ExactReference(const ExactReference&) = delete;
   ExactReference& operator=(const ExactReference&) = delete;

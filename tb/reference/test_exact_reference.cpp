@@ -5,8 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <future>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside Boost's rational-from-double conversion.
@@ -333,6 +337,51 @@ TEST(ExactReference, HighPrecisionSinCos) {
       EXPECT_NEAR(a.t, b.t, 1e-12 * std::fabs(a.t));
     }
   }
+}
+
+TEST(ExactReference, SharedPrototypesGiveTheSameResults) {
+  // The error report's arrangement: the prototypes made on another thread while both
+  // references compute their objects, against references that make their own.
+  const Scene s = load_scene(scene_path("mixed50.yaml"));
+  ASSERT_GT(s.prototypes.size(), 1u);
+  const std::vector<PoseSinCos> words = rom_lookups(s, SinCosRom{RomConfig{}});
+  const ExactReference::SharedPrototypes shared =
+      std::async(std::launch::async, [&] { return exact_prototypes(s); }).share();
+  const ExactReference total(s, shared), datapath(s, words, shared);
+  const ExactReference own_total(s), own_datapath(s, words);
+  auto bits = [](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  for (const auto& [got_ref, want_ref] :
+       {std::pair<const ExactReference*, const ExactReference*>{&total, &own_total},
+        {&datapath, &own_datapath}})
+    for (std::size_t r = 0; r < s.rays.size(); r += 7) {
+      const ExactNearestHit got = got_ref->trace(s.rays[r]), want = want_ref->trace(s.rays[r]);
+      SCOPED_TRACE("ray " + std::to_string(r));
+      EXPECT_EQ(got.hit, want.hit);
+      EXPECT_EQ(got.object, want.object);
+      EXPECT_EQ(got.face, want.face);
+      EXPECT_EQ(bits(got.t), bits(want.t));
+      EXPECT_EQ(bits(got.t_lo), bits(want.t_lo));
+      EXPECT_EQ(got.hits, want.hits);
+      EXPECT_EQ(got.inside, want.inside);
+      EXPECT_EQ(got.object_tie, want.object_tie);
+      EXPECT_EQ(got.entry_tie, want.entry_tie);
+      EXPECT_EQ(bits(got.margin), bits(want.margin));
+      const ExactCrossing a = got_ref->object(r % s.objects.size(), s.rays[r]);
+      const ExactCrossing b = want_ref->object_unfiltered(r % s.objects.size(), s.rays[r]);
+      EXPECT_EQ(a.cross, b.cross);
+      EXPECT_EQ(bits(a.t_in), bits(b.t_in));
+      EXPECT_EQ(bits(a.margin), bits(b.margin));
+    }
+  // Prototypes of another scene are refused.
+  const Scene other = load_scene(scene_path("cube.yaml"));
+  ASSERT_NE(other.prototypes.size(), s.prototypes.size());
+  const ExactReference::SharedPrototypes wrong =
+      std::async(std::launch::deferred, [&] { return exact_prototypes(other); }).share();
+  EXPECT_THROW(ExactReference(s, wrong), std::logic_error);
 }
 
 }  // namespace

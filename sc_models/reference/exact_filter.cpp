@@ -42,15 +42,14 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-// Prototypes of more than kBoundingMinFaces faces get bounding faces (ExactFilter::rejects): for
-// each of kBoundingDirections directions spread over the sphere (a Fibonacci lattice), the face
-// whose normal is nearest it, the first on a tie. Any choice is sound; this one encloses the
-// prototype about as tightly as 24 planes can, at a fraction of a large prototype's faces.
+// A prototype's bounding faces (ExactFilter::rejects): for each of kBoundingDirections
+// directions spread over the sphere (a Fibonacci lattice), the face whose normal is nearest it,
+// the first on a tie. Any choice is sound; this one encloses the prototype about as tightly as
+// 24 planes can, at a fraction of a large prototype's faces (a small one's are all of them,
+// and testing them there still costs less than deciding the pair).
 constexpr std::size_t kBoundingDirections = 24;
-constexpr std::size_t kBoundingMinFaces = 12;
 
-template <class Face>
-std::vector<std::size_t> bounding_faces(const std::vector<Face>& faces) {
+std::vector<std::size_t> bounding_faces(const std::vector<FilterFace>& faces) {
   std::vector<std::array<double, 3>> unit(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const double* const n = faces[f].n;
@@ -82,10 +81,11 @@ std::vector<std::size_t> bounding_faces(const std::vector<Face>& faces) {
 // A lower bound on the margin finish_crossing() gives an object with t_in >= a > b >= t_out,
 // both t's below 2^1000 in magnitude (so that every value it rounds is finite): the margin is
 // at least g = |t_out - t_in| / max(|t_in|, |t_out|, 1) as rounded there. Exactly, g(t_in,
-// t_out) >= min(g(a, b), 1): where g < 1 and the scale is 1, every value lies in [-1, 1] and the
-// gap only grows; where the scale is t_in > 1, t_out > 0 and g = 1 - t_out / t_in >= 1 - b /
-// max(a, 1) >= g(a, b); where it is -t_out > 1, the mirror image. The roundings (of t_in, t_out,
-// the gap, the quotient) lose less than a factor 1 - 2^-50 while the quotient is above 2^-1000.
+// t_out) >= min(g(a, b), 1). Where g(t_in, t_out) < 1, either its scale is 1 (then t_in, t_out
+// and so a and b lie in [-1, 1], and g is the gap, at least a - b = g(a, b)), or it is t_in > 1
+// with t_out > 0 (g = 1 - t_out / t_in >= 1 - b / max(a, 1) >= g(a, b)), or -t_out > 1 with
+// t_in < 0 (the mirror image). The roundings (of t_in, t_out, the gap, the quotient) lose less
+// than a factor 1 - 2^-50 while the quotient is above 2^-1000.
 double gap_margin_lo(double a, double b) {
   const double g = next_down(next_down(a - b) / std::max({std::fabs(a), std::fabs(b), 1.0}));
   const double m = std::min(g, 1.0);
@@ -154,8 +154,7 @@ FilterPrototype filter_prototype(const std::vector<FaceData>& faces) {
     add_face(p.arrays, f.n, f.d);
     p.faces.push_back(f);
   }
-  if (faces.size() > kBoundingMinFaces)
-    for (std::size_t f : bounding_faces(p.faces)) add_face(p.bounding, p.faces[f].n, p.faces[f].d);
+  for (std::size_t f : bounding_faces(p.faces)) add_face(p.bounding, p.faces[f].n, p.faces[f].d);
   return p;
 }
 
@@ -613,8 +612,8 @@ ExactNearestHit ExactFilter::trace(const Ray& ray) const {
     double upper = kInf;
     for (const Pair& p : pairs)
       if (member(p)) upper = std::min(upper, p.margin.hi);
-    std::stable_sort(rejected.begin(), rejected.end(), [](const Rejected& a, const Rejected& b) {
-      return a.margin_lo < b.margin_lo;
+    std::sort(rejected.begin(), rejected.end(), [](const Rejected& a, const Rejected& b) {
+      return a.margin_lo < b.margin_lo || (a.margin_lo == b.margin_lo && a.object < b.object);
     });
     std::size_t decided = 0;
     for (const Rejected& r : rejected) {

@@ -9,7 +9,7 @@
 // bit.
 //
 // trace() first asks each pair a cheaper question: a few of the prototype's faces (up to 24,
-// for prototypes of more than 12) bound it on all sides, and since t_in is at least any
+// all of a small prototype's) bound it on all sides, and since t_in is at least any
 // entering face's t and t_out at most any leaving face's, two of them can prove that the ray
 // neither crosses the object nor starts inside it (rejects()). Such a pair counts for nothing
 // in a hit ray (its hits, inside count, nearest object and margin come from crossed objects
@@ -38,7 +38,7 @@ struct FilterFace {
 };
 
 // What the filter keeps of a prototype: its faces' bounds, the same as arrays for the fast
-// bounds, and its bounding faces (none for a prototype of few faces).
+// bounds, and its bounding faces.
 struct FilterPrototype {
   std::vector<FilterFace> faces;
   FaceArrays arrays;

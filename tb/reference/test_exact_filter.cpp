@@ -331,8 +331,8 @@ TEST(ExactFilter, FallsBackWhereTheBoundsCannotDecide) {
 }
 
 // A box [-a, a]^3 with its eight corners cut by planes through (+-c, +-c, +-c) (c < a, the
-// cut at distance 3c / sqrt(3) from the centre): 14 faces, more than the filter's threshold
-// for bounding faces, so that most or all of them bound it and its margin bounds are tight.
+// cut at distance 3c / sqrt(3) from the centre): 14 faces, fewer than the filter's 24 bounding
+// directions, so that most or all of them bound it and its margin bounds are tight.
 Prototype cut_box(double a, double c) {
   Prototype p = box(a);
   p.name = "cut box";

@@ -606,13 +606,16 @@ ExactNearestHit ExactFilter::trace(const Ray& ray) const {
   auto member = [&](const Pair& p) { return (!hit || p.cross) && !std::isnan(p.margin.lo); };
   // A rejected object is not crossed, so only a missed ray's margin can be its own: it needs
   // the object's bounds where its lower bound does not clear every other object's upper bound,
-  // or where it holds no bound (a t may overflow). In order of the lower bounds, so that the
-  // smallest upper bound falls early.
+  // or where it holds no bound (a t may overflow). Those whose bound does not clear the others'
+  // go first, in order of their bounds, so that the smallest upper bound falls early; it only
+  // falls, so an object it clears stays cleared.
   if (!hit && !rejected.empty()) {
     double upper = kInf;
     for (const Pair& p : pairs)
       if (member(p)) upper = std::min(upper, p.margin.hi);
-    std::sort(rejected.begin(), rejected.end(), [](const Rejected& a, const Rejected& b) {
+    const auto cleared = std::partition(rejected.begin(), rejected.end(),
+                                        [&](const Rejected& r) { return !(r.margin_lo > upper); });
+    std::sort(rejected.begin(), cleared, [](const Rejected& a, const Rejected& b) {
       return a.margin_lo < b.margin_lo || (a.margin_lo == b.margin_lo && a.object < b.object);
     });
     std::size_t decided = 0;

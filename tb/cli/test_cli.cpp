@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -272,10 +273,12 @@ TEST(CliFigures, TheErrorLineSaysHowManyRaysOfHowManyAndWhetherASample) {
   EXPECT_EQ(s["error"]["total"]["rays"], 432);
   EXPECT_NE(o.out.find("  error vs exact (432 of 432 rays, fp64): "), std::string::npos) << o.out;
 
-  // The wall time is the whole run: its parts, the error check included, fit inside it.
-  const double parts = s["scene_load_seconds"].get<double>() +
-                       s["simulation_seconds"].get<double>() +
-                       s["reference_seconds"].get<double>() + s["error_seconds"].get<double>();
+  // The wall time is the whole run: its parts, the error check included, fit inside it. The
+  // reference model may run beside the simulation, so only the longer of the two counts.
+  const double parts =
+      s["scene_load_seconds"].get<double>() +
+      std::max(s["simulation_seconds"].get<double>(), s["reference_seconds"].get<double>()) +
+      s["error_seconds"].get<double>();
   EXPECT_GT(s["error_seconds"].get<double>(), 0.0);
   EXPECT_GE(s["wall_seconds"].get<double>(), parts);
   EXPECT_NE(o.out.find(" s (simulation "), std::string::npos) << o.out;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/bench.h"
+#include "common/double_bits.h"
 #include "datapath/cr_core.h"
 #include "datapath/number_format.h"
 
@@ -21,11 +22,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::uint64_t bits(double x) {
-  std::uint64_t b = 0;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
+using tb::bits;
 
 // Every positive finite value of a 16-bit format, ascending, decoded from its bit pattern.
 std::vector<double> fp16_values() {

@@ -11,16 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include "common/double_bits.h"
 #include "reference/dyadic.h"
 
 namespace raycross {
 namespace {
 
-std::uint64_t bits(double x) {
-  std::uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
+using tb::bits;
 
 // from_double as frexp and ldexp give it: the odd significand and its exponent.
 Dy from_double_by_frexp(double x) {

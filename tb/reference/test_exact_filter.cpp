@@ -22,6 +22,7 @@
 
 #include "cli/stability.h"
 #include "common/cli_util.h"
+#include "common/double_bits.h"
 #include "import/model_import.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
@@ -29,11 +30,7 @@
 namespace raycross {
 namespace {
 
-std::uint64_t bits(double x) {
-  std::uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
+using tb::bits;
 
 #define EXPECT_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a << " " << (a) << " vs " << (b)
 

@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "common/bench.h"
+#include "common/double_bits.h"
 #include "reference/exact_reference.h"
 #include "reference/reference.h"
 
@@ -349,11 +350,7 @@ TEST(ExactReference, SharedPrototypesGiveTheSameResults) {
       std::async(std::launch::async, [&] { return exact_prototypes(s); }).share();
   const ExactReference total(s, shared), datapath(s, words, shared);
   const ExactReference own_total(s), own_datapath(s, words);
-  auto bits = [](double x) {
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-  };
+  using tb::bits;
   for (const auto& [got_ref, want_ref] :
        {std::pair<const ExactReference*, const ExactReference*>{&total, &own_total},
         {&datapath, &own_datapath}})

@@ -269,11 +269,12 @@ TEST(ExactFilter, AgreesOnAnImportedModel) {
   for (const Object& o : s.objects) faces += s.prototypes[o.prototype].faces.size();
   // Printed, not asserted: speed is for benchmarks, not for unit tests on a shared machine.
   std::printf(
-      "2CylinderEngine, %zu rays: %llu pairs, %llu fallbacks, %llu of %zu faces exact; "
-      "filtered %.1f ms, unfiltered %.1f ms\n",
+      "2CylinderEngine, %zu rays: %llu pairs (%llu on bounding faces), %llu fallbacks, %llu of "
+      "%zu faces exact; filtered %.1f ms, unfiltered %.1f ms\n",
       s.rays.size(), static_cast<unsigned long long>(n.pairs),
-      static_cast<unsigned long long>(n.fallbacks), static_cast<unsigned long long>(n.exact_faces),
-      faces * s.rays.size(), 1e3 * filtered, 1e3 * unfiltered);
+      static_cast<unsigned long long>(n.rejected), static_cast<unsigned long long>(n.fallbacks),
+      static_cast<unsigned long long>(n.exact_faces), faces * s.rays.size(), 1e3 * filtered,
+      1e3 * unfiltered);
   EXPECT_LT(n.fallbacks, n.pairs / 10);
   EXPECT_LT(n.exact_faces, n.pairs);
   // The per-object entry point too, on a few pairs (a reference of its own: its counts are

@@ -1,5 +1,11 @@
 #include "cli/reference_cache.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -92,6 +98,66 @@ void write_reference_cache(const fs::path& file, const std::vector<NearestHit>& 
   json j = json::array();
   for (const NearestHit& h : results) j.push_back({h.hit, h.object, h.face, h.t, h.hits, h.inside});
   write_atomically(file, j.dump() + "\n");
+}
+
+namespace {
+// The header: what the file is, then the record count (little-endian, as the records).
+constexpr char kCrossingMagic[8] = {'r', 'a', 'y', 'x', 'c', 'r', 's', '1'};
+constexpr std::size_t kCrossingHeader = 16;
+}  // namespace
+
+fs::path crossing_cache_file(const fs::path& reference_file) {
+  std::string name = reference_file.filename().string();
+  const std::string prefix = "reference-", suffix = ".json";
+  name = "crossings-" + name.substr(prefix.size(), name.size() - prefix.size() - suffix.size()) +
+         ".bin";
+  return reference_file.parent_path() / name;
+}
+
+std::unique_ptr<MappedCrossings> MappedCrossings::open(const fs::path& file, std::uint64_t pairs) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;
+  struct stat st {};
+  const std::uint64_t bytes = kCrossingHeader + pairs * sizeof(CrossingRecord);
+  void* base = MAP_FAILED;
+  if (fstat(fd, &st) == 0 && static_cast<std::uint64_t>(st.st_size) == bytes)
+    base = mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (base == MAP_FAILED) return nullptr;
+  std::uint64_t count = 0;
+  std::memcpy(&count, static_cast<const char*>(base) + 8, sizeof count);
+  if (std::memcmp(base, kCrossingMagic, sizeof kCrossingMagic) != 0 || count != pairs) {
+    munmap(base, bytes);
+    return nullptr;
+  }
+  return std::unique_ptr<MappedCrossings>(new MappedCrossings(base, bytes));
+}
+
+MappedCrossings::~MappedCrossings() { munmap(m_base, m_bytes); }
+
+const CrossingRecord* MappedCrossings::records() const {
+  return reinterpret_cast<const CrossingRecord*>(static_cast<const char*>(m_base) +
+                                                 kCrossingHeader);
+}
+
+void write_crossing_cache(const fs::path& file, const std::vector<CrossingRecord>& records) {
+  fs::path tmp = file;
+  tmp += "." + std::to_string(getpid()) + ".partial";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    const std::uint64_t count = records.size();
+    os.write(kCrossingMagic, sizeof kCrossingMagic);
+    os.write(reinterpret_cast<const char*>(&count), sizeof count);
+    os.write(reinterpret_cast<const char*>(records.data()),
+             static_cast<std::streamsize>(records.size() * sizeof(CrossingRecord)));
+    os.close();
+    if (!os) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string());
+    }
+  }
+  fs::rename(tmp, file);
 }
 
 }  // namespace raycross

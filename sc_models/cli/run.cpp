@@ -33,6 +33,9 @@ using nlohmann::json;
 
 namespace {
 
+// The most ray-object pairs whose crossings a sweep's points share (16 bytes each: 256 MiB).
+constexpr std::uint64_t kMaxSharedCrossings = std::uint64_t{1} << 24;
+
 // SystemC's fixed-point types share one allocator and one context between all their values, so
 // they are not safe in two threads at once: a datapath that uses them (a fixed-point stage, or
 // an interpolating ROM that rounds its words when read) runs its reference after the simulation.
@@ -175,8 +178,36 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
                      }
                      return out;
                    });
+    // A sweep's points on the same scene and datapath share the datapath's crossings too: the
+    // first computes and stores them, the later ones read them once a sample agrees.
+    std::unique_ptr<MappedCrossings> shared_crossings;
+    std::vector<CrossingRecord> computed_crossings;
+    SharedCrossings crossings;
+    std::optional<fs::path> crossings_file;
+    const std::uint64_t pairs = stored.rays.size() * stored.objects.size();
+    if (fast && !o.reference_cache_dir.empty() && pairs > 0 && pairs <= kMaxSharedCrossings) {
+      crossings_file = crossing_cache_file(
+          reference_cache_file(o.reference_cache_dir, ctx.config, o.scene_path, o.scene_overrides));
+      shared_crossings = MappedCrossings::open(*crossings_file, pairs);
+      if (shared_crossings && !crossings_agree_on_sample(ctx, shared_crossings->records())) {
+        err << "warning: " << crossings_file->string()
+            << ": the shared crossings differ from this point's datapath: computed again\n";
+        shared_crossings.reset();
+      }
+      if (shared_crossings)
+        crossings.read = shared_crossings->records();
+      else
+        crossings.write = &computed_crossings;
+    }
     if (fast) {
-      measured = run_fast_engine(*fast_ctx);
+      measured = run_fast_engine(*fast_ctx, crossings);
+      if (crossings.write) {
+        try {
+          write_crossing_cache(*crossings_file, computed_crossings);
+        } catch (const std::exception&) {
+          // Not stored: the next point computes them again.
+        }
+      }
     } else {
       top->simulate();
       for (const std::string& w : top->take_trace_warnings()) err << "warning: " << w << "\n";
@@ -186,6 +217,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const Scoreboard sb = check_against_reference(measured.outcomes.results, expected.get());
     if (reference_shared)
       out << "reference results from the sweep's points on the same scene and datapath\n";
+    if (crossings.read)
+      out << "datapath crossings from the sweep's points on the same scene and datapath\n";
 
     const auto error_start = std::chrono::steady_clock::now();
     json error = error_report(ctx.config, scene, ctx.lookups, measured.outcomes.results);

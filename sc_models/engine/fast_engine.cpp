@@ -1,6 +1,7 @@
 #include "engine/fast_engine.h"
 
 #include <algorithm>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -64,7 +65,7 @@ struct GroupRecord {
 template <class A>
 class Engine {
  public:
-  Engine(const ModelContext& ctx, const A& arith);
+  Engine(const ModelContext& ctx, const A& arith, SharedCrossings shared);
   Measurements run();
 
  private:
@@ -91,6 +92,7 @@ class Engine {
 
   const ModelContext& m_ctx;
   const A& m_arith;
+  const SharedCrossings m_shared;
   const Config& m_c;
   const BlockTiming& m_t;
   const Scene& m_scene;
@@ -137,9 +139,10 @@ class Engine {
 };
 
 template <class A>
-Engine<A>::Engine(const ModelContext& ctx, const A& arith)
+Engine<A>::Engine(const ModelContext& ctx, const A& arith, SharedCrossings shared)
     : m_ctx(ctx),
       m_arith(arith),
+      m_shared(shared),
       m_c(ctx.config),
       m_t(ctx.timing),
       m_scene(ctx.scene),
@@ -422,8 +425,12 @@ void Engine<A>::advance_comparator() {
       const Cycles taken = std::max(m_cmp_time, item.at);
       lane.result.read(taken);
       ++m_out.comparator.items;
-      const Crossing result = crossing_of(m_arith, m_scene, m_ctx.lookups[item.object],
-                                          static_cast<std::size_t>(item.object), ray);
+      const std::size_t pair = static_cast<std::size_t>(gr.ray * m_objects + item.object);
+      const Crossing result = m_shared.read
+                                  ? crossing_from(m_shared.read[pair])
+                                  : crossing_of(m_arith, m_scene, m_ctx.lookups[item.object],
+                                                static_cast<std::size_t>(item.object), ray);
+      if (m_shared.write) (*m_shared.write)[pair] = crossing_record(result);
       if (m_tree) {
         m_cmp_time = taken;
         offer(m_group_best, static_cast<std::int64_t>(item.object), result);
@@ -473,9 +480,31 @@ void Engine<A>::advance_comparator() {
 
 }  // namespace
 
-Measurements run_fast_engine(const ModelContext& ctx) {
-  return with_datapath(
-      ctx.datapath, [&](const auto& a) { return Engine<std::decay_t<decltype(a)>>(ctx, a).run(); });
+Measurements run_fast_engine(const ModelContext& ctx, SharedCrossings shared) {
+  if (shared.write) shared.write->assign(ctx.scene.rays.size() * ctx.scene.objects.size(), {});
+  return with_datapath(ctx.datapath, [&](const auto& a) {
+    return Engine<std::decay_t<decltype(a)>>(ctx, a, shared).run();
+  });
+}
+
+bool crossings_agree_on_sample(const ModelContext& ctx, const CrossingRecord* table,
+                               std::uint64_t stride) {
+  const Scene& scene = ctx.scene;
+  const std::uint64_t objects = scene.objects.size();
+  if (objects == 0) return true;
+  return with_datapath(ctx.datapath, [&](const auto& a) {
+    const auto agrees = [&](std::uint64_t r, std::uint64_t k) {
+      const CrossingRecord want = crossing_record(
+          crossing_of(a, scene, ctx.lookups[k], static_cast<std::size_t>(k), scene.rays[r]));
+      return std::memcmp(&want, &table[r * objects + k], sizeof want) == 0;
+    };
+    for (std::uint64_t r = 0; r < scene.rays.size(); ++r) {
+      for (std::uint64_t k = 0; k < objects; k += stride)
+        if (!agrees(r, k)) return false;
+      if (!agrees(r, objects - 1)) return false;
+    }
+    return true;
+  });
 }
 
 }  // namespace raycross

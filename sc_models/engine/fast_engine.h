@@ -19,6 +19,10 @@
 // picks this engine otherwise.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
+#include "datapath/cr_core.h"
 #include "input/config.h"
 #include "model/measurements.h"
 #include "model/model_context.h"
@@ -28,6 +32,46 @@ namespace raycross {
 // Why the fast engine cannot run this configuration, or empty when it can.
 std::string fast_engine_unsupported(const Config& config, bool tracing);
 
-Measurements run_fast_engine(const ModelContext& ctx);
+// What the datapath (MTR2, TO, CR) gives for one ray and one object, as it is stored: 16 bytes
+// with every byte defined, so that equal crossings are equal records.
+struct CrossingRecord {
+  double t0 = 0.0;
+  std::int32_t gin = -1;
+  std::uint8_t cross = 0, inside = 0, zero[2] = {0, 0};
+};
+static_assert(sizeof(CrossingRecord) == 16, "a record is read back as its bytes");
+inline CrossingRecord crossing_record(const Crossing& c) {
+  CrossingRecord r;
+  r.t0 = c.t0;
+  r.gin = c.gin;
+  r.cross = c.cross ? 1 : 0;
+  r.inside = c.inside ? 1 : 0;
+  return r;
+}
+inline Crossing crossing_from(const CrossingRecord& r) {
+  Crossing c;
+  c.t0 = r.t0;
+  c.gin = r.gin;
+  c.cross = r.cross != 0;
+  c.inside = r.inside != 0;
+  return c;
+}
+
+// The datapath's crossings of every ray with every object, at ray * objects + object. They
+// depend on the scene and the datapath only, never on the architecture (lanes, timing, memory,
+// dataflow): a sweep's points that differ only in the architecture compute them once and share
+// them (docs/sweeps.md). The engine then runs its blocks' timing and the comparator on them.
+struct SharedCrossings {
+  const CrossingRecord* read = nullptr;          // given: used instead of the datapath's arithmetic
+  std::vector<CrossingRecord>* write = nullptr;  // resized to every pair and filled
+};
+
+Measurements run_fast_engine(const ModelContext& ctx, SharedCrossings shared = {});
+
+// Whether `table` holds this datapath's crossings, checked against the arithmetic on a sample
+// of the pairs (every ray, every `stride`-th object and the last): a table made for another
+// datapath differs there.
+bool crossings_agree_on_sample(const ModelContext& ctx, const CrossingRecord* table,
+                               std::uint64_t stride = 61);
 
 }  // namespace raycross

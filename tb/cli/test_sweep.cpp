@@ -199,19 +199,30 @@ TEST(Sweep, PointsSharingASceneRunOnItLoadedOnceWithTheSameResults) {
     EXPECT_NE(log.find("error: --scene-set objects.generate.count=-1"), std::string::npos) << log;
   }
   EXPECT_EQ(refused, 2);
-  // The reference results, one file per scene and datapath (seeds 1 and 2), read by the points
-  // that came after the first of their scene.
-  std::size_t shared_files = 0, shared_reads = 0;
+  // The reference results and the datapath's crossings, one file each per scene and datapath
+  // (seeds 1 and 2), read by the points that came after the first of their scene.
+  std::size_t reference_files = 0, crossing_files = 0, other_files = 0;
   for (const fs::directory_entry& f : fs::directory_iterator(out / "shared")) {
-    (void)f;
-    ++shared_files;
+    const std::string name = f.path().filename().string();
+    if (name.rfind("reference-", 0) == 0 && f.path().extension() == ".json")
+      ++reference_files;
+    else if (name.rfind("crossings-", 0) == 0 && f.path().extension() == ".bin")
+      ++crossing_files;
+    else
+      ++other_files;  // a temporary file left behind
   }
-  EXPECT_EQ(shared_files, 2u);
-  for (const fs::directory_entry& d : fs::directory_iterator(out / "points"))
-    if (tb::slurp(d.path() / "log.txt").find("reference results from the sweep's points") !=
-        std::string::npos)
-      ++shared_reads;
-  EXPECT_GE(shared_reads, 2u);  // of the 6 grid points: at most the first two of a scene compute
+  EXPECT_EQ(reference_files, 2u);
+  EXPECT_EQ(crossing_files, 2u);
+  EXPECT_EQ(other_files, 0u);
+  std::size_t reference_reads = 0, crossing_reads = 0;
+  for (const fs::directory_entry& d : fs::directory_iterator(out / "points")) {
+    const std::string log = tb::slurp(d.path() / "log.txt");
+    reference_reads += log.find("reference results from the sweep's points") != std::string::npos;
+    crossing_reads += log.find("datapath crossings from the sweep's points") != std::string::npos;
+  }
+  // Of the 6 grid points, at most the first two of a scene compute them.
+  EXPECT_GE(reference_reads, 2u);
+  EXPECT_GE(crossing_reads, 2u);
   const std::vector<Row> rows = read_csv(out / "sweep.csv");
   ASSERT_EQ(rows.size(), 8u);  // the header, the grid's 6 points, the seed-9 point
   for (std::size_t r = 1; r < rows.size(); ++r) {
@@ -256,6 +267,50 @@ TEST(Sweep, PointsSharingASceneRunOnItLoadedOnceWithTheSameResults) {
     }
     EXPECT_EQ(have, want) << r;
   }
+}
+
+// The shared crossings are checked on a sample before a point uses them: a damaged file (or
+// one a wrong hash let through) is computed again, with a warning, never used silently.
+TEST(Sweep, DamagedSharedCrossingsAreComputedAgainWithTheSameResults) {
+  TempDir tmp;
+  const fs::path sweep = write_sweep(tmp, "grid: {kpr: [1, 2, 3]}\n");
+  const fs::path out = tmp / "out";
+  ASSERT_EQ(run_raycross(sweep_args(sweep, out, {"--jobs", "1"}), tmp).status, 0);
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& f : fs::directory_iterator(out / "shared"))
+    if (f.path().filename().string().rfind("crossings-", 0) == 0) files.push_back(f.path());
+  ASSERT_EQ(files.size(), 1u);
+  const std::set<std::string> ids = tb::finished_points(out);
+  ASSERT_EQ(ids.size(), 3u);
+  std::set<std::string> results_before;
+  std::size_t read_before = 0;
+  for (const std::string& id : ids) {
+    results_before.insert(id + tb::slurp(out / "points" / id / "results.csv"));
+    read_before += tb::slurp(out / "points" / id / "log.txt")
+                       .find("datapath crossings from the sweep's points") != std::string::npos;
+  }
+  EXPECT_EQ(read_before, 2u);  // one job: the first point computes, the two after it read
+
+  // The first pair's t0, one bit off: in the sample every point checks.
+  std::string bytes = tb::slurp(files[0]);
+  ASSERT_GT(bytes.size(), 24u);
+  bytes[16] = static_cast<char>(bytes[16] ^ 1);
+  tb::write_file(files[0], bytes);
+  for (const std::string& id : ids) fs::remove(out / "points" / id / "stats.json");
+  const Outcome again = run_raycross(sweep_args(sweep, out, {"--jobs", "1"}), tmp);
+  ASSERT_EQ(again.status, 0) << again.err;
+  std::size_t warned = 0, read_after = 0;
+  std::set<std::string> results_after;
+  for (const std::string& id : ids) {
+    const std::string log = tb::slurp(out / "points" / id / "log.txt");
+    warned +=
+        log.find("the shared crossings differ from this point's datapath") != std::string::npos;
+    read_after += log.find("datapath crossings from the sweep's points") != std::string::npos;
+    results_after.insert(id + tb::slurp(out / "points" / id / "results.csv"));
+  }
+  EXPECT_EQ(warned, 1u);      // the first point, which then stores them again
+  EXPECT_EQ(read_after, 2u);  // and the two after it read the repaired file
+  EXPECT_EQ(results_after, results_before);
 }
 
 TEST(Sweep, OnATerminalProgressIsOneRedrawnLine) {

@@ -4,6 +4,8 @@
 // DRAM, object-stationary rays), both must give the same results and the same cycles, block and
 // ROM statistics and FIFO high-water marks, down to the last cycle.
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include "common/bench.h"
@@ -161,6 +163,82 @@ TEST_P(FastEngine, AgreesWithTheThreadModelCycleForCycle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngine, ::testing::Range(0, 300));
+
+// A sweep's points share the datapath's crossings (fast_engine.h): the engine fills the table at
+// every pair's place, whatever the dataflow's order, and a run on the table is the same run.
+class FastEngineSharedCrossings : public ::testing::TestWithParam<int> {};
+
+TEST_P(FastEngineSharedCrossings, AreEveryPairsCrossingAndGiveTheSameRun) {
+  std::mt19937 rng(static_cast<unsigned>(GetParam()) * 104729u + 5u);
+  const Config config = random_config(rng);
+  const Scene scene = random_scene(rng);
+  const SinCosRom rom(config.rom);
+  const ModelContext ctx(config, scene, rom, simulation_period());
+  const Measurements plain = run_fast_engine(ctx);
+
+  std::vector<CrossingRecord> table;
+  const Measurements writing = run_fast_engine(ctx, SharedCrossings{nullptr, &table});
+  ASSERT_EQ(table.size(), scene.rays.size() * scene.objects.size());
+  // Stride 1: every pair against the datapath's arithmetic.
+  EXPECT_TRUE(crossings_agree_on_sample(ctx, table.data(), 1));
+  const Measurements reading = run_fast_engine(ctx, SharedCrossings{table.data(), nullptr});
+  for (const Measurements* m : {&writing, &reading}) {
+    EXPECT_EQ(m->outcomes.last_cycle, plain.outcomes.last_cycle);
+    EXPECT_EQ(m->outcomes.resolved_at, plain.outcomes.resolved_at);
+    ASSERT_EQ(m->outcomes.results.size(), plain.outcomes.results.size());
+    for (std::size_t r = 0; r < plain.outcomes.results.size(); ++r) {
+      const NearestHit& a = m->outcomes.results[r];
+      const NearestHit& b = plain.outcomes.results[r];
+      EXPECT_EQ(a.hit, b.hit) << r;
+      EXPECT_EQ(a.object, b.object) << r;
+      EXPECT_EQ(a.face, b.face) << r;
+      EXPECT_EQ(std::memcmp(&a.t, &b.t, sizeof a.t), 0) << r;
+      EXPECT_EQ(a.hits, b.hits) << r;
+      EXPECT_EQ(a.inside, b.inside) << r;
+    }
+    expect_same_stats(m->comparator, plain.comparator, "comparator");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomConfigurations, FastEngineSharedCrossings, ::testing::Range(0, 60));
+
+// A table made for another datapath, or damaged, differs from the arithmetic on the sample: the
+// first pair, the last object, or any pair of a sampled object.
+TEST(FastEngineSharedCrossingsSample, ATableThatDiffersOnASampledPairIsRefused) {
+  Config config = tb::timing_config();
+  config.kpr = 4;
+  Scene scene = tb::cube_row_scene(130, 6, 2);
+  // Off the integers, where fp16's t differs from fp64's.
+  for (Object& o : scene.objects) o.position.z *= 1.037;
+  const SinCosRom rom(config.rom);
+  const ModelContext ctx(config, scene, rom, simulation_period());
+  std::vector<CrossingRecord> table;
+  run_fast_engine(ctx, SharedCrossings{nullptr, &table});
+  ASSERT_EQ(table.size(), 260u);
+  EXPECT_TRUE(crossings_agree_on_sample(ctx, table.data()));
+  const auto refused_with = [&](std::size_t pair, auto&& change) {
+    std::vector<CrossingRecord> damaged = table;
+    change(damaged[pair]);
+    return !crossings_agree_on_sample(ctx, damaged.data());
+  };
+  const auto later_t = [](CrossingRecord& r) { r.t0 = std::nextafter(r.t0, 1e300); };
+  const auto flipped = [](CrossingRecord& r) { r.cross ^= 1; };
+  EXPECT_TRUE(refused_with(0, later_t));
+  EXPECT_TRUE(refused_with(129, flipped));        // ray 0's last object
+  EXPECT_TRUE(refused_with(130 + 61, later_t));   // ray 1, a sampled object
+  EXPECT_TRUE(refused_with(130 + 122, flipped));  // ray 1, another
+  // A pair off the sample is the engine's to read as it is.
+  EXPECT_FALSE(refused_with(1, flipped));
+  // Crossings of another datapath: fp16 against fp64.
+  Config fp16 = config;
+  fp16.set_format(NumberFormat::fp16());
+  const ModelContext other(fp16, scene, rom, simulation_period());
+  std::vector<CrossingRecord> theirs;
+  run_fast_engine(other, SharedCrossings{nullptr, &theirs});
+  ASSERT_EQ(theirs.size(), table.size());
+  EXPECT_NE(std::memcmp(theirs.data(), table.data(), table.size() * sizeof table[0]), 0);
+  EXPECT_FALSE(crossings_agree_on_sample(ctx, theirs.data()));
+}
 
 // No objects, no groups: both engines resolve every ray when D1 is done. The fast engine
 // answered 0 cycles where the threads deadlocked.

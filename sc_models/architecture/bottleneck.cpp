@@ -3,6 +3,7 @@
 #include "architecture/block_names.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "datapath/comparator_core.h"
 
@@ -10,6 +11,12 @@ namespace raycross {
 
 std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& scene,
                                            const BlockTiming& timing) {
+  return resource_bounds(config, scene, timing, objects_per_prototype(scene));
+}
+
+std::vector<ResourceBound> resource_bounds(
+    const Config& config, const Scene& scene, const BlockTiming& timing,
+    const std::vector<std::uint64_t>& objects_per_prototype) {
   const std::uint64_t kpr = static_cast<std::uint64_t>(config.kpr);
   const std::uint64_t objects = scene.objects.size();
   const std::uint64_t rays = scene.rays.size();
@@ -19,18 +26,36 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
   const Cycles mtr2_interval = config.mtr2.pipelined ? 1 : mtr2_latency;
   const Cycles to_interval = config.to.pipelined ? 1 : timing.to_latency();
 
-  // Per lane: the summed intervals of the objects it handles for one ray.
-  std::vector<Cycles> cr_per_lane(std::min(kpr, objects), 0);
-  std::vector<Cycles> cr_latency_of_object(objects);
-  for (std::uint64_t i = 0; i < objects; ++i) {
-    const auto faces =
-        static_cast<std::uint32_t>(scene.prototypes[scene.objects[i].prototype].faces.size());
-    cr_per_lane[i % kpr] += timing.cr_interval(faces);
-    cr_latency_of_object[i] = timing.cr_latency(faces);
-  }
-  const Cycles busiest_cr =
-      cr_per_lane.empty() ? 0 : *std::max_element(cr_per_lane.begin(), cr_per_lane.end());
   const std::uint64_t busiest_count = objects ? (objects + kpr - 1) / kpr : 0;  // lane 0's objects
+  // One face count for every object: lane 0 has the most objects and so the most CR work, and
+  // every group's slowest lane takes that count's latency.
+  std::optional<std::uint32_t> one_face_count;
+  bool uniform = true;
+  for (std::size_t p = 0; p < scene.prototypes.size(); ++p) {
+    if (objects_per_prototype[p] == 0) continue;
+    const auto f = static_cast<std::uint32_t>(scene.prototypes[p].faces.size());
+    if (one_face_count && *one_face_count != f) uniform = false;
+    one_face_count = f;
+  }
+  uniform = uniform && one_face_count.has_value();
+
+  // Per lane: the summed intervals of the objects it handles for one ray.
+  Cycles busiest_cr = 0;
+  std::vector<Cycles> cr_latency_of_object;  // only with several face counts
+  if (uniform) {
+    busiest_cr = busiest_count * timing.cr_interval(*one_face_count);
+  } else {
+    std::vector<Cycles> cr_per_lane(std::min(kpr, objects), 0);
+    cr_latency_of_object.resize(objects);
+    for (std::uint64_t i = 0; i < objects; ++i) {
+      const auto faces =
+          static_cast<std::uint32_t>(scene.prototypes[scene.objects[i].prototype].faces.size());
+      cr_per_lane[i % kpr] += timing.cr_interval(faces);
+      cr_latency_of_object[i] = timing.cr_latency(faces);
+    }
+    busiest_cr =
+        cr_per_lane.empty() ? 0 : *std::max_element(cr_per_lane.begin(), cr_per_lane.end());
+  }
 
   std::vector<ResourceBound> b;
   b.push_back({"lane CR", block_names::kLaneCr, rays * busiest_cr});
@@ -63,9 +88,10 @@ std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& sc
     Cycles serial = 0;  // per ray
     for (std::uint64_t g = 0; g < groups; ++g) {
       const std::uint64_t first = g * kpr, n = std::min(kpr, objects - first);
-      Cycles slowest = 0;
-      for (std::uint64_t j = 0; j < n; ++j)
-        slowest = std::max(slowest, cr_latency_of_object[first + j]);
+      Cycles slowest = uniform ? timing.cr_latency(*one_face_count) : 0;
+      if (!uniform)
+        for (std::uint64_t j = 0; j < n; ++j)
+          slowest = std::max(slowest, cr_latency_of_object[first + j]);
       const Cycles compare =
           config.cross.comparator == ComparatorKind::tree ? timing.tree_latency() : n * timing.cmp;
       serial += static_cast<Cycles>(config.cross.group_overhead) + mtr2_latency +

@@ -25,6 +25,11 @@ struct ResourceBound {
 // distributor (D1, group overheads and ceil(n / width) cycles per group), the comparator,
 // the shared ROM ports, and, with groups_in_flight > 0, the serialisation of groups (each
 // group's overhead + lane latency + compares, shared among the groups allowed in flight).
+// `objects_per_prototype` (geometry.h): counted when not given. When every object has the same
+// face count, the lanes' and groups' work follows from the counts without a pass over the objects.
+std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& scene,
+                                           const BlockTiming& timing,
+                                           const std::vector<std::uint64_t>& objects_per_prototype);
 std::vector<ResourceBound> resource_bounds(const Config& config, const Scene& scene,
                                            const BlockTiming& timing);
 

@@ -69,10 +69,10 @@ bool any_negative_zero_in_rays(const Scene& scene) {
   return false;
 }
 
-// Which prototypes the scene's objects use (one pass over the objects).
-std::vector<bool> prototypes_used(const Scene& scene) {
-  std::vector<bool> used(scene.prototypes.size(), false);
-  for (const Object& o : scene.objects) used[o.prototype] = true;
+// Which prototypes the scene's objects use.
+std::vector<bool> prototypes_used(const std::vector<std::uint64_t>& objects_per_prototype) {
+  std::vector<bool> used(objects_per_prototype.size(), false);
+  for (std::size_t p = 0; p < used.size(); ++p) used[p] = objects_per_prototype[p] > 0;
   return used;
 }
 
@@ -196,7 +196,8 @@ ElaborationPlan full_architecture(const Config& config) {
 }
 
 ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
-                                 const RomLookups& lookups) {
+                                 const RomLookups& lookups,
+                                 const std::vector<std::uint64_t>* objects_per_prototype) {
   ElaborationPlan p = full_architecture(config);
   if (!config.prune) return p;
   p.pruned = true;
@@ -261,7 +262,8 @@ ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
   }
 
   // faces, counters: sized to the scene.
-  const std::vector<bool> used = prototypes_used(scene);
+  const std::vector<bool> used = prototypes_used(
+      objects_per_prototype ? *objects_per_prototype : raycross::objects_per_prototype(scene));
   const std::uint32_t faces = largest_prototype(scene, used);
   if (faces < p.face_slots) {
     p.elided.push_back({std::string(block_names::kLaneCr) + ".faces", "faces",

@@ -75,8 +75,10 @@ struct ElaborationPlan {
 
 // `lookups` are the ROM's values for each object (RomLookups). With config.prune false,
 // the plan is the full architecture sized by `capacity`.
+// `objects_per_prototype` (geometry.h): counted here when not given.
 ElaborationPlan plan_elaboration(const Config& config, const Scene& scene,
-                                 const RomLookups& lookups);
+                                 const RomLookups& lookups,
+                                 const std::vector<std::uint64_t>* objects_per_prototype = nullptr);
 
 // The scene must fit the full architecture (config.capacity); InputError otherwise.
 void check_capacity(const Config& config, const Scene& scene);

@@ -322,6 +322,11 @@ ResourceCount architecture_resources(const Config& config, const ElaborationPlan
 }
 
 ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene) {
+  return run_actions(config, plan, scene, objects_per_prototype(scene));
+}
+
+ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene,
+                         const std::vector<std::uint64_t>& objects_per_prototype) {
   const std::uint64_t rays = scene.rays.size();
   const std::uint64_t objects = scene.objects.size();
   const std::uint64_t pairs = rays * objects;
@@ -331,7 +336,8 @@ ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, cons
                                   : 1;
   const std::uint64_t matrix_pairs = (rays + batch - 1) / batch * objects;
   std::uint64_t faces = 0;
-  for (const Object& o : scene.objects) faces += scene.prototypes[o.prototype].faces.size();
+  for (std::size_t p = 0; p < scene.prototypes.size(); ++p)
+    faces += objects_per_prototype[p] * scene.prototypes[p].faces.size();
   faces *= rays;
 
   ActionCounts a;
@@ -473,7 +479,8 @@ double energy_pj(const Config& config, const ActionCounts& a) {
              config.cost.memory_bit.energy_pj;
 }
 
-json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene) {
+json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene,
+                    const std::vector<std::uint64_t>& objects_per_prototype) {
   const ElaborationPlan full = full_architecture(config);
   Config built = config;  // the words the plan chose (fixed point with int_bits: auto)
   for (Stage st : kStages) built.stages[index(st)].format.int_bits = plan.int_bits[index(st)];
@@ -495,7 +502,7 @@ json resources_json(const Config& config, const ElaborationPlan& plan, const Sce
     json by_block = json::object();
     for (const auto& [name, um2] : area_by_block_um2(c, p)) by_block[name] = um2;
     j["area_by_block_um2"] = by_block;
-    const ActionCounts a = run_actions(c, p, scene);
+    const ActionCounts a = run_actions(c, p, scene, objects_per_prototype);
     j["actions"] = a.to_json();
     const double e = energy_pj(c, a);
     j["energy_pj"] = e;

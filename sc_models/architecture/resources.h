@@ -113,6 +113,9 @@ struct ActionCounts {
   // mul, add, div, cmp (totals), the bits and `by_stage`.
   nlohmann::json to_json() const;
 };
+// `objects_per_prototype` (geometry.h): counted when not given.
+ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene,
+                         const std::vector<std::uint64_t>& objects_per_prototype);
 ActionCounts run_actions(const Config& config, const ElaborationPlan& plan, const Scene& scene);
 
 // One operator of a stage from the cost table row of the stage's format (a fixed-point row is
@@ -135,7 +138,7 @@ std::vector<std::pair<std::string, double>> area_by_block_um2(const Config& conf
 
 // stats.json's `resources` (built and full: counts, area, area by block, and energy per ray
 // and in total).
-nlohmann::json resources_json(const Config& config, const ElaborationPlan& plan,
-                              const Scene& scene);
+nlohmann::json resources_json(const Config& config, const ElaborationPlan& plan, const Scene& scene,
+                              const std::vector<std::uint64_t>& objects_per_prototype);
 
 }  // namespace raycross

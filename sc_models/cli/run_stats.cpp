@@ -188,9 +188,10 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
                              : plan.to == ToForm::translate ? "translate"
                                                             : "none"}};
   j["elided"] = elided;
-  j["resources"] = resources_json(config, plan, scene);
+  j["resources"] = resources_json(config, plan, scene, ctx.prototype_counts);
   const std::uint64_t passes = DispatchOrder(config, scene.rays.size(), m.groups).passes();
-  j["memory"] = memory_report(config, scene, ctx.record, passes, m.fetch, cycles);
+  j["memory"] =
+      memory_report(config, scene, ctx.record, passes, m.fetch, cycles, ctx.prototype_counts);
   {
     // Reading the records from memory costs energy in either architecture alike.
     const double dram = j["memory"]["energy_pj"].get<double>();
@@ -209,7 +210,7 @@ json collect_stats(const Measurements& m, const ModelContext& ctx, const Config&
   j["rays_per_second"] = rays_per_second;
   j["power_w"] =
       j["resources"]["built"]["energy_per_ray_pj"].get<double>() * 1e-12 * rays_per_second;
-  std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing);
+  std::vector<ResourceBound> bounds = resource_bounds(config, scene, timing, ctx.prototype_counts);
   for (const ResourceBound& b : memory_bounds(config, m.fetch.requests)) bounds.push_back(b);
   const std::vector<ResourceBound> limits = limiting_set(bounds);
   const ResourceBound& limit = limits.front();

@@ -62,6 +62,14 @@ struct Scene {
   }
 };
 
+// How many of the scene's objects use each prototype, in one pass over the objects: what the
+// per-run reports (sizing, operator counts, record bytes, bounds) need of them, counted once.
+inline std::vector<std::uint64_t> objects_per_prototype(const Scene& scene) {
+  std::vector<std::uint64_t> counts(scene.prototypes.size(), 0);
+  for (const Object& o : scene.objects) ++counts[o.prototype];
+  return counts;
+}
+
 // d = -(n . p0), with the dot product evaluated in the P0BL order ((x + y) + z) that the CR
 // core uses, so the reference and the model see the same bits.
 inline double plane_offset(const glm::dvec3& normal, const glm::dvec3& p0) {

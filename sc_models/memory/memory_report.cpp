@@ -17,12 +17,14 @@ double memory_energy_pj(const Config& config, std::uint64_t bytes_read) {
 }
 
 nlohmann::json memory_report(const Config& config, const Scene& scene, const RecordLayout& layout,
-                             std::uint64_t passes, const FetchStats& fetch, Cycles cycles) {
-  // Summed here, not from record_offsets(): a table of 5 million offsets only to add them up.
+                             std::uint64_t passes, const FetchStats& fetch, Cycles cycles,
+                             const std::vector<std::uint64_t>& objects_per_prototype) {
+  // Summed per prototype, not from record_offsets(): a record's bytes depend on its faces only.
   std::uint64_t pass_bytes = 0, widest = 0;
-  for (const Object& o : scene.objects) {
-    const std::uint64_t bytes = layout.bytes(scene.prototypes[o.prototype].faces.size());
-    pass_bytes += bytes;
+  for (std::size_t p = 0; p < scene.prototypes.size(); ++p) {
+    if (objects_per_prototype[p] == 0) continue;
+    const std::uint64_t bytes = layout.bytes(scene.prototypes[p].faces.size());
+    pass_bytes += objects_per_prototype[p] * bytes;
     widest = std::max(widest, bytes);
   }
   const bool dram = config.memory.kind == MemoryKind::dram;

@@ -15,9 +15,10 @@
 namespace raycross {
 
 // `passes`: passes over the records (dispatch_order.h); `fetch`: the fetch unit's statistics
-// (dram); `cycles`: the run's.
+// (dram); `cycles`: the run's; `objects_per_prototype`: geometry.h.
 nlohmann::json memory_report(const Config& config, const Scene& scene, const RecordLayout& layout,
-                             std::uint64_t passes, const FetchStats& fetch, Cycles cycles);
+                             std::uint64_t passes, const FetchStats& fetch, Cycles cycles,
+                             const std::vector<std::uint64_t>& objects_per_prototype);
 
 // The memory's bounds (dram only): its bandwidth (bursts x burst / bandwidth) and its latency
 // (max_outstanding requests in flight, each taking latency plus its transfer).

@@ -32,7 +32,8 @@ struct ModelContext {
       : config(c),
         scene(s),
         lookups(s, rom),
-        plan(plan_elaboration(c, s, lookups)),
+        prototype_counts(objects_per_prototype(s)),
+        plan(plan_elaboration(c, s, lookups, &prototype_counts)),
         datapath(raycross::datapath(built(config, plan))),
         timing(config, plan),
         record(record_layout(config, plan)),
@@ -65,7 +66,8 @@ struct ModelContext {
 
   Config config;
   const Scene& scene;
-  RomLookups lookups;  // what the ROM returns for each object's angles
+  RomLookups lookups;                           // what the ROM returns for each object's angles
+  std::vector<std::uint64_t> prototype_counts;  // objects per prototype (geometry.h)
   ElaborationPlan plan;
   Datapath datapath;  // its stages' formats and the divider
   BlockTiming timing;

@@ -1,7 +1,12 @@
 // The limit of a run: every resource within 1% of the largest bound, and the lanes' imbalance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
 #include "architecture/bottleneck.h"
+#include "architecture/dispatch_order.h"
+#include "common/bench.h"
 
 namespace raycross {
 namespace {
@@ -36,6 +41,75 @@ TEST(LaneImbalance, BusiestLaneAgainstTheMean) {
   EXPECT_EQ(lane_imbalance({7, 7}).ratio, 1.0);
   EXPECT_EQ(lane_imbalance({0, 0}).ratio, 1.0);  // no work: nothing is unbalanced
   EXPECT_EQ(lane_imbalance({}).ratio, 1.0);
+}
+
+// The lane and group bounds, object by object as the bounds' comment says them: lane j's CR
+// work is the sum of its objects' intervals (object i goes to lane i mod kpr), a group's
+// slowest lane the largest latency among its objects.
+struct LaneAndGroupWork {
+  Cycles busiest_cr = 0, serial = 0;
+};
+LaneAndGroupWork work_object_by_object(const Config& c, const Scene& s, const BlockTiming& t) {
+  const std::uint64_t kpr = static_cast<std::uint64_t>(c.kpr), n = s.objects.size();
+  std::vector<Cycles> lane(kpr, 0);
+  LaneAndGroupWork w;
+  for (std::uint64_t g = 0; g * kpr < n; ++g) {
+    Cycles slowest = 0;
+    const std::uint64_t first = g * kpr, in_group = std::min(kpr, n - first);
+    for (std::uint64_t i = first; i < first + in_group; ++i) {
+      const auto f = static_cast<std::uint32_t>(s.prototypes[s.objects[i].prototype].faces.size());
+      lane[i % kpr] += t.cr_interval(f);
+      slowest = std::max(slowest, t.cr_latency(f));
+    }
+    w.serial += static_cast<Cycles>(c.cross.group_overhead) + t.mtr2_latency() + t.to_latency() +
+                slowest + in_group * t.cmp;
+  }
+  w.busiest_cr = *std::max_element(lane.begin(), lane.end());
+  return w;
+}
+
+// With one face count the bounds come from the objects' counts per prototype alone; with
+// several, from every object. Both against the object-by-object sums.
+TEST(ResourceBounds, LaneAndGroupWorkEqualTheObjectByObjectSums) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto pick = [&](int lo, int hi) {
+      return std::uniform_int_distribution<int>(lo, hi)(rng);
+    };
+    Config c = tb::timing_config();
+    c.kpr = pick(1, 9);
+    c.cross.groups_in_flight = pick(1, 3);
+    c.cross.group_overhead = pick(0, 2);
+    c.cr.timing = pick(0, 1) ? CrTiming::pipelined : CrTiming::sequential;
+    Scene s;
+    // Prototypes of 6, 6 and 9 faces: the first two alone have one face count between them.
+    for (std::size_t f : {6u, 6u, 9u}) s.prototypes.push_back(tb::padded_box(f));
+    const bool one_count = trial % 2 == 0;
+    const int objects = pick(1, 40);
+    for (int i = 0; i < objects; ++i) {
+      Object o;
+      o.prototype = static_cast<std::uint32_t>(pick(0, one_count ? 1 : 2));
+      o.position = {0, 0, 5.0 + i};
+      s.objects.push_back(o);
+    }
+    s.rays.push_back({{0, 0, 0}, {0, 0, 1}});
+    const BlockTiming t(c);
+    const LaneAndGroupWork want = work_object_by_object(c, s, t);
+    const auto bound = [](const std::vector<ResourceBound>& b, const std::string& name) {
+      for (const ResourceBound& r : b)
+        if (r.resource == name) return r.cycles;
+      ADD_FAILURE() << "no bound " << name;
+      return Cycles{0};
+    };
+    for (const auto& b :
+         {resource_bounds(c, s, t), resource_bounds(c, s, t, objects_per_prototype(s))}) {
+      EXPECT_EQ(bound(b, "lane CR"), want.busiest_cr) << trial;
+      EXPECT_EQ(bound(b, "group serialisation"),
+                static_cast<Cycles>(c.cross.d1_latency) +
+                    want.serial / static_cast<Cycles>(c.cross.groups_in_flight))
+          << trial;
+    }
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // FetchTimes (memory/dram_timing.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -12,7 +13,9 @@
 #include <string>
 
 #include "architecture/dispatch_order.h"
+#include "common/bench.h"
 #include "memory/dram_timing.h"
+#include "memory/memory_report.h"
 #include "memory/record_layout.h"
 
 namespace raycross {
@@ -258,6 +261,39 @@ TEST(DispatchOrder, ObjectStationaryVisitsEachGroupForEveryRayOfTheBatch) {
                               {2, 0, 1, true, false}, {2, 1, 1, true, true}};
   EXPECT_EQ(got, want);
   EXPECT_EQ(order.passes(), 2u);
+}
+
+// The report's record sizes come from the objects' counts per prototype: the same as summed
+// object by object, on owned records whose size grows with the faces.
+TEST(MemoryReport, RecordBytesAreTheObjectsOwnSummedObjectByObject) {
+  Config c = tb::timing_config();
+  c.memory.geometry = GeometryMode::owned;
+  Scene s;
+  for (std::size_t f : {4u, 9u, 17u}) s.prototypes.push_back(tb::padded_box(f));
+  std::mt19937 rng(5);
+  for (int i = 0; i < 57; ++i) {
+    Object o;
+    o.prototype = static_cast<std::uint32_t>(rng() % 3);
+    o.position = {0, 0, 3.0 + i};
+    s.objects.push_back(o);
+  }
+  s.rays.push_back({{0, 0, 0}, {0, 0, 1}});
+  s.rays.push_back({{0.1, 0, 0}, {0, 0, 1}});
+  const RecordLayout layout = record_layout(c, full_architecture(c));
+  std::uint64_t sum = 0, widest = 0;
+  for (const Object& o : s.objects) {
+    const std::uint64_t b = layout.bytes(s.prototypes[o.prototype].faces.size());
+    sum += b;
+    widest = std::max(widest, b);
+  }
+  ASSERT_NE(layout.bytes(4), layout.bytes(17));
+  const nlohmann::json j =
+      memory_report(c, s, layout, 2, FetchStats{}, 1000, objects_per_prototype(s));
+  EXPECT_EQ(j["bytes_per_pass"].get<std::uint64_t>(), sum);
+  EXPECT_EQ(j["bytes_read"].get<std::uint64_t>(), 2 * sum);  // ideal memory: once per pass
+  EXPECT_EQ(j["record_bytes_max"].get<std::uint64_t>(), widest);
+  EXPECT_DOUBLE_EQ(j["record_bytes"].get<double>(),
+                   static_cast<double>(sum) / static_cast<double>(s.objects.size()));
 }
 
 }  // namespace

@@ -71,6 +71,12 @@ class Engine {
  private:
   void advance_distributor();
   void advance_lane(std::size_t j);
+  template <std::size_t kBlocks>
+  void advance_chain(std::size_t j);
+  // Block kBlock of lane j, reading `in`, whose writer has written `arrived` items; true when
+  // it accepted any.
+  template <Block kBlock, bool kFirst, bool kLast>
+  bool advance_block(std::size_t j, LaneState& lane, FifoTimes& in, std::uint64_t arrived);
   void advance_comparator();
   void wake(std::size_t j) {
     if (!m_lanes[j].queued) {
@@ -78,18 +84,6 @@ class Engine {
       m_queue.push_back(j);
     }
   }
-  // Block s of a lane: the FIFO it reads, the FIFO it writes, its recurrences and statistics.
-  FifoTimes& input(LaneState& l, std::size_t s) { return s == 0 ? l.job : output(l, s - 1); }
-  FifoTimes& output(LaneState& l, std::size_t s) {
-    return m_chain[s] == Block::mtr2 ? l.matrix : m_chain[s] == Block::to ? l.local_ray : l.result;
-  }
-  StageTimes& stage(LaneState& l, std::size_t s) {
-    return m_chain[s] == Block::mtr2 ? l.mtr2 : m_chain[s] == Block::to ? l.to : l.cr;
-  }
-  BlockStats& stats(LaneState& l, std::size_t s) {
-    return m_chain[s] == Block::mtr2 ? l.m.mtr2 : m_chain[s] == Block::to ? l.m.to : l.m.cr;
-  }
-
   const ModelContext& m_ctx;
   const A& m_arith;
   const SharedCrossings m_shared;
@@ -162,6 +156,9 @@ Engine<A>::Engine(const ModelContext& ctx, const A& arith, SharedCrossings share
   if (plan.mtr2) m_chain.push_back(Block::mtr2);
   if (plan.to != ToForm::none) m_chain.push_back(Block::to);
   m_chain.push_back(Block::cr);
+  // TO is left out only with D = I, which leaves MTR2 out too (elaboration.h).
+  if (m_chain.size() == 2 && m_chain[0] != Block::to)
+    throw std::logic_error("fast engine: MTR2 without TO");
   m_mtr2_latency = m_t.mtr2_latency();
   m_mtr2_interval = m_c.mtr2.pipelined ? 1 : m_mtr2_latency;
   m_to_latency = m_t.to_latency();
@@ -334,77 +331,111 @@ void Engine<A>::advance_distributor() {
 
 template <class A>
 void Engine<A>::advance_lane(std::size_t j) {
+  // The chain's shape is known per run: each shape's steps are compiled with its blocks fixed.
+  switch (m_chain.size()) {
+    case 3: return advance_chain<3>(j);
+    case 2: return advance_chain<2>(j);
+    default: return advance_chain<1>(j);
+  }
+}
+
+template <class A>
+template <std::size_t kBlocks>
+void Engine<A>::advance_chain(std::size_t j) {
   LaneState& lane = m_lanes[j];
-  const std::size_t blocks = m_chain.size();
   // Forward along the lane; again only when a block's acceptance freed the room its
   // predecessor was waiting for.
   for (bool again = true; again;) {
     again = false;
-    for (std::size_t s = 0; s < blocks; ++s) {
-      StageTimes& st = stage(lane, s);
-      BlockStats& bs = stats(lane, s);
-      FifoTimes& in = input(lane, s);
-      FifoTimes& out = output(lane, s);
-      const Block b = m_chain[s];
-      const std::uint64_t arrived = s == 0 ? lane.dispatched : stage(lane, s - 1).done();
-      bool began = false;
-      for (bool moved = true; moved;) {
-        moved = false;
-        while (st.begun() < arrived && st.can_begin()) {
-          const std::uint64_t k = st.begun();
-          LaneItem& item = lane.item(k);
-          Cycles interval = 1;
-          if (b == Block::mtr2) {
-            // A held object's matrix is in the lane already: one cycle to read its register.
-            interval = item.held ? 1 : m_mtr2_interval;
-            item.latency = item.held ? 1 : m_mtr2_latency;
-            m_mtr2_objects += item.held ? 0 : 1;
-          } else if (b == Block::to) {
-            interval = m_to_interval;
-          } else {
-            interval = m_cr_times[item.prototype].interval;
-          }
-          const Cycles accepted = st.begin(item.at, interval, bs);
-          in.read(accepted);
-          if (s == 0 && m_distributor_waits_for == j) {
-            m_distributor_waits_for = kNone;
-            m_distributor_may_move = true;
-          }
-          if (b == Block::mtr2 && m_rom && !item.held) {
-            item.latency_known = false;
-            m_rom->request({accepted, j, k});
-          }
-          moved = began = true;
-        }
-        while (st.can_enter()) {
-          st.enter(bs);
-          moved = true;
-        }
-        while (st.can_finish() && out.space_known()) {
-          LaneItem& item = lane.item(st.done());
-          if (!item.latency_known) break;
-          const Cycles latency = b == Block::mtr2 ? item.latency
-                                 : b == Block::to ? m_to_latency
-                                                  : m_cr_times[item.prototype].latency;
-          const Cycles wait = b == Block::mtr2 ? item.wait : 0;
-          const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
-          out.wrote(p.wrote);
-          item.at = p.wrote;
-          if (s + 1 == blocks && m_comparator_waits_for == j) {
-            m_comparator_waits_for = kNone;
-            m_comparator_may_move = true;
-          }
-          moved = true;
-        }
-      }
-      if (began && s > 0 && stage(lane, s - 1).can_finish()) again = true;
+    if constexpr (kBlocks == 3) {
+      advance_block<Block::mtr2, true, false>(j, lane, lane.job, lane.dispatched);
+      if (advance_block<Block::to, false, false>(j, lane, lane.matrix, lane.mtr2.done()) &&
+          lane.mtr2.can_finish())
+        again = true;
+      if (advance_block<Block::cr, false, true>(j, lane, lane.local_ray, lane.to.done()) &&
+          lane.to.can_finish())
+        again = true;
+    } else if constexpr (kBlocks == 2) {
+      advance_block<Block::to, true, false>(j, lane, lane.job, lane.dispatched);
+      if (advance_block<Block::cr, false, true>(j, lane, lane.local_ray, lane.to.done()) &&
+          lane.to.can_finish())
+        again = true;
+    } else {
+      advance_block<Block::cr, true, true>(j, lane, lane.job, lane.dispatched);
     }
   }
 }
 
 template <class A>
+template <Block kBlock, bool kFirst, bool kLast>
+bool Engine<A>::advance_block(std::size_t j, LaneState& lane, FifoTimes& in,
+                              std::uint64_t arrived) {
+  StageTimes& st = kBlock == Block::mtr2 ? lane.mtr2 : kBlock == Block::to ? lane.to : lane.cr;
+  BlockStats& bs = kBlock == Block::mtr2 ? lane.m.mtr2
+                   : kBlock == Block::to ? lane.m.to
+                                         : lane.m.cr;
+  FifoTimes& out = kBlock == Block::mtr2 ? lane.matrix
+                   : kBlock == Block::to ? lane.local_ray
+                                         : lane.result;
+  bool began = false;
+  for (bool moved = true; moved;) {
+    moved = false;
+    while (st.begun() < arrived && st.can_begin()) {
+      const std::uint64_t k = st.begun();
+      LaneItem& item = lane.item(k);
+      Cycles interval = 1;
+      if constexpr (kBlock == Block::mtr2) {
+        // A held object's matrix is in the lane already: one cycle to read its register.
+        interval = item.held ? 1 : m_mtr2_interval;
+        item.latency = item.held ? 1 : m_mtr2_latency;
+        m_mtr2_objects += item.held ? 0 : 1;
+      } else if constexpr (kBlock == Block::to) {
+        interval = m_to_interval;
+      } else {
+        interval = m_cr_times[item.prototype].interval;
+      }
+      const Cycles accepted = st.begin(item.at, interval, bs);
+      in.read(accepted);
+      if (kFirst && m_distributor_waits_for == j) {
+        m_distributor_waits_for = kNone;
+        m_distributor_may_move = true;
+      }
+      if constexpr (kBlock == Block::mtr2) {
+        if (m_rom && !item.held) {
+          item.latency_known = false;
+          m_rom->request({accepted, j, k});
+        }
+      }
+      moved = began = true;
+    }
+    while (st.can_enter()) {
+      st.enter(bs);
+      moved = true;
+    }
+    while (st.can_finish() && out.space_known()) {
+      LaneItem& item = lane.item(st.done());
+      // Only MTR2 waits for a latency: the ROM's grant.
+      if constexpr (kBlock == Block::mtr2)
+        if (!item.latency_known) break;
+      const Cycles latency = kBlock == Block::mtr2 ? item.latency
+                             : kBlock == Block::to ? m_to_latency
+                                                   : m_cr_times[item.prototype].latency;
+      const Cycles wait = kBlock == Block::mtr2 ? item.wait : 0;
+      const StageTimes::Pass p = st.finish(latency, wait, out.space(), bs);
+      out.wrote(p.wrote);
+      item.at = p.wrote;
+      if (kLast && m_comparator_waits_for == j) {
+        m_comparator_waits_for = kNone;
+        m_comparator_may_move = true;
+      }
+      moved = true;
+    }
+  }
+  return began;
+}
+
+template <class A>
 void Engine<A>::advance_comparator() {
-  const std::size_t last = m_chain.size();
   while (!m_groups.empty()) {
     const GroupRecord gr = m_groups.front();
     const Ray& ray = m_scene.rays[gr.ray];
@@ -412,7 +443,7 @@ void Engine<A>::advance_comparator() {
     for (; m_cmp_j < gr.n; ++m_cmp_j) {
       const std::size_t j = static_cast<std::size_t>(m_cmp_j);
       LaneState& lane = m_lanes[j];
-      if (stage(lane, last - 1).done() <= lane.taken) {
+      if (lane.cr.done() <= lane.taken) {
         m_comparator_waits_for = j;
         return;
       }
@@ -441,7 +472,7 @@ void Engine<A>::advance_comparator() {
       }
       lane.items.pop_front();
       ++lane.taken;
-      if (stage(lane, last - 1).can_finish()) advance_lane(j);  // its CR waited for this room
+      if (lane.cr.can_finish()) advance_lane(j);  // its CR waited for this room
     }
     const std::uint64_t q = m_resolved_groups;
     Cycles resolved;

@@ -79,7 +79,8 @@ raycross_layer(import KERNEL_FREE
 raycross_layer(reference KERNEL_FREE
   SOURCES sc_models/reference/reference.cpp sc_models/reference/exact_reference.cpp
           sc_models/reference/dyadic.cpp sc_models/reference/exact_pair.cpp
-          sc_models/reference/exact_filter.cpp sc_models/reference/filter_faces.cpp
+          sc_models/reference/exact_filter.cpp sc_models/reference/bounding_faces.cpp
+          sc_models/reference/filter_faces.cpp
           sc_models/reference/error_metrics.cpp
   LINK raycross::input Boost::headers)
 # A camera run's pictures (PNG): shading, depth, objects, and the error against the exact one.

@@ -1,5 +1,7 @@
 #include "reference/exact_filter.h"
 
+#include "reference/bounding_faces.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -42,56 +44,6 @@ Bounds enclose(const Frac& t) {
 
 bool finite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 
-// A prototype's bounding faces (ExactFilter::rejects): for each of kBoundingDirections
-// directions spread over the sphere (a Fibonacci lattice), the face whose normal is nearest it,
-// the first on a tie. Any choice is sound; this one encloses the prototype about as tightly as
-// 24 planes can, at a fraction of a large prototype's faces (a small one's are all of them,
-// and testing them there still costs less than deciding the pair).
-constexpr std::size_t kBoundingDirections = 24;
-
-std::vector<std::size_t> bounding_faces(const std::vector<FilterFace>& faces) {
-  std::vector<std::array<double, 3>> unit(faces.size());
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    const double* const n = faces[f].n;
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    unit[f] = {n[0] / len, n[1] / len, n[2] / len};  // NaN for a zero normal: never chosen
-  }
-  std::vector<std::size_t> chosen;
-  for (std::size_t k = 0; k < kBoundingDirections; ++k) {
-    const double z = 1.0 - (2.0 * static_cast<double>(k) + 1.0) / kBoundingDirections;
-    const double r = std::sqrt(1.0 - z * z);
-    const double phi = 2.399963229728653 * static_cast<double>(k);  // the golden angle
-    const double dir[3] = {r * std::cos(phi), r * std::sin(phi), z};
-    double best = -kInf;
-    std::size_t best_face = 0;
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      const double c = unit[f][0] * dir[0] + unit[f][1] * dir[1] + unit[f][2] * dir[2];
-      if (c > best) {
-        best = c;
-        best_face = f;
-      }
-    }
-    if (best > -kInf) chosen.push_back(best_face);
-  }
-  std::sort(chosen.begin(), chosen.end());
-  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-  return chosen;
-}
-
-// A lower bound on the margin finish_crossing() gives an object with t_in >= a > b >= t_out,
-// both t's below 2^1000 in magnitude (so that every value it rounds is finite): the margin is
-// at least g = |t_out - t_in| / max(|t_in|, |t_out|, 1) as rounded there. Exactly, g(t_in,
-// t_out) >= min(g(a, b), 1). Where g(t_in, t_out) < 1, either its scale is 1 (then t_in, t_out
-// and so a and b lie in [-1, 1], and g is the gap, at least a - b = g(a, b)), or it is t_in > 1
-// with t_out > 0 (g = 1 - t_out / t_in >= 1 - b / max(a, 1) >= g(a, b)), or -t_out > 1 with
-// t_in < 0 (the mirror image). The roundings (of t_in, t_out, the gap, the quotient) lose less
-// than a factor 1 - 2^-50 while the quotient is above 2^-1000.
-double gap_margin_lo(double a, double b) {
-  const double g = next_down(next_down(a - b) / std::max({std::fabs(a), std::fabs(b), 1.0}));
-  const double m = std::min(g, 1.0);
-  return m < 0x1p-1000 ? 0.0 : next_down(m * (1.0 - 0x1p-48));
-}
-
 }  // namespace
 
 struct ExactFilter::RayState {
@@ -99,8 +51,7 @@ struct ExactFilter::RayState {
   std::optional<std::array<Dy, 6>> exact;  // origin and direction, converted on first use
   // Per face of the current object (scratch, reused across objects): its side, bounds on
   // its t when entering or leaving, the index of its exact t in Pair::face_ts or -1.
-  std::vector<FaceSide> side;
-  std::vector<double> lo, hi;
+  FaceBoundsScratch scratch;
   std::vector<int> exact_t;
 
   explicit RayState(const Ray& r) : ray(r) {}
@@ -154,7 +105,10 @@ FilterPrototype filter_prototype(const std::vector<FaceData>& faces) {
     add_face(p.arrays, f.n, f.d);
     p.faces.push_back(f);
   }
-  for (std::size_t f : bounding_faces(p.faces)) add_face(p.bounding, p.faces[f].n, p.faces[f].d);
+  std::vector<std::array<double, 3>> normals;
+  normals.reserve(p.faces.size());
+  for (const FilterFace& f : p.faces) normals.push_back({f.n[0], f.n[1], f.n[2]});
+  for (std::size_t f : bounding_faces(normals)) add_face(p.bounding, p.faces[f].n, p.faces[f].d);
   return p;
 }
 
@@ -210,46 +164,16 @@ void ExactFilter::frame_intervals(std::size_t object, const Ray& r, Interval o[3
   }
 }
 
-// The object's bounding faces prove that the ray neither crosses it nor starts inside it:
-// t_in is at least the t of every entering face and t_out at most that of every leaving one,
-// so t_in > t_out when some bounding entering face's t exceeds some leaving one's, and t_out
-// < 0 when a leaving one's t is negative. Faces whose bounds leave their side or t open are
-// left out: fewer faces prove less, never something false. `margin_lo`: a lower bound on the
-// object's margin where its t's are below 2^1000 (t_bounded()), 0 when none is known.
+// bounding_faces.h, on the object's prototype.
 bool ExactFilter::rejects(std::size_t object, const FrameBounds& b, RayState& ray,
                           double& margin_lo) const {
-  const FaceArrays& fa = m_prototypes.filter[m_exact_objects[object].prototype].bounding;
-  const std::size_t n = fa.nx.size();
-  if (n == 0 || !fa.in_range || !b.bo.in_range || !b.bv.in_range) return false;
-  ray.side.resize(n);
-  ray.lo.resize(n);
-  ray.hi.resize(n);
-  const FaceSide* const side = ray.side.data();
-  const double* const lo = ray.lo.data();
-  const double* const hi = ray.hi.data();
-  fast_face_bounds(n, fa, b.bo, b.bv, ray.lo.data(), ray.hi.data(), ray.side.data());
-  double in_lo = -kInf, out_hi = kInf;
-  for (std::size_t f = 0; f < n; ++f) {
-    if (side[f] == kEntering) in_lo = std::max(in_lo, lo[f]);
-    if (side[f] == kLeaving) out_hi = std::min(out_hi, hi[f]);
-  }
-  if (in_lo > out_hi) {
-    margin_lo = gap_margin_lo(in_lo, out_hi);
-    return true;
-  }
-  margin_lo = 0.0;
-  return out_hi < 0.0;
+  return bounding_faces_reject(m_prototypes.filter[m_exact_objects[object].prototype].bounding,
+                               b.bo, b.bv, ray.scratch, margin_lo);
 }
 
-// Every face's |t| is below 2^1000: |dev| <= sum |n_k| max |o_k| + |d| and |div| exceeds that
-// times 2^-1000. finish_crossing()'s t_in, t_out and gap are then finite and its margin a
-// number, as gap_margin_lo() needs.
 bool ExactFilter::t_bounded(std::size_t object, const FrameBounds& b) const {
-  const FaceArrays& fa = m_prototypes.filter[m_exact_objects[object].prototype].arrays;
-  if (!fa.in_range || !b.bv.in_range) return false;
-  const double dev_max = next_up(next_up(fa.n1_max * b.o_max) + fa.d_max);
-  if (!std::isfinite(dev_max)) return false;
-  return fast_all_div_above(fa.nx.size(), fa, b.bv, next_up(std::ldexp(dev_max, -1000)));
+  return every_t_below_2_1000(m_prototypes.filter[m_exact_objects[object].prototype].arrays, b.bv,
+                              b.o_max);
 }
 
 const ExactFrame& ExactFilter::frame(Pair& pair, RayState& ray) const {
@@ -299,13 +223,11 @@ void ExactFilter::decide_faces(Pair& pair, const FrameBounds& b, RayState& ray) 
   const std::vector<FaceData>& exact_faces = m_prototypes.exact[obj.prototype];
   const std::size_t n = faces.size();
   FaceScan& s = pair.scan;
-  ray.side.resize(n);
-  ray.lo.resize(n);
-  ray.hi.resize(n);
+  ray.scratch.resize(n);
   ray.exact_t.assign(n, -1);
-  FaceSide* const side = ray.side.data();
-  double* const lo = ray.lo.data();
-  double* const hi = ray.hi.data();
+  FaceSide* const side = ray.scratch.side.data();
+  double* const lo = ray.scratch.lo.data();
+  double* const hi = ray.scratch.hi.data();
   const BallVector &bo = b.bo, &bv = b.bv;
   const FaceArrays& fa = proto.arrays;
   const bool fast = bo.in_range && bv.in_range && fa.in_range;

@@ -8,9 +8,9 @@
 // intervals could hold the ray's margin. The results equal the unfiltered evaluation's bit for
 // bit.
 //
-// trace() first asks each pair a cheaper question: a few of the prototype's faces (up to 24,
-// all of a small prototype's) bound it on all sides, and since t_in is at least any
-// entering face's t and t_out at most any leaving face's, two of them can prove that the ray
+// trace() first asks each pair a cheaper question (bounding_faces.h): a few of the prototype's
+// faces (up to 24, all of a small prototype's) bound it on all sides, and since t_in is at least
+// any entering face's t and t_out at most any leaving face's, two of them can prove that the ray
 // neither crosses the object nor starts inside it (rejects()). Such a pair counts for nothing
 // in a hit ray (its hits, inside count, nearest object and margin come from crossed objects
 // only); a missed ray's margin is the smallest over all objects, so a rejected object still

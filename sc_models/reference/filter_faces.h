@@ -113,6 +113,17 @@ void reserve_faces(FaceArrays& a, std::size_t faces);
 void fast_face_bounds(std::size_t n, const FaceArrays& fa, const BallVector& bo,
                       const BallVector& bv, double* lo, double* hi, FaceSide* side);
 
+// fast_face_bounds()'s outputs for one object's faces: scratch that a ray reuses across objects.
+struct FaceBoundsScratch {
+  std::vector<FaceSide> side;
+  std::vector<double> lo, hi;
+  void resize(std::size_t n) {
+    side.resize(n);
+    lo.resize(n);
+    hi.resize(n);
+  }
+};
+
 // Whether |div_f| > floor for every face f < n, div_f the exact n_f . v for v within bv: the
 // per-face bound of fast_face_bounds() on div, taken at its largest over the faces.
 bool fast_all_div_above(std::size_t n, const FaceArrays& fa, const BallVector& bv, double floor);

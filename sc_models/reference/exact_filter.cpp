@@ -120,10 +120,7 @@ ExactFilter::ExactFilter(const std::vector<ObjectData>& objects, const ExactProt
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
         f.d[r][c] = enclose(obj.d[r][c]);
-        const double lo = f.d[r][c].lower(), hi = f.d[r][c].upper();
-        f.ball.m[r][c] = lo == hi ? lo : lo + (hi - lo) / 2;
-        f.ball.r[r][c] =
-            lo == hi ? 0.0 : next_up(std::max(hi - f.ball.m[r][c], f.ball.m[r][c] - lo));
+        midpoint_radius(f.d[r][c], f.ball.m[r][c], f.ball.r[r][c]);
       }
     for (int k = 0; k < 3; ++k) f.p[k] = to_double(obj.p[k]);  // exact: scene doubles
     m_objects.push_back(f);

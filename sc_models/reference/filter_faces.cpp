@@ -13,8 +13,8 @@ void reserve_faces(FaceArrays& a, std::size_t faces) {
 
 void add_face(FaceArrays& a, const double n[3], const Interval& d) {
   const double lo = d.lower(), hi = d.upper();
-  const double c = lo == hi ? lo : lo + (hi - lo) / 2;
-  const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+  double c, r;
+  midpoint_radius(d, c, r);
   a.in_range = a.in_range && in_ball_range(c) && r <= kBallRangeHi && std::isfinite(lo) &&
                std::isfinite(hi) && in_ball_range(n[0]) && in_ball_range(n[1]) &&
                in_ball_range(n[2]);

@@ -43,13 +43,20 @@ struct BallVector {
   bool in_range = true;
 };
 
+// An interval's midpoint c and a radius r rounded up: the interval lies within r of c.
+inline void midpoint_radius(const Interval& x, double& c, double& r) {
+  const double lo = x.lower(), hi = x.upper();
+  c = lo == hi ? lo : lo + (hi - lo) / 2;  // within [lo, hi]: no overflow
+  r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+}
+
 // From intervals: the midpoint and a radius rounded up.
 inline BallVector ball_vector(const Interval v[3]) {
   BallVector b;
   for (int k = 0; k < 3; ++k) {
     const double lo = v[k].lower(), hi = v[k].upper();
-    const double c = lo == hi ? lo : lo + (hi - lo) / 2;  // within [lo, hi]: no overflow
-    const double r = lo == hi ? 0.0 : next_up(std::max(hi - c, c - lo));
+    double c, r;
+    midpoint_radius(v[k], c, r);
     b.c[k] = c;
     b.a[k] = std::fabs(c) * kBallGamma + r;
     b.in_range = b.in_range && in_ball_range(c) && r <= kBallRangeHi && std::isfinite(lo) &&

@@ -50,11 +50,9 @@ const char* const kArchitectureOnly[] = {"/kpr",
                                          "/error",
                                          "/divider/bits_per_cycle"};
 
-}  // namespace
-
-fs::path reference_cache_file(const fs::path& dir, const Config& config,
-                              const std::string& scene_path,
-                              const std::vector<std::string>& scene_overrides) {
+// The hash of everything the shared results depend on (reference_cache.h).
+std::string shared_results_hash(const Config& config, const std::string& scene_path,
+                                const std::vector<std::string>& scene_overrides) {
   json j = config_to_json(config);
   for (const char* path : kArchitectureOnly) {
     const json::json_pointer p(path);
@@ -64,7 +62,21 @@ fs::path reference_cache_file(const fs::path& dir, const Config& config,
               {"scene", scene_path},
               {"scene_overrides", scene_overrides},
               {"datapath", j}};
-  return dir / ("reference-" + sweep_detail::hash_hex(key.dump()) + ".json");
+  return sweep_detail::hash_hex(key.dump());
+}
+
+}  // namespace
+
+fs::path reference_cache_file(const fs::path& dir, const Config& config,
+                              const std::string& scene_path,
+                              const std::vector<std::string>& scene_overrides) {
+  return dir / ("reference-" + shared_results_hash(config, scene_path, scene_overrides) + ".json");
+}
+
+fs::path crossing_cache_file(const fs::path& dir, const Config& config,
+                             const std::string& scene_path,
+                             const std::vector<std::string>& scene_overrides) {
+  return dir / ("crossings-" + shared_results_hash(config, scene_path, scene_overrides) + ".bin");
 }
 
 std::optional<std::vector<NearestHit>> read_reference_cache(const fs::path& file,
@@ -97,7 +109,7 @@ std::optional<std::vector<NearestHit>> read_reference_cache(const fs::path& file
 void write_reference_cache(const fs::path& file, const std::vector<NearestHit>& results) {
   json j = json::array();
   for (const NearestHit& h : results) j.push_back({h.hit, h.object, h.face, h.t, h.hits, h.inside});
-  write_atomically(file, j.dump() + "\n");
+  write_atomically(file, j.dump() + "\n", true);  // points of a sweep may write it at once
 }
 
 namespace {
@@ -105,14 +117,6 @@ namespace {
 constexpr char kCrossingMagic[8] = {'r', 'a', 'y', 'x', 'c', 'r', 's', '1'};
 constexpr std::size_t kCrossingHeader = 16;
 }  // namespace
-
-fs::path crossing_cache_file(const fs::path& reference_file) {
-  std::string name = reference_file.filename().string();
-  const std::string prefix = "reference-", suffix = ".json";
-  name = "crossings-" + name.substr(prefix.size(), name.size() - prefix.size() - suffix.size()) +
-         ".bin";
-  return reference_file.parent_path() / name;
-}
 
 std::unique_ptr<MappedCrossings> MappedCrossings::open(const fs::path& file, std::uint64_t pairs) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
@@ -141,23 +145,16 @@ const CrossingRecord* MappedCrossings::records() const {
 }
 
 void write_crossing_cache(const fs::path& file, const std::vector<CrossingRecord>& records) {
-  fs::path tmp = file;
-  tmp += "." + std::to_string(getpid()) + ".partial";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    const std::uint64_t count = records.size();
-    os.write(kCrossingMagic, sizeof kCrossingMagic);
-    os.write(reinterpret_cast<const char*>(&count), sizeof count);
-    os.write(reinterpret_cast<const char*>(records.data()),
-             static_cast<std::streamsize>(records.size() * sizeof(CrossingRecord)));
-    os.close();
-    if (!os) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
-  }
-  fs::rename(tmp, file);
+  PendingFile pending(file, true);
+  std::ofstream os(pending.temporary(), std::ios::binary | std::ios::trunc);
+  const std::uint64_t count = records.size();
+  os.write(kCrossingMagic, sizeof kCrossingMagic);
+  os.write(reinterpret_cast<const char*>(&count), sizeof count);
+  os.write(reinterpret_cast<const char*>(records.data()),
+           static_cast<std::streamsize>(records.size() * sizeof(CrossingRecord)));
+  os.close();
+  if (!os) throw std::runtime_error("cannot write " + pending.temporary().string());
+  pending.publish();
 }
 
 }  // namespace raycross

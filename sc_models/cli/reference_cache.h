@@ -33,7 +33,9 @@ void write_reference_cache(const std::filesystem::path& file,
 
 // The same points' datapath crossings (fast_engine.h), beside their reference results and under
 // the same hash: `crossings-<hash>.bin`, a header and one 16-byte record per ray and object.
-std::filesystem::path crossing_cache_file(const std::filesystem::path& reference_file);
+std::filesystem::path crossing_cache_file(const std::filesystem::path& dir, const Config& config,
+                                          const std::string& scene_path,
+                                          const std::vector<std::string>& scene_overrides);
 
 // A crossing file mapped into memory, read-only.
 class MappedCrossings {
@@ -52,8 +54,8 @@ class MappedCrossings {
   std::size_t m_bytes;
 };
 
-// Stores them atomically, under a temporary name of this process's own: two points of a sweep
-// may write the same file at once.
+// Stores them atomically, under a temporary name of this process's own (atomic_file.h): two
+// points of a sweep may write the same file at once.
 void write_crossing_cache(const std::filesystem::path& file,
                           const std::vector<CrossingRecord>& records);
 

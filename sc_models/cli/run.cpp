@@ -186,8 +186,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     std::optional<fs::path> crossings_file;
     const std::uint64_t pairs = stored.rays.size() * stored.objects.size();
     if (fast && !o.reference_cache_dir.empty() && pairs > 0 && pairs <= kMaxSharedCrossings) {
-      crossings_file = crossing_cache_file(
-          reference_cache_file(o.reference_cache_dir, ctx.config, o.scene_path, o.scene_overrides));
+      crossings_file =
+          crossing_cache_file(o.reference_cache_dir, ctx.config, o.scene_path, o.scene_overrides);
       shared_crossings = MappedCrossings::open(*crossings_file, pairs);
       if (shared_crossings && !crossings_agree_on_sample(ctx, shared_crossings->records())) {
         err << "warning: " << crossings_file->string()

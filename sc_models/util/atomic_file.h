@@ -2,6 +2,8 @@
 // and renamed into place, so a failed or killed writer never leaves a half-written file.
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -12,7 +14,11 @@ namespace raycross {
 
 class PendingFile {
  public:
-  explicit PendingFile(std::filesystem::path path) : m_path(std::move(path)), m_tmp(m_path) {
+  // `per_process`: the temporary name carries the process id, for a file that several processes
+  // may write at once (a sweep's shared results): each writes its own, and each rename is whole.
+  explicit PendingFile(std::filesystem::path path, bool per_process = false)
+      : m_path(std::move(path)), m_tmp(m_path) {
+    if (per_process) m_tmp += "." + std::to_string(getpid());
     m_tmp += ".partial";
   }
   ~PendingFile() {
@@ -42,8 +48,9 @@ class PendingFile {
 };
 
 // write + publish in one step.
-inline void write_atomically(const std::filesystem::path& path, const std::string& content) {
-  PendingFile file(path);
+inline void write_atomically(const std::filesystem::path& path, const std::string& content,
+                             bool per_process = false) {
+  PendingFile file(path, per_process);
   file.write(content);
   file.publish();
 }

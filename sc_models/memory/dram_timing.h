@@ -98,6 +98,19 @@ class RecordStream {
 // chosen once (one channel or several, a buffer that binds or not, traced or not), so that its
 // state fits in registers; the rings are powers of two indexed by the burst's number, and start
 // at cycle 0, so that a burst too early to wait on anything reads a slot no burst has written.
+//
+// Steady state. Left to itself (the buffer not binding), the fetch unit and the memory are a
+// recurrence whose state is the next issue cycle, the last max_outstanding completions, each
+// channel's free time and the latest completion; it does not change if every time in it moves
+// by the same whole number of cycles. So once that state, P requests on, is the state of P
+// requests before moved by D cycles, every later request's times are those of the request P
+// before plus D. The unit records one period's times (P a multiple of the channels and of
+// max_outstanding), compares the states at its two ends, and while they match it answers a
+// record from the table, in a few operations whatever the record's bursts, as long as every
+// buffer slot its bursts wait on was freed no later than its first burst would issue anyway.
+// Otherwise, and at a pass's end when the channels' order starts again, it rebuilds the state
+// from the table and steps burst by burst. The memory trace, which needs every request, always
+// steps.
 class FetchTimes {
  public:
   // `trace` (may be null) gets every request.
@@ -110,11 +123,14 @@ class FetchTimes {
   // Record k of pass `pass` was handed to its lane in `cycle`.
   void dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle);
   FetchStats stats;
+  // Requests answered from the steady state's table rather than stepped (for tests).
+  std::uint64_t steady_requests() const { return m_steady_requests; }
 
  private:
   void issue_through(std::uint64_t last);  // every request up to burst `last`
-  // Requests m_issued up to `end` (exclusive), all in the pass of m_issued.
-  template <bool kTraced, bool kBufferBinds, bool kOneChannel>
+  // Requests m_issued up to `end` (exclusive), all in the pass of m_issued; kRecord also keeps
+  // each request's times in the period's table.
+  template <bool kTraced, bool kBufferBinds, bool kOneChannel, bool kRecord>
   void issue_stretch(std::uint64_t end);
   using Stretch = void (FetchTimes::*)(std::uint64_t);
   // A ring of at least `slots` cycles, indexed by a burst's number.
@@ -124,12 +140,20 @@ class FetchTimes {
     std::vector<Cycles> cycles;
     std::uint64_t mask;
   };
+  // The steady state's steps: start recording a period at m_issued; at its end, compare; answer
+  // bursts up to `last` from the table if that is exact; rebuild the stepped state at m_issued.
+  void start_period();
+  void finish_period();
+  bool steady_through(std::uint64_t last);
+  void leave_steady_state();
+  void retry_later();
   const RecordStream& m_stream;
   MemoryTrace* m_trace;
   DramTiming m_dram;
   std::uint64_t m_outstanding, m_buffer_bursts;
   bool m_buffer_binds;         // false when the buffer holds every burst of the run
   Stretch m_stretch;           // the loop's variant for this memory and run
+  Stretch m_record_stretch;    // the same, keeping the period's table
   std::uint64_t m_issued = 0;  // requests issued so far (global burst index)
   Cycles m_next_issue = 0;     // the earliest cycle of the next request
   Ring m_complete;             // when each of the last max_outstanding requests returned
@@ -138,6 +162,29 @@ class FetchTimes {
   // Where request m_issued falls in its pass and on the memory's channels.
   std::uint64_t m_burst_in_pass = 0;
   std::size_t m_channel = 0;
+
+  // The steady state.
+  enum class Mode { stepping, recording, steady };
+  Mode m_mode = Mode::stepping;
+  std::uint64_t m_period = 0;         // P; 0: never looked for (traced, or P would be too long)
+  bool m_pass_end_restarts_channels;  // the channels' order, at a pass's end, is not the next
+  std::uint64_t m_next_try;           // the request at which to record a period next
+  std::uint64_t m_try_gap;            // how far after a failed try: doubles each time
+  std::uint64_t m_steady_requests = 0;
+  Cycles m_last_dispatch = 0;
+  bool m_dispatch_in_order = true;  // dispatch cycles never went back: the buffer check's basis
+  // The period recorded from request m_start: the state before it, and each request's issue
+  // cycle, completion, channel free time (in units) after it, and latest completion so far.
+  std::uint64_t m_start = 0, m_steady_end = 0;
+  std::vector<Cycles> m_start_done, m_start_free;
+  Cycles m_start_next_issue = 0, m_start_done_max = 0;
+  std::size_t m_start_channel = 0;
+  bool m_buffer_bound = false;  // the buffer held a request back inside the recorded period
+  std::vector<Cycles> m_at, m_done, m_free, m_done_upto;
+  Cycles m_shift = 0;  // D
+  // The period that holds the request asked for last, for the steady state's answers.
+  std::uint64_t m_cursor = 0;
+  Cycles m_cursor_shift = 0;
 };
 
 }  // namespace raycross

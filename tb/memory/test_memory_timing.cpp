@@ -217,6 +217,71 @@ TEST(FetchTimes, EveryVariantFollowsTheRulesBurstForBurst) {
   }
 }
 
+// Long runs on the presets' memories and on odd ones, the distributor now keeping up and now
+// falling behind (so that the buffer binds): the steady state's answers must be the rules'
+// answers, record for record, and it must answer most requests of the memory-bound stretches.
+TEST(FetchTimes, TheSteadyStateAnswersWhatTheRulesGive) {
+  struct Memory {
+    double bandwidth;
+    int latency, channels, outstanding;
+  };
+  const std::array<Memory, 6> memories{{
+      {25.6, 100, 1, 64},   // DDR4-3200 at 1 GHz: the channel binds
+      {448.0, 100, 8, 64},  // GDDR6: the requests in flight bind
+      {460.8, 40, 8, 16},
+      {7.3, 7, 3, 5},
+      {64.0, 0, 1, 1},
+      {25.6, 100, 2, 64},
+  }};
+  std::mt19937_64 rng(11);
+  std::uint64_t steady = 0, requests = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Memory& mem = memories[static_cast<std::size_t>(trial / 2) % memories.size()];
+    const std::uint64_t burst = 64, records = 500 + rng() % 3000, passes = 1 + rng() % 3;
+    std::vector<std::uint64_t> offsets{0};
+    const std::uint64_t widest = 40 + rng() % 1300;
+    for (std::uint64_t k = 0; k < records; ++k)
+      offsets.push_back(offsets.back() + (rng() % 4 == 0 ? widest : 1 + rng() % widest));
+    const bool uniform = trial % 3 == 0;
+    const RecordStream stream =
+        uniform ? RecordStream(records, widest, burst) : RecordStream(offsets, burst);
+    std::uint64_t spans = 0;
+    for (std::uint64_t k = 0; k < records; ++k)
+      spans = std::max(spans, stream.last_burst(k) - stream.first_burst(k) + 1);
+    // A buffer that binds even while the lanes keep up, or one that binds only when they fall
+    // behind.
+    const bool roomy = trial % 2 != 0;
+    const std::uint64_t buffer = spans + (roomy ? 128 + rng() % 300 : 1 + rng() % 40);
+    const MemoryConfig m = memory(mem.bandwidth, mem.latency, static_cast<int>(burst), mem.channels,
+                                  mem.outstanding, static_cast<int>(buffer * burst));
+    FetchTimes fetch(m, stream, passes);
+    FetchRules rules(m, stream, passes);
+    Cycles distributor = 0;
+    int slow = 0;  // records left in a stretch where the lanes fall behind
+    for (std::uint64_t pass = 0; pass < passes; ++pass) {
+      for (std::uint64_t k = 0; k < records; ++k) {
+        const Cycles in_buffer = rules.available(pass, k);
+        ASSERT_EQ(fetch.available(pass, k), in_buffer)
+            << "trial " << trial << " pass " << pass << " record " << k;
+        if (slow == 0 && rng() % 500 == 0) slow = 1 + static_cast<int>(rng() % 200);
+        distributor = std::max(distributor + 1, in_buffer) + (slow > 0 ? 20 + rng() % 60 : 0);
+        if (slow > 0) --slow;
+        fetch.dispatched(pass, k, distributor);
+        rules.dispatched(pass, k, distributor);
+      }
+    }
+    ASSERT_EQ(fetch.stats.requests, rules.requests()) << trial;
+    ASSERT_EQ(fetch.stats.last_response, rules.available(passes - 1, records - 1)) << trial;
+    // The 7.3 bytes a cycle of memory 3 do not come round to whole cycles in a period.
+    if (roomy && mem.bandwidth != 7.3) {
+      steady += fetch.steady_requests();
+      requests += fetch.stats.requests;
+    }
+  }
+  EXPECT_GT(steady, requests * 6 / 10);  // and not all: the slow stretches are stepped
+  EXPECT_LT(steady, requests);
+}
+
 TEST(FetchTimes, ARecordAskedForOutOfOrderIsALogicError) {
   const RecordStream s({0, 64, 128, 192, 256}, 64);
   FetchTimes f(memory(64.0, 10, 64), s, 1);

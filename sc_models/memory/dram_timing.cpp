@@ -281,23 +281,14 @@ void FetchTimes::leave_steady_state() {
   m_next_try = g + m_try_gap;
 }
 
-Cycles FetchTimes::available(std::uint64_t pass, std::uint64_t k) {
-  const std::uint64_t last = pass * m_stream.bursts_per_pass() + m_stream.last_burst(k);
-  if (m_issued <= last) {
-    while (m_issued <= last) {
-      if (m_mode == Mode::steady) {
-        if (steady_through(last)) break;
-        leave_steady_state();
-      }
-      issue_through(last);  // returns early if the steady state starts
+void FetchTimes::issue_for(std::uint64_t last) {
+  while (m_issued <= last) {
+    if (m_mode == Mode::steady) {
+      if (steady_through(last)) break;
+      leave_steady_state();
     }
-  } else if (last + 1 != m_issued) {
-    // Only the latest completion is kept: an earlier record's is gone.
-    throw std::logic_error("fetch unit: records asked for out of dispatch order");
+    issue_through(last);  // returns early if the steady state starts
   }
-  ++stats.records;
-  // Records leave in order, so a record is in once every request up to its last burst is back.
-  return m_done_max;
 }
 
 void FetchTimes::dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle) {

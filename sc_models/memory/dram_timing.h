@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "architecture/timing.h"
@@ -119,7 +120,20 @@ class FetchTimes {
   // The cycle record k of pass `pass` is in the buffer (issuing what it needs first). Records
   // are asked for in dispatch order, pass after pass: that is what lets the unit keep only the
   // latest completion, not one per burst.
-  Cycles available(std::uint64_t pass, std::uint64_t k);
+  // Inline for the usual case of a record whose bursts are all issued (instanced records are
+  // less than a burst): it costs one comparison more than ideal memory.
+  Cycles available(std::uint64_t pass, std::uint64_t k) {
+    const std::uint64_t last = pass * m_stream.bursts_per_pass() + m_stream.last_burst(k);
+    if (m_issued <= last) {
+      issue_for(last);
+    } else if (last + 1 != m_issued) {
+      // Only the latest completion is kept: an earlier record's is gone.
+      throw std::logic_error("fetch unit: records asked for out of dispatch order");
+    }
+    ++stats.records;
+    // Records leave in order: a record is in once every request up to its last burst is back.
+    return m_done_max;
+  }
   // Record k of pass `pass` was handed to its lane in `cycle`.
   void dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle);
   FetchStats stats;
@@ -127,7 +141,8 @@ class FetchTimes {
   std::uint64_t steady_requests() const { return m_steady_requests; }
 
  private:
-  void issue_through(std::uint64_t last);  // every request up to burst `last`
+  void issue_for(std::uint64_t last);      // every request up to burst `last`, in either mode
+  void issue_through(std::uint64_t last);  // the same, stepping
   // Requests m_issued up to `end` (exclusive), all in the pass of m_issued; kRecord also keeps
   // each request's times in the period's table.
   template <bool kTraced, bool kBufferBinds, bool kOneChannel, bool kRecord>

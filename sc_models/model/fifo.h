@@ -23,6 +23,8 @@
 
 #include <systemc>
 
+#include "model/systemc.h"
+
 namespace raycross {
 
 template <class T>
@@ -47,7 +49,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // Needs room (num_free() > 0); `at` is now or later, and no earlier than the items posted
   // before it.
   virtual void post(const T& value, const sc_core::sc_time& at) {
-    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    const std::uint64_t now = kernel_ticks();
     if (at.value() <= now) return put(value);
     if (m_count == m_items.size()) throw std::logic_error("Fifo::post: no room");
     if (m_posted > 0 && at.value() < m_readable_at[slot(m_count - 1)])
@@ -88,7 +90,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // Items readable now: all but the posted ones whose time has not come.
   std::size_t readable() const {
     if (m_posted == 0) return m_count;
-    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    const std::uint64_t now = kernel_ticks();
     std::size_t n = m_count - m_posted;
     while (n < m_count && m_readable_at[slot(n)] <= now) ++n;
     return n;
@@ -112,7 +114,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // Posted items whose time has come are ordinary items. The event holds one notification, for
   // the oldest posted item: once that one is no longer posted, it is set for the next.
   void settle_posted(bool oldest_gone = false) {
-    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    const std::uint64_t now = kernel_ticks();
     while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) {
       --m_posted;
       oldest_gone = true;

@@ -14,6 +14,8 @@
 
 #include <systemc>
 
+#include "model/systemc.h"
+
 #include "architecture/elaboration.h"
 #include "architecture/timing.h"
 #include "input/config.h"
@@ -78,7 +80,7 @@ struct ModelContext {
   MemoryTrace* memory_trace = nullptr;  // --memory-trace: every memory request
   std::vector<bool> traced_lanes;       // per lane: is it in the VCD
 
-  Cycles now() const { return sc_core::sc_time_stamp().value() / period.value(); }
+  Cycles now() const { return kernel_ticks() / period.value(); }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
   sc_core::sc_time cycles(Cycles n) const {
     return sc_core::sc_time::from_value(n * period.value());
@@ -87,13 +89,13 @@ struct ModelContext {
   // inside a cycle (by the ROM's arbitration, half a cycle in) is back on the cycle grid after
   // its next wait.
   sc_core::sc_time until(Cycles n) const {
-    const std::uint64_t at = sc_core::sc_time_stamp().value();  // read once: a library call
+    const std::uint64_t at = kernel_ticks();
     const std::uint64_t target = (at / period.value() + n) * period.value();
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
   // From now to the start of cycle `cycle`; zero once it has begun.
   sc_core::sc_time until_cycle(Cycles cycle) const {
-    const std::uint64_t at = sc_core::sc_time_stamp().value();
+    const std::uint64_t at = kernel_ticks();
     const std::uint64_t target = cycle * period.value();
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }

@@ -18,6 +18,8 @@
 
 #include <systemc>
 
+#include "model/systemc.h"
+
 #include "model/fifo.h"
 #include "model/tracing.h"
 
@@ -67,7 +69,7 @@ class StatFifo : public Fifo<T> {
   void trace_fill(Tracer& tracer) { tracer.add(m_fill, this->name() + std::string(".fill")); }
 
  private:
-  static std::uint64_t now() { return sc_core::sc_time_stamp().value(); }
+  static std::uint64_t now() { return kernel_ticks(); }
   void pushed(std::uint64_t at) {
     if (m_posted_count > 0) release_posted(at);
     count_write(at);

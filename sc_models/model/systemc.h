@@ -4,6 +4,8 @@
 // SC_HAS_PROCESS or SC_CTOR; RAYCROSS_METHOD does the same for a method process.
 #pragma once
 
+#include <cstdint>
+
 #include <systemc>
 
 #if SC_VERSION_MAJOR >= 3
@@ -15,3 +17,13 @@
 #define RAYCROSS_METHOD(module_type, method) \
   declare_method_process(method##_handle, #method, module_type, method)
 #endif
+
+namespace raycross {
+
+// The kernel's time in ticks. sc_time_stamp() is a library call, and a block asks for the time
+// several times per object; the simulation context's own accessor is inline.
+inline std::uint64_t kernel_ticks() {
+  return sc_core::sc_get_curr_simcontext()->time_stamp().value();
+}
+
+}  // namespace raycross

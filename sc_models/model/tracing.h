@@ -28,6 +28,8 @@
 
 #include <systemc>
 
+#include "model/systemc.h"
+
 #include "util/atomic_file.h"
 
 namespace raycross {
@@ -106,7 +108,7 @@ class Tracer {
 
   // Called before a traced value changes, at the current kernel time.
   void changing(std::size_t index) {
-    const std::uint64_t cycle = sc_core::sc_time_stamp().value() / m_cycle_ticks;
+    const std::uint64_t cycle = kernel_ticks() / m_cycle_ticks;
     if (cycle != m_open) advance(cycle);
     if (!m_dirty_flag[index]) {
       m_dirty_flag[index] = 1;

@@ -46,7 +46,7 @@ void Rom::ask(RomRequest& request) {
     request.granted = true;
     return;
   }
-  const std::uint64_t at = sc_core::sc_time_stamp().value();
+  const std::uint64_t at = kernel_ticks();
   // Requests of an earlier time are all in: they are granted before this cycle's.
   if (!m_pending.empty() && m_pending_at < at) arbitrate();
   if (m_pending.empty()) {
@@ -62,7 +62,7 @@ void Rom::half_cycle_method() {
 
 Cycles Rom::granted(RomRequest& request) {
   if (!request.granted) {
-    if (sc_core::sc_time_stamp().value() == m_pending_at)
+    if (kernel_ticks() == m_pending_at)
       throw std::logic_error("Rom::granted: called in the cycle of the request");
     arbitrate();
   }

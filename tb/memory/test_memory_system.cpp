@@ -91,6 +91,46 @@ TEST(MemorySystem, ThreadsAndFastEngineAgreeCycleForCycleAndResultsNeverChange) 
   }
 }
 
+// Memory-bound runs long enough for the fast engine's fetch unit to answer from its steady
+// state (memory/dram_timing.h), on the presets' memories, one ray and several, with lanes fast
+// enough that the buffer binds now and then: still the threads' cycles and statistics.
+TEST(MemorySystem, TheFetchUnitsSteadyStateKeepsTheEnginesCycleForCycle) {
+  TempDir tmp;
+  for (const char* rays : {"1", "3"}) {
+    const fs::path scene = tmp / (std::string("scene") + rays + ".yaml");
+    std::string text =
+        "objects:\n  generate: {count: 3000, seed: 5, faces: 12, position: {min: [-200, -200, "
+        "10], max: [200, 200, 410]}, angles: {min: [0, 0, 0], max: [360, 360, 360]}}\nrays:\n";
+    for (int r = 0; r < std::stoi(rays); ++r)
+      text += "  - {origin: [" + std::to_string(r) + ", 0, 0], direction: [0, 0, 1]}\n";
+    write_file(scene, text);
+    for (const char* preset : {"ddr4_3200", "gddr6"}) {
+      std::vector<std::string> sets = {"memory.kind=dram",
+                                       std::string("memory.preset=") + preset,
+                                       "memory.geometry=owned",
+                                       "memory.latency=100",
+                                       "memory.max_outstanding=64",
+                                       "memory.buffer=16384",
+                                       "kpr=256",
+                                       "sim.engine=fast"};
+      SCOPED_TRACE(std::string(preset) + ", rays " + rays);
+      const std::string name = std::string(preset) + rays;
+      const RunResult fast = run(tmp, name + "fast", "configs/paper.yaml", scene.string(), sets);
+      sets.back() = "sim.engine=threads";
+      const RunResult threads =
+          run(tmp, name + "threads", "configs/paper.yaml", scene.string(), sets);
+      ASSERT_EQ(fast.status, 0) << fast.err;
+      ASSERT_EQ(threads.status, 0) << threads.err;
+      EXPECT_GT(fast.stats["memory"]["stall_cycles"].get<double>(),
+                fast.stats["cycles"].get<double>() / 2);  // memory-bound
+      EXPECT_EQ(threads.stats["cycles"], fast.stats["cycles"]);
+      EXPECT_EQ(threads.stats["memory"], fast.stats["memory"]);
+      EXPECT_EQ(threads.stats["blocks"], fast.stats["blocks"]);
+      EXPECT_EQ(threads.results, fast.results);
+    }
+  }
+}
+
 TEST(MemorySystem, IdealMemoryIsTheDefaultAndMovesTheRecordsBytesOnly) {
   TempDir tmp;
   const RunResult a = run(tmp, "a", "configs/paper.yaml", "scenes/mixed50.yaml", {});

@@ -159,7 +159,7 @@ void FetchTimes::issue_stretch(std::uint64_t end) {
 }
 
 void FetchTimes::issue_through(std::uint64_t last) {
-  const std::uint64_t first = m_issued, per_pass = m_stream.bursts_per_pass();
+  const std::uint64_t per_pass = m_stream.bursts_per_pass();
   while (m_issued <= last) {
     // A stretch ends with its pass: the next pass starts again at address 0, on channel 0.
     const std::uint64_t pass_end = m_issued + (per_pass - m_burst_in_pass);
@@ -179,9 +179,6 @@ void FetchTimes::issue_through(std::uint64_t last) {
     }
     if (m_mode == Mode::steady) break;  // the rest is answered from the table
   }
-  stats.requests += m_issued - first;
-  stats.bytes_read += (m_issued - first) * m_stream.burst_bytes();
-  stats.last_response = std::max(stats.last_response, m_done_max);
 }
 
 void FetchTimes::start_period() {
@@ -252,11 +249,7 @@ bool FetchTimes::steady_through(std::uint64_t last) {
   if (m_buffer_binds && m_freed[last - m_buffer_bursts] > m_at[first] + m_cursor_shift)
     return false;
   m_done_max = m_done_upto[locate(last)] + m_cursor_shift;
-  const std::uint64_t n = last + 1 - m_issued;
-  stats.requests += n;
-  stats.bytes_read += n * m_stream.burst_bytes();
-  stats.last_response = std::max(stats.last_response, m_done_max);
-  m_steady_requests += n;
+  m_steady_requests += last + 1 - m_issued;
   m_issued = last + 1;
   return true;
 }
@@ -273,8 +266,7 @@ void FetchTimes::leave_steady_state() {
   std::uint64_t* const free = m_dram.channel_free();
   for (std::uint64_t b = g - m_dram.channels(); b < g; ++b)
     free[channel(b)] = m_free[index(b)] + shift(b) * DramTiming::ChannelTiming::kUnits;
-  m_next_issue = m_at[index(g - 1)] + shift(g - 1) + 1;
-  m_done_max = m_done_upto[index(g - 1)] + shift(g - 1);
+  m_next_issue = m_at[index(g - 1)] + shift(g - 1) + 1;  // m_done_max is already request g - 1's
   m_burst_in_pass = g % m_stream.bursts_per_pass();
   m_channel = m_burst_in_pass == 0 ? 0 : channel(g);
   m_mode = Mode::stepping;
@@ -282,6 +274,7 @@ void FetchTimes::leave_steady_state() {
 }
 
 void FetchTimes::issue_for(std::uint64_t last) {
+  const std::uint64_t first = m_issued;
   while (m_issued <= last) {
     if (m_mode == Mode::steady) {
       if (steady_through(last)) break;
@@ -289,6 +282,9 @@ void FetchTimes::issue_for(std::uint64_t last) {
     }
     issue_through(last);  // returns early if the steady state starts
   }
+  stats.requests += m_issued - first;
+  stats.bytes_read += (m_issued - first) * m_stream.burst_bytes();
+  stats.last_response = std::max(stats.last_response, m_done_max);
 }
 
 void FetchTimes::dispatched(std::uint64_t pass, std::uint64_t k, Cycles cycle) {

@@ -14,6 +14,13 @@
 // write): it is readable, and the reader is woken, from that time on. With room now and no other
 // writer the write could not have blocked, so only the reader could tell the difference, and it
 // cannot read the item before then. The writer need not wake at that time to write.
+//
+// Most hand-overs have nobody waiting on the other side (a block is usually woken by room in its
+// output, not by its input), and a notification costs the kernel even then, a timed one most. So
+// the channel notifies an event only when its reader (writer) has asked for it since it was last
+// notified, data_written_event() (data_read_event()) being how a process gets the event to wait
+// on; a posted item's timed notification is set when the reader asks, or when it is posted to a
+// reader that asked. Every wait on the events takes them from that call (no static sensitivity).
 #pragma once
 
 #include <cstddef>
@@ -38,7 +45,7 @@ class Fifo : public sc_core::sc_prim_channel,
         m_readable_at(static_cast<std::size_t>(depth), 0) {}
 
   void write(const T& value) override {
-    while (m_count == m_items.size()) sc_core::wait(m_read_event);
+    while (m_count == m_items.size()) sc_core::wait(data_read_event());
     put(value);
   }
   bool nb_write(const T& value) override {
@@ -58,11 +65,11 @@ class Fifo : public sc_core::sc_prim_channel,
     m_items[tail] = value;
     m_readable_at[tail] = at.value();
     ++m_count;
-    if (m_posted++ == 0) m_written_event.notify(sc_core::sc_time::from_value(at.value() - now));
+    if (m_posted++ == 0 && m_reader_waits) notify_for(at.value(), now);
   }
 
   void read(T& value) override {
-    while (readable() == 0) sc_core::wait(m_written_event);
+    while (readable() == 0) sc_core::wait(data_written_event());
     take(value);
   }
   T read() override {
@@ -78,8 +85,22 @@ class Fifo : public sc_core::sc_prim_channel,
 
   int num_available() const override { return static_cast<int>(readable()); }
   int num_free() const override { return static_cast<int>(m_items.size() - m_count); }
-  const sc_core::sc_event& data_written_event() const override { return m_written_event; }
-  const sc_core::sc_event& data_read_event() const override { return m_read_event; }
+  // For a reader about to wait: with no item readable, the oldest posted one (if any) wakes it.
+  const sc_core::sc_event& data_written_event() const override {
+    if (m_posted == 0) {
+      m_reader_waits = true;  // for the next write or post
+    } else {
+      const std::uint64_t now = kernel_ticks();
+      const std::uint64_t at = m_readable_at[slot(m_count - m_posted)];
+      if (at > now && m_notified_for != at) notify_for(at, now);
+    }
+    return m_written_event;
+  }
+  // For a writer about to wait for room.
+  const sc_core::sc_event& data_read_event() const override {
+    m_writer_waits = true;
+    return m_read_event;
+  }
   const char* kind() const override { return "raycross_fifo"; }
 
  private:
@@ -100,7 +121,15 @@ class Fifo : public sc_core::sc_prim_channel,
     if (m_posted > 0) throw std::logic_error("Fifo: a write before an item posted for later");
     m_items[slot(m_count)] = value;
     ++m_count;
-    m_written_event.notify();
+    if (m_reader_waits) {
+      m_reader_waits = false;
+      m_written_event.notify();
+    }
+  }
+  void notify_for(std::uint64_t at, std::uint64_t now) const {
+    m_written_event.notify(sc_core::sc_time::from_value(at - now));
+    m_notified_for = at;
+    m_reader_waits = false;
   }
   void take(T& value) {
     value = m_items[m_head];
@@ -108,20 +137,16 @@ class Fifo : public sc_core::sc_prim_channel,
     const bool was_posted = m_posted == m_count;  // and readable, since it was read
     --m_count;
     if (was_posted) --m_posted;
-    if (m_posted > 0) settle_posted(was_posted);
-    m_read_event.notify();
-  }
-  // Posted items whose time has come are ordinary items. The event holds one notification, for
-  // the oldest posted item: once that one is no longer posted, it is set for the next.
-  void settle_posted(bool oldest_gone = false) {
-    const std::uint64_t now = kernel_ticks();
-    while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) {
-      --m_posted;
-      oldest_gone = true;
+    if (m_posted > 0) settle_posted();
+    if (m_writer_waits) {
+      m_writer_waits = false;
+      m_read_event.notify();
     }
-    if (m_posted > 0 && oldest_gone)
-      m_written_event.notify(
-          sc_core::sc_time::from_value(m_readable_at[slot(m_count - m_posted)] - now));
+  }
+  // Posted items whose time has come are ordinary items.
+  void settle_posted() {
+    const std::uint64_t now = kernel_ticks();
+    while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) --m_posted;
   }
 
   std::vector<T> m_items;                    // a ring of `depth` slots
@@ -129,7 +154,15 @@ class Fifo : public sc_core::sc_prim_channel,
   std::size_t m_head = 0;                    // the oldest item
   std::size_t m_count = 0;
   std::size_t m_posted = 0;  // the newest m_posted items were posted and may not be readable yet
-  sc_core::sc_event m_written_event, m_read_event;
+  // The time of the written event's pending timed notification (a posted item's), if later
+  // than now.
+  mutable std::uint64_t m_notified_for = 0;
+  // Whether the reader (writer) asked for the written (read) event since it was last
+  // notified, so may be waiting on it: an event nobody waits on is not notified.
+  mutable bool m_reader_waits = false;
+  mutable bool m_writer_waits = false;
+  mutable sc_core::sc_event m_written_event;
+  sc_core::sc_event m_read_event;
 };
 
 }  // namespace raycross

@@ -21,9 +21,9 @@
 namespace raycross {
 
 // The kernel's time in ticks. sc_time_stamp() is a library call, and a block asks for the time
-// several times per object; the simulation context's own accessor is inline.
-inline std::uint64_t kernel_ticks() {
-  return sc_core::sc_get_curr_simcontext()->time_stamp().value();
-}
+// several times per object; the simulation context's own accessor is inline. The context is
+// read directly: sc_get_curr_simcontext() may create one, which keeps compilers from inlining
+// it, and a model's blocks only run once it exists.
+inline std::uint64_t kernel_ticks() { return sc_core::sc_curr_simcontext->time_stamp().value(); }
 
 }  // namespace raycross

@@ -21,6 +21,14 @@
 // notified, data_written_event() (data_read_event()) being how a process gets the event to wait
 // on; a posted item's timed notification is set when the reader asks, or when it is posted to a
 // reader that asked. Every wait on the events takes them from that call (no static sensitivity).
+//
+// A reader whose decisions do not depend on the kernel's time may also read ahead of it
+// (read_at(), TLM-2.0's temporal decoupling kept cycle-exact): it takes the oldest item, posted
+// or not, as of the cycle it would have read it in, and the item's slot is free from then on.
+// A writer in the kernel's time sees that slot free (num_free()) from then, and is woken then; a
+// writer that posts (can_post(), posting_from()) posts into it for then or later. Cycles cannot
+// change: every item and slot carries the kernel time it is readable or free from, and each side
+// acts at the later of its own cycle and the other's.
 #pragma once
 
 #include <cstddef>
@@ -42,35 +50,48 @@ class Fifo : public sc_core::sc_prim_channel,
   Fifo(const char* name, int depth)
       : sc_core::sc_prim_channel(name),
         m_items(static_cast<std::size_t>(depth)),
-        m_readable_at(static_cast<std::size_t>(depth), 0) {}
+        m_readable_at(static_cast<std::size_t>(depth), 0),
+        m_free_at(static_cast<std::size_t>(depth), 0) {}
 
   void write(const T& value) override {
-    while (m_count == m_items.size()) sc_core::wait(data_read_event());
+    while (num_free() == 0) sc_core::wait(data_read_event());
     put(value);
   }
   bool nb_write(const T& value) override {
-    if (m_count == m_items.size()) return false;
+    if (num_free() == 0) return false;
     put(value);
     return true;
   }
-  // Needs room (num_free() > 0); `at` is now or later, and no earlier than the items posted
-  // before it.
+  // Needs a slot (can_post()); `at` is now or later, no earlier than the slot is free
+  // (posting_from()) and no earlier than the items posted before it.
   virtual void post(const T& value, const sc_core::sc_time& at) {
     const std::uint64_t now = kernel_ticks();
+    if (!can_post()) throw std::logic_error("Fifo::post: no room");
+    if (at.value() < m_free_at[slot(m_count)])
+      throw std::logic_error("Fifo::post: before its slot is free");
     if (at.value() <= now) return put(value);
-    if (m_count == m_items.size()) throw std::logic_error("Fifo::post: no room");
     if (m_posted > 0 && at.value() < m_readable_at[slot(m_count - 1)])
       throw std::logic_error("Fifo::post: before an item posted earlier");
     const std::size_t tail = slot(m_count);
     m_items[tail] = value;
     m_readable_at[tail] = at.value();
     ++m_count;
-    if (m_posted++ == 0 && m_reader_waits) notify_for(at.value(), now);
+    if (m_posted++ > 0 || !m_reader_waits) return;
+    if (m_reader_reads_ahead) {
+      notify_now(m_written_event, m_reader_waits, m_written_for);
+    } else {
+      notify_at(m_written_event, at.value(), now, m_written_for);
+      m_reader_waits = false;
+    }
   }
+  // For a writer that posts: whether a slot is taken by no item, and from when it is free (the
+  // kernel time its last item was read, which a reader that reads ahead sets in the future).
+  bool can_post() const { return m_count < m_items.size(); }
+  std::uint64_t posting_from() const { return m_free_at[slot(m_count)]; }
 
   void read(T& value) override {
     while (readable() == 0) sc_core::wait(data_written_event());
-    take(value);
+    take(value, kernel_ticks());
   }
   T read() override {
     T value;
@@ -79,26 +100,58 @@ class Fifo : public sc_core::sc_prim_channel,
   }
   bool nb_read(T& value) override {
     if (readable() == 0) return false;
-    take(value);
+    take(value, kernel_ticks());
     return true;
   }
+  // For a reader that reads ahead of the kernel's time (reader_reads_ahead()): the oldest item,
+  // however far ahead it was posted, and the kernel time it is readable from. read_at() reads it
+  // as of kernel time `at`, no earlier than that nor than now: its slot is free from `at` on.
+  bool has_item() const { return m_count > 0; }
+  std::uint64_t next_readable_at() const { return m_readable_at[m_head]; }
+  virtual void read_at(T& value, std::uint64_t at) {
+    if (m_count == 0 || at < m_readable_at[m_head] || at < kernel_ticks())
+      throw std::logic_error("Fifo::read_at: no item readable then");
+    take(value, at);
+  }
+  // A reader that reads ahead is told of every posted item when it is posted, not at its time;
+  // a writer that posts ahead (waiting for can_post(), not num_free()), of every slot read
+  // ahead when it is read.
+  void reader_reads_ahead() { m_reader_reads_ahead = true; }
+  void writer_posts_ahead() { m_writer_posts_ahead = true; }
 
   int num_available() const override { return static_cast<int>(readable()); }
-  int num_free() const override { return static_cast<int>(m_items.size() - m_count); }
+  // Slots free now: a slot read ahead is free only from its read's time on.
+  int num_free() const override {
+    if (m_last_read_at == 0) return static_cast<int>(m_items.size() - m_count);
+    const std::uint64_t now = kernel_ticks();
+    if (m_last_read_at <= now) {
+      m_last_read_at = 0;  // every slot read so far is free
+      return static_cast<int>(m_items.size() - m_count);
+    }
+    std::size_t n = m_count;
+    while (n < m_items.size() && m_free_at[slot(n)] <= now) ++n;
+    return static_cast<int>(n - m_count);
+  }
   // For a reader about to wait: with no item readable, the oldest posted one (if any) wakes it.
   const sc_core::sc_event& data_written_event() const override {
-    if (m_posted == 0) {
+    if (m_posted == 0 || m_reader_reads_ahead) {
       m_reader_waits = true;  // for the next write or post
     } else {
       const std::uint64_t now = kernel_ticks();
       const std::uint64_t at = m_readable_at[slot(m_count - m_posted)];
-      if (at > now && m_notified_for != at) notify_for(at, now);
+      if (at > now) notify_at(m_written_event, at, now, m_written_for);
     }
     return m_written_event;
   }
-  // For a writer about to wait for room.
+  // For a writer about to wait for room: with no slot free now, the next one to be (read ahead)
+  // wakes it at its time.
   const sc_core::sc_event& data_read_event() const override {
     m_writer_waits = true;
+    if (m_last_read_at > 0 && m_count < m_items.size()) {
+      const std::uint64_t now = kernel_ticks();
+      const std::uint64_t at = m_free_at[slot(m_count)];
+      if (at > now) notify_at(m_read_event, at, now, m_read_for);
+    }
     return m_read_event;
   }
   const char* kind() const override { return "raycross_fifo"; }
@@ -119,50 +172,65 @@ class Fifo : public sc_core::sc_prim_channel,
   void put(const T& value) {
     if (m_posted > 0) settle_posted();
     if (m_posted > 0) throw std::logic_error("Fifo: a write before an item posted for later");
-    m_items[slot(m_count)] = value;
+    const std::size_t tail = slot(m_count);
+    m_items[tail] = value;
+    m_readable_at[tail] = kernel_ticks();
     ++m_count;
-    if (m_reader_waits) {
-      m_reader_waits = false;
-      m_written_event.notify();
-    }
+    if (m_reader_waits) notify_now(m_written_event, m_reader_waits, m_written_for);
   }
-  void notify_for(std::uint64_t at, std::uint64_t now) const {
-    m_written_event.notify(sc_core::sc_time::from_value(at - now));
-    m_notified_for = at;
-    m_reader_waits = false;
-  }
-  void take(T& value) {
+  void take(T& value, std::uint64_t at) {
     value = m_items[m_head];
+    m_free_at[m_head] = at;
+    m_last_read_at = at;
     if (++m_head == m_items.size()) m_head = 0;
-    const bool was_posted = m_posted == m_count;  // and readable, since it was read
+    const bool was_posted = m_posted == m_count;
     --m_count;
     if (was_posted) --m_posted;
     if (m_posted > 0) settle_posted();
-    if (m_writer_waits) {
-      m_writer_waits = false;
-      m_read_event.notify();
-    }
+    if (!m_writer_waits) return;
+    const std::uint64_t now = kernel_ticks();
+    if (at <= now || m_writer_posts_ahead)
+      return notify_now(m_read_event, m_writer_waits, m_read_for);
+    notify_at(m_read_event, at, now, m_read_for);
+    m_writer_waits = false;
   }
   // Posted items whose time has come are ordinary items.
   void settle_posted() {
     const std::uint64_t now = kernel_ticks();
     while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) --m_posted;
   }
+  // An event holds one pending notification, the earliest asked for: `pending` keeps its kernel
+  // time, so that a waiter woken by an earlier one asks again for the next. An immediate
+  // notification cancels a timed one.
+  static void notify_at(sc_core::sc_event& event, std::uint64_t at, std::uint64_t now,
+                        std::uint64_t& pending) {
+    if (pending > now && pending <= at) return;
+    event.notify(sc_core::sc_time::from_value(at - now));
+    pending = at;
+  }
+  static void notify_now(sc_core::sc_event& event, bool& waits, std::uint64_t& pending) {
+    waits = false;
+    pending = 0;
+    event.notify();
+  }
 
   std::vector<T> m_items;                    // a ring of `depth` slots
-  std::vector<std::uint64_t> m_readable_at;  // per slot, for posted items: kernel time
-  std::size_t m_head = 0;                    // the oldest item
+  std::vector<std::uint64_t> m_readable_at;  // per slot: its item's kernel time
+  std::vector<std::uint64_t> m_free_at;      // per slot: when its last item was read
+  // The latest read's time, or 0 once the kernel has reached it: every slot is free then.
+  mutable std::uint64_t m_last_read_at = 0;
+  std::size_t m_head = 0;  // the oldest item
   std::size_t m_count = 0;
   std::size_t m_posted = 0;  // the newest m_posted items were posted and may not be readable yet
-  // The time of the written event's pending timed notification (a posted item's), if later
-  // than now.
-  mutable std::uint64_t m_notified_for = 0;
+  bool m_reader_reads_ahead = false;
+  bool m_writer_posts_ahead = false;
   // Whether the reader (writer) asked for the written (read) event since it was last
   // notified, so may be waiting on it: an event nobody waits on is not notified.
   mutable bool m_reader_waits = false;
   mutable bool m_writer_waits = false;
-  mutable sc_core::sc_event m_written_event;
-  sc_core::sc_event m_read_event;
+  // The kernel times of the events' pending timed notifications, if later than now.
+  mutable std::uint64_t m_written_for = 0, m_read_for = 0;
+  mutable sc_core::sc_event m_written_event, m_read_event;
 };
 
 }  // namespace raycross

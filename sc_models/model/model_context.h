@@ -81,6 +81,9 @@ struct ModelContext {
   std::vector<bool> traced_lanes;       // per lane: is it in the VCD
 
   Cycles now() const { return kernel_ticks() / period.value(); }
+  // A cycle's start in kernel ticks, and the cycle of a kernel time.
+  std::uint64_t ticks(Cycles n) const { return n * period.value(); }
+  Cycles cycle_of(std::uint64_t ticks) const { return ticks / period.value(); }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
   sc_core::sc_time cycles(Cycles n) const {
     return sc_core::sc_time::from_value(n * period.value());

@@ -5,14 +5,16 @@
 //
 // The high-water mark counts, after each write, the item written and every earlier item not
 // yet read, taking a read in the same cycle as done. The kernel may run that read just before
-// or just after the write (the model allows at most one read and one write per cycle), so the
-// count of a write is settled once its cycle is over; this keeps the mark independent of the
-// kernel's process order (and equal to the fast engine's). A posted item (fifo.h) counts as
-// written at its time: its write is held back until then, behind the reads before it.
+// or just after the write (the model allows at most one read and one write per cycle), and an
+// item may be written (posted) or read (read ahead) for a later time than the kernel's (fifo.h):
+// so a write's count is settled once a read of a later time is seen, or at the end. Reads come
+// in time order, so by then every read up to the write's time is in. This keeps the mark
+// independent of the kernel's process order (and equal to the fast engine's).
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,10 @@ template <class T>
 class StatFifo : public Fifo<T> {
  public:
   StatFifo(const char* name, int depth)
-      : Fifo<T>(name, depth), m_depth(depth), m_posted_at(static_cast<std::size_t>(depth), 0) {}
+      : Fifo<T>(name, depth),
+        m_depth(depth),
+        m_read_at(static_cast<std::size_t>(depth), 0),
+        m_unsettled(static_cast<std::size_t>(depth) + 2) {}
 
   void write(const T& value) override {
     Fifo<T>::write(value);
@@ -42,71 +47,85 @@ class StatFifo : public Fifo<T> {
   }
   void post(const T& value, const sc_core::sc_time& at) override {
     Fifo<T>::post(value, at);
-    if (at.value() <= now()) return pushed(now());
-    m_posted_at[(m_posted_head + m_posted_count++) % m_posted_at.size()] = at.value();
+    pushed(std::max<std::uint64_t>(at.value(), now()));
   }
   void read(T& value) override {
     Fifo<T>::read(value);
-    popped();
+    popped(now());
   }
   bool nb_read(T& value) override {
     if (!Fifo<T>::nb_read(value)) return false;
-    popped();
+    popped(now());
     return true;
+  }
+  void read_at(T& value, std::uint64_t at) override {
+    Fifo<T>::read_at(value, at);
+    popped(at);
   }
 
   int depth() const { return m_depth; }
   int high_water() const {
-    // Posted writes still held back: nothing was read after them.
-    int mark = m_high_water, pending = m_pending_occupancy, count = m_count;
-    for (std::size_t i = 0; i < m_posted_count; ++i) {
-      mark = std::max(mark, pending);
-      pending = ++count;
-    }
-    return std::max(mark, pending);
+    // Writes not settled yet: no read after their time is in, so every read there will be is.
+    int mark = m_high_water;
+    for (std::size_t i = 0; i < m_unsettled_count; ++i)
+      mark = std::max(mark, count_of(unsettled(i).index, m_reads));
+    return mark;
   }
-  int fill() const { return m_count; }
+  int fill() const { return static_cast<int>(m_writes - m_reads); }
   void trace_fill(Tracer& tracer) { tracer.add(m_fill, this->name() + std::string(".fill")); }
 
  private:
+  struct Write {
+    std::uint64_t at;     // kernel time
+    std::uint64_t index;  // the item's, from 0
+  };
   static std::uint64_t now() { return kernel_ticks(); }
+  // Item `index`'s count, `reads` reads having been done by its time: itself and the earlier
+  // items not read yet.
+  static int count_of(std::uint64_t index, std::uint64_t reads) {
+    return static_cast<int>(index - std::min(reads, index)) + 1;
+  }
   void pushed(std::uint64_t at) {
-    if (m_posted_count > 0) release_posted(at);
-    count_write(at);
-  }
-  void count_write(std::uint64_t at) {
-    ++m_count;
-    m_high_water = std::max(m_high_water, m_pending_occupancy);
-    m_pending_occupancy = m_count;
-    m_pending_time = at;
-    m_fill.set(m_count);
-  }
-  void popped() {
-    const std::uint64_t at = now();
-    if (m_posted_count > 0) release_posted(at);
-    // A read later in the cycle of a write, of an item older than the written one.
-    if (m_pending_occupancy > 0 && m_pending_time == at && m_count >= 2) --m_pending_occupancy;
-    --m_count;
-    m_fill.set(m_count);
-  }
-  // The posted writes whose time has come, in order (a write's cycle and a read's in either
-  // order count the same).
-  void release_posted(std::uint64_t at) {
-    while (m_posted_count > 0 && m_posted_at[m_posted_head] <= at) {
-      const std::uint64_t written = m_posted_at[m_posted_head];
-      m_posted_head = (m_posted_head + 1) % m_posted_at.size();
-      --m_posted_count;
-      count_write(written);
+    const std::uint64_t index = m_writes++;
+    m_fill.set(static_cast<int>(m_writes - m_reads));
+    if (m_last_read_at <= at) {
+      // Unsettled writes are of items not read, or read in their write's time: at most
+      // depth + 1.
+      if (m_unsettled_count == m_unsettled.size())
+        throw std::logic_error("StatFifo: more writes unsettled than the FIFO holds");
+      m_unsettled[ring(m_unsettled_head + m_unsettled_count++, m_unsettled.size())] = {at, index};
+      return;
     }
+    // A read of a later time is in already (read ahead): the reads done by `at` are all but
+    // the latest ones after it, of the at most depth - 1 items then in the FIFO.
+    std::uint64_t reads = m_reads;
+    const std::uint64_t oldest = m_reads - std::min<std::uint64_t>(m_reads, m_read_at.size());
+    while (reads > oldest && m_read_at[(reads - 1) % m_read_at.size()] > at) --reads;
+    m_high_water = std::max(m_high_water, count_of(index, reads));
+  }
+  void popped(std::uint64_t at) {
+    while (m_unsettled_count > 0 && m_unsettled[m_unsettled_head].at < at) {
+      m_high_water = std::max(m_high_water, count_of(m_unsettled[m_unsettled_head].index, m_reads));
+      m_unsettled_head = ring(m_unsettled_head + 1, m_unsettled.size());
+      --m_unsettled_count;
+    }
+    m_read_at[m_reads % m_read_at.size()] = at;
+    m_last_read_at = at;
+    ++m_reads;
+    m_fill.set(static_cast<int>(m_writes - m_reads));
   }
 
   int m_depth;
-  int m_count = 0;
   int m_high_water = 0;
-  int m_pending_occupancy = 0;       // the latest write's count, settled when its cycle is over
-  std::uint64_t m_pending_time = 0;  // its kernel time
-  std::vector<std::uint64_t> m_posted_at;  // a ring: kernel times of posted writes held back
-  std::size_t m_posted_head = 0, m_posted_count = 0;
+  std::uint64_t m_writes = 0, m_reads = 0;
+  std::vector<std::uint64_t> m_read_at;  // a ring: the kernel times of the last `depth` reads
+  static std::size_t ring(std::size_t i, std::size_t size) { return i >= size ? i - size : i; }
+  const Write& unsettled(std::size_t i) const {
+    return m_unsettled[ring(m_unsettled_head + i, m_unsettled.size())];
+  }
+  std::uint64_t m_last_read_at = 0;
+  std::vector<Write> m_unsettled;  // a ring: writes in time order, their count not settled
+  std::size_t m_unsettled_head = 0, m_unsettled_count = 0;
   Traced<int> m_fill;
 };
 

@@ -1,6 +1,7 @@
 // The FIFO channel between the blocks (fifo.h, stat_fifo.h): items in order, written and read in
 // the cycles of the fast engine's FIFO recurrences (engine/stage_times.h) whatever the pacing of
 // its two ends, with the high-water mark those recurrences give.
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -42,13 +43,15 @@ struct PostingWriter : sc_core::sc_module {
   PostingWriter(sc_core::sc_module_name name, const ModelContext& ctx, StatFifo<ObjectJob>& fifo,
                 std::size_t n, tb::Pacer pace)
       : sc_module(name), m_ctx(ctx), m_fifo(fifo), m_n(n), m_pace(pace) {
+    m_fifo.writer_posts_ahead();
     RAYCROSS_THREAD(PostingWriter, thread);
   }
   void thread() {
     Cycles next = 0;
     for (std::size_t i = 0; i < m_n; ++i) {
-      while (m_fifo.num_free() == 0) wait(m_fifo.data_read_event());
-      const Cycles cycle = std::max(next, m_ctx.now());
+      // A slot its reader read ahead is free from that read's cycle.
+      while (!m_fifo.can_post()) wait(m_fifo.data_read_event());
+      const Cycles cycle = std::max({next, m_ctx.now(), m_ctx.cycle_of(m_fifo.posting_from())});
       m_fifo.post({0, static_cast<std::uint32_t>(i), i}, m_ctx.cycles(cycle));
       at.push_back(cycle);
       next = cycle + 1 + m_pace.next();
@@ -79,9 +82,38 @@ struct Reader : sc_core::sc_module {
   tb::Pacer m_pace;
 };
 
+// The same reader, reading ahead of the kernel's time (fifo.h): it takes each item as of the
+// cycle it would have read it in, as soon as the item is in the FIFO, however far ahead.
+struct AheadReader : sc_core::sc_module {
+  std::vector<ObjectJob> items;
+  std::vector<Cycles> at;
+  AheadReader(sc_core::sc_module_name name, const ModelContext& ctx, StatFifo<ObjectJob>& fifo,
+              tb::Pacer pace)
+      : sc_module(name), m_ctx(ctx), m_fifo(fifo), m_pace(pace) {
+    m_fifo.reader_reads_ahead();
+    RAYCROSS_THREAD(AheadReader, thread);
+  }
+  void thread() {
+    Cycles next = 0;
+    for (;;) {
+      while (!m_fifo.has_item()) wait(m_fifo.data_written_event());
+      const std::uint64_t t =
+          std::max({kernel_ticks(), m_ctx.ticks(next), m_fifo.next_readable_at()});
+      ObjectJob job;
+      m_fifo.read_at(job, t);
+      items.push_back(job);
+      at.push_back(m_ctx.cycle_of(t));
+      next = m_ctx.cycle_of(t) + 1 + m_pace.next();
+    }
+  }
+  const ModelContext& m_ctx;
+  StatFifo<ObjectJob>& m_fifo;
+  tb::Pacer m_pace;
+};
+
 struct FifoBench {
   FifoBench(const std::string& name, const ModelContext& ctx, int depth, std::size_t n,
-            tb::Pacer source_pace, tb::Pacer sink_pace, bool posting = false)
+            tb::Pacer source_pace, tb::Pacer sink_pace, bool posting, bool ahead)
       : depth(depth), source_pace(source_pace), sink_pace(sink_pace) {
     fifo = std::make_unique<StatFifo<ObjectJob>>((name + "_fifo").c_str(), depth);
     if (posting) {
@@ -90,25 +122,31 @@ struct FifoBench {
       src = std::make_unique<Writer>((name + "_src").c_str(), ctx, n, source_pace);
       src->out(*fifo);
     }
-    sink = std::make_unique<Reader>((name + "_sink").c_str(), ctx, sink_pace);
-    sink->in(*fifo);
+    if (ahead) {
+      ahead_sink = std::make_unique<AheadReader>((name + "_sink").c_str(), ctx, *fifo, sink_pace);
+    } else {
+      sink = std::make_unique<Reader>((name + "_sink").c_str(), ctx, sink_pace);
+      sink->in(*fifo);
+    }
   }
   const std::vector<Cycles>& sent_at() const { return src ? src->at : poster->at; }
+  const std::vector<ObjectJob>& items() const { return sink ? sink->items : ahead_sink->items; }
+  const std::vector<Cycles>& received_at() const { return sink ? sink->at : ahead_sink->at; }
 
   void check(std::size_t n) {
     // Each end waits 1 + its gap after a transfer, then for room or for the item.
     FifoTimes times(depth);
     Cycles sent = 0, received = 0;
-    ASSERT_EQ(sink->items.size(), n);
+    ASSERT_EQ(items().size(), n);
     ASSERT_EQ(sent_at().size(), n);
     for (std::size_t i = 0; i < n; ++i) {
       sent = std::max(i == 0 ? 0 : sent + 1 + source_pace.next(), times.space());
       times.wrote(sent);
       received = std::max(i == 0 ? 0 : received + 1 + sink_pace.next(), sent);
       times.read(received);
-      EXPECT_EQ(sink->items[i].object, i);
+      EXPECT_EQ(items()[i].object, i);
       EXPECT_EQ(sent_at()[i], sent) << "item " << i;
-      EXPECT_EQ(sink->at[i], received) << "item " << i;
+      EXPECT_EQ(received_at()[i], received) << "item " << i;
     }
     EXPECT_EQ(fifo->high_water(), times.high_water()) << "depth " << depth;
     EXPECT_EQ(fifo->fill(), 0);
@@ -120,9 +158,10 @@ struct FifoBench {
   std::unique_ptr<Writer> src;
   std::unique_ptr<PostingWriter> poster;
   std::unique_ptr<Reader> sink;
+  std::unique_ptr<AheadReader> ahead_sink;
 };
 
-void hands_over_in_the_cycles_of_the_recurrences(bool posting) {
+void hands_over_in_the_cycles_of_the_recurrences(bool posting, bool ahead) {
   const Config config = tb::timing_config();
   const Scene scene = tb::cube_row_scene(1);
   const SinCosRom values(config.rom);
@@ -136,7 +175,7 @@ void hands_over_in_the_cycles_of_the_recurrences(bool posting) {
          std::vector<std::pair<unsigned, unsigned>>{{0, 3}, {3, 0}, {2, 2}, {0, 0}}) {
       benches.push_back(std::make_unique<FifoBench>("b" + std::to_string(benches.size()), ctx,
                                                     depth, n, tb::Pacer(seed, source_gap),
-                                                    tb::Pacer(seed + 1, sink_gap), posting));
+                                                    tb::Pacer(seed + 1, sink_gap), posting, ahead));
       seed += 2;
     }
   }
@@ -145,12 +184,22 @@ void hands_over_in_the_cycles_of_the_recurrences(bool posting) {
 }
 
 TEST(Fifo, HandsOverInTheCyclesOfTheRecurrences) {
-  hands_over_in_the_cycles_of_the_recurrences(false);
+  hands_over_in_the_cycles_of_the_recurrences(false, false);
 }
 
 // Posted items: read in the same cycles, with the same high-water mark, as written ones.
 TEST(Fifo, PostedItemsHandOverInTheCyclesOfTheRecurrences) {
-  hands_over_in_the_cycles_of_the_recurrences(true);
+  hands_over_in_the_cycles_of_the_recurrences(true, false);
+}
+
+// Read ahead of the kernel's time: the same cycles and high-water mark again, for a writer in the
+// kernel's time (woken when a slot read ahead is free) and for one posting ahead into such slots.
+TEST(Fifo, ItemsReadAheadHandOverInTheCyclesOfTheRecurrences) {
+  hands_over_in_the_cycles_of_the_recurrences(false, true);
+}
+
+TEST(Fifo, ItemsPostedAndReadAheadHandOverInTheCyclesOfTheRecurrences) {
+  hands_over_in_the_cycles_of_the_recurrences(true, true);
 }
 
 // A reader blocked on an empty FIFO is woken at each posted item's cycle, not before, however

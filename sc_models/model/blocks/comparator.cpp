@@ -38,15 +38,30 @@ Comparator::Comparator(sc_core::sc_module_name name, const ModelContext& ctx,
   m_best_object.set(-1);
 }
 
+void Comparator::end_of_elaboration() {
+  if (!m_sequence) return;  // only the untraced sequential comparator reads ahead
+  for (std::size_t i = 0; i < result_in.size(); ++i) {
+    auto* fifo = dynamic_cast<Fifo<CrossingJob>*>(result_in[i].get_interface());
+    if (!fifo) return m_ahead_in.clear();
+    fifo->reader_reads_ahead();
+    m_ahead_in.push_back(fifo);
+  }
+}
+
 CrossingJob Comparator::take(std::size_t lane, std::uint32_t ray, std::uint64_t object) {
   const CrossingJob r = result_in[lane]->read();
+  check(r, lane, ray, object);
+  return r;
+}
+
+void Comparator::check(const CrossingJob& r, std::size_t lane, std::uint32_t ray,
+                       std::uint64_t object) {
   if (r.job.ray != ray || r.job.object != object) {
     std::ostringstream msg;
     msg << "lane " << lane << " delivered " << r.job << ", expected ray " << ray << " object "
         << object;
     SC_REPORT_FATAL("raycross/comparator", msg.str().c_str());
   }
-  return r;
 }
 
 void Comparator::show(const NearestHit& best) {
@@ -56,12 +71,17 @@ void Comparator::show(const NearestHit& best) {
 }
 
 void Comparator::group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best) {
+  group_resolved(ray, last_of_ray, best, m_ctx.now());
+}
+
+void Comparator::group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best,
+                                Cycles at) {
   m_group.set(static_cast<std::int64_t>(m_groups_resolved++));
   if (m_group_slots) m_group_slots->post();
   if (!last_of_ray) return;
   m_outcomes.results[ray] = best;
-  m_outcomes.resolved_at[ray] = m_ctx.now();
-  m_outcomes.last_cycle = m_ctx.now();
+  m_outcomes.resolved_at[ray] = at;
+  m_outcomes.last_cycle = at;
   ++m_outcomes.resolved;
 }
 
@@ -123,17 +143,37 @@ void Comparator::sequential_method() {
     NearestHit& ray_best = q.best[q.visit.ray % q.best.size()];
     for (; q.next < q.n; ++q.next) {
       const auto lane = static_cast<std::size_t>(q.next);
-      if (result_in[lane]->num_available() == 0)
-        return next_trigger(result_in[lane]->data_written_event());
-      if (!m_ctx.reached_or_triggered(q.done)) return;
-      const CrossingJob r = take(lane, q.visit.ray, q.first + q.next);
-      q.done = m_ctx.now() + m_ctx.timing.cmp;
+      Fifo<CrossingJob>* ahead = m_ahead_in.empty() ? nullptr : m_ahead_in[lane];
+      CrossingJob r;
+      if (ahead) {
+        // Ahead of the kernel's time, as the lane blocks (lane_block.h): a result is compared
+        // from the later of its cycle and the end of the last compare; only the group's end,
+        // which frees a group slot for the distributor, waits for the kernel.
+        if (!ahead->has_item()) return next_trigger(result_in[lane]->data_written_event());
+        const std::uint64_t at =
+            std::max({kernel_ticks(), m_ctx.ticks(q.done), ahead->next_readable_at()});
+        ahead->read_at(r, at);
+        check(r, lane, q.visit.ray, q.first + q.next);
+        q.done = m_ctx.cycle_of(at) + m_ctx.timing.cmp;
+      } else {
+        if (result_in[lane]->num_available() == 0)
+          return next_trigger(result_in[lane]->data_written_event());
+        if (!m_ctx.reached_or_triggered(q.done)) return;
+        r = take(lane, q.visit.ray, q.first + q.next);
+        q.done = m_ctx.now() + m_ctx.timing.cmp;
+      }
       stats.busy += m_ctx.timing.cmp;
       ++stats.items;
       offer(ray_best, static_cast<std::int64_t>(q.first + q.next), r.result);
     }
-    if (!m_ctx.reached_or_triggered(q.done)) return;
-    group_resolved(q.visit.ray, q.visit.last_of_ray, ray_best);
+    // A group slot is freed for the distributor in the kernel's time; without slots, nothing
+    // but the outcome's cycle depends on when the group is done.
+    if (m_ahead_in.empty() || m_group_slots) {
+      if (!m_ctx.reached_or_triggered(q.done)) return;
+      group_resolved(q.visit.ray, q.visit.last_of_ray, ray_best);
+    } else {
+      group_resolved(q.visit.ray, q.visit.last_of_ray, ray_best, q.done);
+    }
     q.in_group = false;
   }
 }

@@ -58,8 +58,12 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
   void sequential_method();  // untraced: the same comparator as a method process
   void tree_collect_thread();
   void tree_merge_thread();
+  void end_of_elaboration() override;
   CrossingJob take(std::size_t lane, std::uint32_t ray, std::uint64_t object);
+  void check(const CrossingJob& r, std::size_t lane, std::uint32_t ray, std::uint64_t object);
   void group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best);
+  // Ahead of the kernel's time: resolved in cycle `at`.
+  void group_resolved(std::uint32_t ray, bool last_of_ray, const NearestHit& best, Cycles at);
   void resolve_without_groups();
   void show(const NearestHit& best);
 
@@ -80,6 +84,7 @@ class Comparator : public sc_core::sc_module, public ResourceReporter {
     Cycles done = 0;
   };
   std::unique_ptr<Sequence> m_sequence;
+  std::vector<Fifo<CrossingJob>*> m_ahead_in;  // the lanes' results, when read ahead
   std::uint64_t m_groups_resolved = 0;
   Traced<std::int64_t> m_group;
   Traced<double> m_best_t;

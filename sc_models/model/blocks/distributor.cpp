@@ -24,8 +24,11 @@ Distributor::Distributor(sc_core::sc_module_name name, const ModelContext& ctx,
 
 void Distributor::end_of_elaboration() {
   if (m_ctx.tracer) return;  // the VCD shows each job's cycle as it is dispatched
-  for (std::size_t i = 0; i < job_out.size(); ++i)
-    m_post_lanes.push_back(dynamic_cast<Fifo<ObjectJob>*>(job_out[i].get_interface()));
+  for (std::size_t i = 0; i < job_out.size(); ++i) {
+    auto* lane = dynamic_cast<Fifo<ObjectJob>*>(job_out[i].get_interface());
+    if (lane) lane->writer_posts_ahead();
+    m_post_lanes.push_back(lane);
+  }
 }
 
 void Distributor::thread() {
@@ -91,11 +94,15 @@ void Distributor::thread() {
         Fifo<ObjectJob>* posted =
             m_post_lanes.empty() || (fetch && visit.fetch) ? nullptr : m_post_lanes[lane_index];
         const Cycles before = at;
-        while (lane.num_free() == 0) wait(lane.data_read_event());
         if (posted) {
-          at = std::max(at, m_ctx.now());
-          posted->post(job, m_ctx.cycles(at));
+          // A slot the lane read ahead is free from its read's time on.
+          while (!posted->can_post()) wait(lane.data_read_event());
+          const std::uint64_t t =
+              std::max(m_ctx.ticks(std::max(at, m_ctx.now())), posted->posting_from());
+          at = m_ctx.cycle_of(t);
+          posted->post(job, sc_core::sc_time::from_value(t));
         } else {
+          while (lane.num_free() == 0) wait(lane.data_read_event());
           catch_up();
           lane.write(job);
         }

@@ -17,7 +17,10 @@
 // An untraced sequential block is a method process (no thread to switch to): each call runs
 // until the block has to wait, and says what for with next_trigger(). When its output has room
 // before the result's cycle and no next input waits, it posts the result for that cycle
-// (fifo.h) instead of waking then, and takes its next input from that cycle on.
+// (fifo.h) instead of waking then, and takes its next input from that cycle on. Unless what it
+// computes depends on the kernel's time (MTR2 asking shared ROM ports), it also reads ahead of
+// the kernel (fifo.h): an untraced lane then hands an object from block to block at no timed
+// wake-up, each block woken once, as soon as its input is in.
 #pragma once
 
 #include <algorithm>
@@ -40,8 +43,18 @@ class LaneBlockBase : public sc_core::sc_module {
  public:
   BlockStats stats;
 
+  // Whether process() gives the same result whatever the kernel's time, so that the untraced
+  // sequential block may read ahead of it: true unless the block asks something of another
+  // block in the cycle it accepts (MTR2 of shared ROM ports).
+  virtual bool reads_ahead() const { return true; }
+  // Keeps the block's reads in the kernel's time even so: the block before it learns what it
+  // asked for (MTR2 its ROM grants) in a later cycle, and a read in the kernel's time is the
+  // wake-up it learns it in. Before the end of elaboration.
+  void read_in_kernel_time() { m_reads_in_kernel_time = true; }
+
  protected:
   explicit LaneBlockBase(sc_core::sc_module_name name) : sc_core::sc_module(name) {}
+  bool m_reads_in_kernel_time = false;
 };
 
 template <class In, class Out>
@@ -118,10 +131,48 @@ class LaneBlock : public LaneBlockBase {
   }
 
   void end_of_elaboration() override {
-    if (!m_pipelined && !m_traced) m_post_out = dynamic_cast<Fifo<Out>*>(out.get_interface());
+    if (m_pipelined || m_traced) return;
+    m_post_out = dynamic_cast<Fifo<Out>*>(out.get_interface());
+    if (m_post_out && reads_ahead() && !m_reads_in_kernel_time)
+      m_ahead_in = dynamic_cast<Fifo<In>*>(in.get_interface());
+    if (!m_ahead_in) return;
+    m_ahead_in->reader_reads_ahead();
+    m_post_out->writer_posts_ahead();
   }
 
-  void sequential_method() {
+  void sequential_method() { m_ahead_in ? ahead_method() : sequential_in_kernel_time(); }
+
+  // Ahead of the kernel's time: the block accepts an item at the cycle it would, the later of
+  // the item's and its own free cycle, however far ahead of the kernel that is, and posts the
+  // result for the later of its cycle and its slot's. What the cycles are does not depend on
+  // when the kernel runs the block, so the kernel runs it once per item, as soon as the item is
+  // in the FIFO, at no timed wake-up of its own.
+  void ahead_method() {
+    for (;;) {
+      if (!m_holding) {
+        if (!m_ahead_in->has_item()) return next_trigger(in.data_written_event());
+        const std::uint64_t at =
+            std::max({kernel_ticks(), m_ctx.ticks(m_free_at), m_ahead_in->next_readable_at()});
+        In input;
+        m_ahead_in->read_at(input, at);
+        m_accepted = m_ctx.cycle_of(at);
+        m_result = process(input);
+        m_holding = true;
+      }
+      if (!m_post_out->can_post()) return next_trigger(out.data_read_event());
+      const Cycles ready = m_accepted + m_result.latency;
+      const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
+      m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
+      m_free_at = m_ctx.cycle_of(at);
+      stats.stall_out += m_free_at - ready;
+      stats.wait_rom += m_result.wait;
+      stats.busy += m_result.latency - m_result.wait;
+      ++stats.items;
+      m_holding = false;
+    }
+  }
+
+  void sequential_in_kernel_time() {
     for (;;) {
       if (!m_holding) {
         if (in.num_available() == 0) return next_trigger(in.data_written_event());
@@ -132,17 +183,23 @@ class LaneBlock : public LaneBlockBase {
         m_result = process(input);
         m_holding = true;
       }
-      if (out.num_free() == 0) return next_trigger(out.data_read_event());
+      if (m_post_out ? !m_post_out->can_post() : out.num_free() == 0)
+        return next_trigger(out.data_read_event());
       if (m_result.unsettled) {
         if (!m_ctx.reached_or_triggered(m_accepted + m_result.latency)) return;
         settle(m_result, m_accepted);
       }
       const Cycles ready = m_accepted + m_result.latency;
       // Posted only when no input waits: with one there, the block wakes at `ready` anyway.
-      if (m_post_out && m_ctx.now() < ready && in.num_available() == 0) {
-        m_post_out->post(m_result.value, m_ctx.cycles(ready));
-        m_free_at = ready;
+      if (m_post_out && in.num_available() == 0 &&
+          (m_ctx.now() < ready || m_post_out->num_free() == 0)) {
+        const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
+        m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
+        m_free_at = m_ctx.cycle_of(at);
+        stats.stall_out += m_free_at - ready;
       } else {
+        // A slot read ahead is free from a later time on.
+        if (out.num_free() == 0) return next_trigger(out.data_read_event());
         if (!m_ctx.reached_or_triggered(ready)) return;
         out.nb_write(m_result.value);
         m_free_at = m_ctx.now();
@@ -207,6 +264,7 @@ class LaneBlock : public LaneBlockBase {
   Timed m_result;
   Cycles m_free_at = 0;
   Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
+  Fifo<In>* m_ahead_in = nullptr;   // the input, when the block reads ahead of the kernel
   Fifo<InFlight> m_in_flight;
   int m_inside = 0;
   Traced<bool> m_busy;

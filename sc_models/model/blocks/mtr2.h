@@ -22,6 +22,8 @@ class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
  public:
   Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced);
   ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
+  // Shared ROM ports arbitrate the requests of each cycle in the kernel's time.
+  bool reads_ahead() const override { return m_ctx.timing.rom_ports == 0; }
 
   sc_core::sc_port<RomReadIf> rom;  // the shared sin/cos ROM
 

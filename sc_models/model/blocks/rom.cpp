@@ -82,11 +82,13 @@ void Rom::arbitrate() {
 
 Cycles Rom::book(Cycles now, unsigned reads) {
   // Cycles before `now` can take no more grants.
-  while (m_base < now && !m_used.empty()) {
-    m_used.pop_front();
+  while (m_base < now && m_used_count > 0) {
+    used(0) = 0;
+    m_used_head = (m_used_head + 1) & (m_used.size() - 1);
+    --m_used_count;
     ++m_base;
   }
-  if (m_used.empty()) m_base = now;
+  if (m_used_count == 0) m_base = now;
   stats.reads += reads;
   const std::uint32_t ports = static_cast<std::uint32_t>(m_ctx.timing.rom_ports);
   Cycles cycle = now;
@@ -94,10 +96,18 @@ Cycles Rom::book(Cycles now, unsigned reads) {
   unsigned left = reads;
   while (left > 0) {
     const std::size_t slot = static_cast<std::size_t>(cycle - m_base);
-    if (slot >= m_used.size()) m_used.resize(slot + 1, 0);
-    const std::uint32_t granted = std::min<std::uint32_t>(ports - m_used[slot], left);
+    while (slot >= m_used.size()) {
+      // Twice the size, the entries in order from the start; the new ones are zero.
+      std::vector<std::uint32_t> grown(m_used.size() * 2, 0);
+      for (std::size_t i = 0; i < m_used_count; ++i) grown[i] = used(i);
+      m_used.swap(grown);
+      m_used_head = 0;
+    }
+    if (slot >= m_used_count) m_used_count = slot + 1;  // entries past the count are zero
+    std::uint32_t& in_use = used(slot);
+    const std::uint32_t granted = std::min<std::uint32_t>(ports - in_use, left);
     if (granted > 0) {
-      m_used[slot] += granted;
+      in_use += granted;
       left -= granted;
       last = cycle;
       stats.port_cycles_used += granted;

@@ -18,7 +18,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <vector>
 
@@ -80,8 +79,12 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   Cycles book(Cycles now, unsigned reads);
 
   const ModelContext& m_ctx;
-  Cycles m_base = 0;                 // cycle of m_used.front()
-  std::deque<std::uint32_t> m_used;  // ports granted per cycle from m_base on
+  // Ports granted per cycle from m_base on: a ring of a power-of-two size, which a booking
+  // reaches into every object, so it never allocates once grown.
+  Cycles m_base = 0;  // the cycle of the ring's first entry
+  std::vector<std::uint32_t> m_used = std::vector<std::uint32_t>(64, 0);
+  std::size_t m_used_head = 0, m_used_count = 0;
+  std::uint32_t& used(std::size_t i) { return m_used[(m_used_head + i) & (m_used.size() - 1)]; }
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
   std::vector<RomRequest*> m_pending;  // requests of one cycle, not yet booked

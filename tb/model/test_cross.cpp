@@ -178,6 +178,60 @@ TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
   }
 }
 
+// Untraced lanes of private ROMs read ahead of the kernel's time (lane_block.h), and so does the
+// comparator without group slots: the kernel's time stays at D1's latency while the lanes'
+// cycles run to the end, in a few delta cycles, with the threads' cycles, statistics and
+// results those of the fast engine and the reference model. With shared ROM ports MTR2 keeps to
+// the kernel's time, which then runs to the end.
+struct KernelRun {
+  Cycles end = 0, kernel_end = 0;
+  std::uint64_t deltas = 0;
+};
+
+KernelRun run_untraced_lanes(int rom_ports) {
+  Config c = closed_form_config();
+  c.rom.ports = rom_ports;
+  c.kpr = 4;
+  c.cross.groups_in_flight = 0;
+  const Scene s = tb::cube_row_scene(40);
+  const std::uint64_t deltas_before = sc_core::sc_delta_count();
+  Top top("top", c, s);
+  top.simulate();
+  KernelRun run;
+  run.deltas = sc_core::sc_delta_count() - deltas_before;
+  run.end = top.outcomes().last_cycle;
+  run.kernel_end = top.context().now();
+  const Measurements fast = run_fast_engine(top.context());
+  EXPECT_EQ(run.end, fast.outcomes.last_cycle);
+  for (std::size_t j = 0; j < top.cross.lanes.size(); ++j) {
+    EXPECT_EQ(top.cross.lanes[j].cr->stats.busy, fast.lanes[j].cr.busy);
+    EXPECT_EQ(top.cross.lanes[j].to->stats.stall_out, fast.lanes[j].to.stall_out);
+    EXPECT_EQ(top.cross.lanes[j].local_ray_fifo->high_water(),
+              fast.lanes[j].local_ray_fifo_high_water);
+  }
+  const SinCosRom rom(c.rom);
+  const std::vector<NearestHit> expected = ReferenceModel(s, rom).trace_all();
+  EXPECT_EQ(top.outcomes().results.size(), expected.size());
+  for (std::size_t r = 0; r < expected.size() && r < top.outcomes().results.size(); ++r) {
+    EXPECT_EQ(top.outcomes().results[r].object, expected[r].object);
+    EXPECT_EQ(top.outcomes().results[r].hits, expected[r].hits);
+  }
+  return run;
+}
+
+TEST(CrossKernel, UntracedLanesOfPrivateRomsRunAheadOfTheKernel) {
+  const KernelRun run = run_untraced_lanes(0);
+  EXPECT_EQ(run.kernel_end, kD1) << "end " << run.end;
+  EXPECT_GT(run.end, 10 * kD1);
+  EXPECT_LT(run.deltas, 10u);
+}
+
+TEST(CrossKernel, SharedRomPortsKeepMtr2ToTheKernelsTime) {
+  const KernelRun run = run_untraced_lanes(3);
+  EXPECT_GT(run.kernel_end, run.end / 2);
+  EXPECT_GT(run.deltas, 40u);
+}
+
 TEST(CrossRom, SharedPortsDelayContendingLanes) {
   // One shared port: a group of 4 dispatched in one cycle needs 12 reads, one per cycle.
   Config c = closed_form_config();

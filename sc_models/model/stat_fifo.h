@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -89,10 +88,14 @@ class StatFifo : public Fifo<T> {
     const std::uint64_t index = m_writes++;
     m_fill.set(static_cast<int>(m_writes - m_reads));
     if (m_last_read_at <= at) {
-      // Unsettled writes are of items not read, or read in their write's time: at most
-      // depth + 1.
-      if (m_unsettled_count == m_unsettled.size())
-        throw std::logic_error("StatFifo: more writes unsettled than the FIFO holds");
+      // Unsettled writes are of items not read, or read in their write's time: depth + 1 with
+      // one read a cycle, as the model's blocks do; more only grows the ring.
+      if (m_unsettled_count == m_unsettled.size()) {
+        std::vector<Write> grown(m_unsettled.size() * 2);
+        for (std::size_t i = 0; i < m_unsettled_count; ++i) grown[i] = unsettled(i);
+        m_unsettled.swap(grown);
+        m_unsettled_head = 0;
+      }
       m_unsettled[ring(m_unsettled_head + m_unsettled_count++, m_unsettled.size())] = {at, index};
       return;
     }

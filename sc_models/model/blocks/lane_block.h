@@ -160,16 +160,26 @@ class LaneBlock : public LaneBlockBase {
         m_holding = true;
       }
       if (!m_post_out->can_post()) return next_trigger(out.data_read_event());
-      const Cycles ready = m_accepted + m_result.latency;
-      const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
-      m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
-      m_free_at = m_ctx.cycle_of(at);
-      stats.stall_out += m_free_at - ready;
-      stats.wait_rom += m_result.wait;
-      stats.busy += m_result.latency - m_result.wait;
-      ++stats.items;
-      m_holding = false;
+      post_result();
     }
+  }
+
+  // Posts the held result for the later of its cycle and its slot's free time.
+  void post_result() {
+    const Cycles ready = m_accepted + m_result.latency;
+    const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
+    m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
+    handed_over(m_ctx.cycle_of(at));
+  }
+  // The held result leaves in cycle `left`: the block is free from then on.
+  void handed_over(Cycles left) {
+    const Cycles ready = m_accepted + m_result.latency;
+    m_free_at = left;
+    stats.stall_out += left - ready;
+    stats.wait_rom += m_result.wait;
+    stats.busy += m_result.latency - m_result.wait;
+    ++stats.items;
+    m_holding = false;
   }
 
   void sequential_in_kernel_time() {
@@ -193,22 +203,14 @@ class LaneBlock : public LaneBlockBase {
       // Posted only when no input waits: with one there, the block wakes at `ready` anyway.
       if (m_post_out && in.num_available() == 0 &&
           (m_ctx.now() < ready || m_post_out->num_free() == 0)) {
-        const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
-        m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
-        m_free_at = m_ctx.cycle_of(at);
-        stats.stall_out += m_free_at - ready;
+        post_result();
       } else {
         // A slot read ahead is free from a later time on.
         if (out.num_free() == 0) return next_trigger(out.data_read_event());
         if (!m_ctx.reached_or_triggered(ready)) return;
         out.nb_write(m_result.value);
-        m_free_at = m_ctx.now();
-        stats.stall_out += m_free_at - ready;
+        handed_over(m_ctx.now());
       }
-      stats.wait_rom += m_result.wait;
-      stats.busy += m_result.latency - m_result.wait;
-      ++stats.items;
-      m_holding = false;
     }
   }
 

@@ -156,6 +156,11 @@ class Fifo : public sc_core::sc_prim_channel,
   }
   const char* kind() const override { return "raycross_fifo"; }
 
+ protected:
+  // The kernel time of the n-th latest read, n < depth (0 the latest; 0 before there were as
+  // many): each slot keeps its last read's.
+  std::uint64_t read_time(std::size_t n) const { return m_free_at[slot(m_items.size() - 1 - n)]; }
+
  private:
   std::size_t slot(std::size_t i) const {  // of the i-th item from the oldest
     const std::size_t at = m_head + i;

@@ -80,14 +80,12 @@ struct ModelContext {
   MemoryTrace* memory_trace = nullptr;  // --memory-trace: every memory request
   std::vector<bool> traced_lanes;       // per lane: is it in the VCD
 
-  Cycles now() const { return kernel_ticks() / period.value(); }
+  Cycles now() const { return cycle_of(kernel_ticks()); }
   // A cycle's start in kernel ticks, and the cycle of a kernel time.
   std::uint64_t ticks(Cycles n) const { return n * period.value(); }
   Cycles cycle_of(std::uint64_t ticks) const { return ticks / period.value(); }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
-  sc_core::sc_time cycles(Cycles n) const {
-    return sc_core::sc_time::from_value(n * period.value());
-  }
+  sc_core::sc_time cycles(Cycles n) const { return sc_core::sc_time::from_value(ticks(n)); }
   // From now to the start of cycle now() + n: what a block waits for n cycles. A block resumed
   // inside a cycle (by the ROM's arbitration, half a cycle in) is back on the cycle grid after
   // its next wait.

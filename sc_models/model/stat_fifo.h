@@ -30,10 +30,7 @@ template <class T>
 class StatFifo : public Fifo<T> {
  public:
   StatFifo(const char* name, int depth)
-      : Fifo<T>(name, depth),
-        m_depth(depth),
-        m_read_at(static_cast<std::size_t>(depth), 0),
-        m_unsettled(static_cast<std::size_t>(depth) + 2) {}
+      : Fifo<T>(name, depth), m_depth(depth), m_unsettled(static_cast<std::size_t>(depth) + 2) {}
 
   void write(const T& value) override {
     Fifo<T>::write(value);
@@ -87,7 +84,7 @@ class StatFifo : public Fifo<T> {
   void pushed(std::uint64_t at) {
     const std::uint64_t index = m_writes++;
     m_fill.set(static_cast<int>(m_writes - m_reads));
-    if (m_last_read_at <= at) {
+    if (this->read_time(0) <= at) {
       // Unsettled writes are of items not read, or read in their write's time: depth + 1 with
       // one read a cycle, as the model's blocks do; more only grows the ring.
       if (m_unsettled_count == m_unsettled.size()) {
@@ -101,10 +98,10 @@ class StatFifo : public Fifo<T> {
     }
     // A read of a later time is in already (read ahead): the reads done by `at` are all but
     // the latest ones after it, of the at most depth - 1 items then in the FIFO.
-    std::uint64_t reads = m_reads;
-    const std::uint64_t oldest = m_reads - std::min<std::uint64_t>(m_reads, m_read_at.size());
-    while (reads > oldest && m_read_at[(reads - 1) % m_read_at.size()] > at) --reads;
-    m_high_water = std::max(m_high_water, count_of(index, reads));
+    std::size_t later = 1;
+    const auto depth = static_cast<std::size_t>(m_depth);
+    while (later < depth && later<m_reads&& this->read_time(later)> at) ++later;
+    m_high_water = std::max(m_high_water, count_of(index, m_reads - later));
   }
   void popped(std::uint64_t at) {
     while (m_unsettled_count > 0 && m_unsettled[m_unsettled_head].at < at) {
@@ -112,8 +109,6 @@ class StatFifo : public Fifo<T> {
       m_unsettled_head = ring(m_unsettled_head + 1, m_unsettled.size());
       --m_unsettled_count;
     }
-    m_read_at[m_reads % m_read_at.size()] = at;
-    m_last_read_at = at;
     ++m_reads;
     m_fill.set(static_cast<int>(m_writes - m_reads));
   }
@@ -121,12 +116,10 @@ class StatFifo : public Fifo<T> {
   int m_depth;
   int m_high_water = 0;
   std::uint64_t m_writes = 0, m_reads = 0;
-  std::vector<std::uint64_t> m_read_at;  // a ring: the kernel times of the last `depth` reads
   static std::size_t ring(std::size_t i, std::size_t size) { return i >= size ? i - size : i; }
   const Write& unsettled(std::size_t i) const {
     return m_unsettled[ring(m_unsettled_head + i, m_unsettled.size())];
   }
-  std::uint64_t m_last_read_at = 0;
   std::vector<Write> m_unsettled;  // a ring: writes in time order, their count not settled
   std::size_t m_unsettled_head = 0, m_unsettled_count = 0;
   Traced<int> m_fill;

@@ -35,8 +35,9 @@ Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelCont
     local_ray_fifo = std::make_unique<StatFifo<LocalRayJob>>("local_ray_fifo", depth);
     if (mtr2) {
       to = built<To>("to", ctx, traced, *matrix_fifo, *local_ray_fifo);
-      // MTR2 of shared ROM ports learns its grants a cycle after it asks: TO's reads in the
-      // kernel's time wake it then, once an object; read ahead, MTR2 would wake twice.
+      // MTR2 in the kernel's time (shared ROM ports, traced run) learns its grants a cycle after
+      // it asks: TO's reads in the kernel's time wake it then, once an object; read ahead, MTR2
+      // would wake twice.
       if (!mtr2->reads_ahead()) to->read_in_kernel_time();
     } else {
       to = built<ToConstant>("to", ctx, traced, job_fifo, *local_ray_fifo);

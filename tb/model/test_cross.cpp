@@ -178,11 +178,10 @@ TEST(CrossFifos, FillLevelsReturnToZeroAndHighWaterMarksShowTheBottleneck) {
   }
 }
 
-// Untraced lanes of private ROMs read ahead of the kernel's time (lane_block.h), and so does the
-// comparator without group slots: the kernel's time stays at D1's latency while the lanes'
-// cycles run to the end, in a few delta cycles, with the threads' cycles, statistics and
-// results those of the fast engine and the reference model. With shared ROM ports MTR2 keeps to
-// the kernel's time, which then runs to the end.
+// Untraced lanes read ahead of the kernel's time (lane_block.h), and so does the comparator
+// without group slots: the kernel's time stays at D1's latency while the lanes' cycles run to
+// the end, in a few delta cycles, with the threads' cycles, statistics and results those of the
+// fast engine and the reference model. With shared ROM ports as well (rom.h).
 struct KernelRun {
   Cycles end = 0, kernel_end = 0;
   std::uint64_t deltas = 0;
@@ -226,10 +225,13 @@ TEST(CrossKernel, UntracedLanesOfPrivateRomsRunAheadOfTheKernel) {
   EXPECT_LT(run.deltas, 10u);
 }
 
-TEST(CrossKernel, SharedRomPortsKeepMtr2ToTheKernelsTime) {
+// The ROM books the requests asked ahead in batches of the cycles before the earliest one's
+// MTR2 latency is over, a delta cycle each: the kernel's time does not move either.
+TEST(CrossKernel, UntracedLanesOfSharedRomPortsRunAheadOfTheKernel) {
   const KernelRun run = run_untraced_lanes(3);
-  EXPECT_GT(run.kernel_end, run.end / 2);
-  EXPECT_GT(run.deltas, 40u);
+  EXPECT_EQ(run.kernel_end, kD1) << "end " << run.end;
+  EXPECT_GT(run.end, 10 * kD1);
+  EXPECT_LT(run.deltas, 40u);  // fewer than one an object
 }
 
 TEST(CrossRom, SharedPortsDelayContendingLanes) {

@@ -18,9 +18,10 @@
 // until the block has to wait, and says what for with next_trigger(). When its output has room
 // before the result's cycle and no next input waits, it posts the result for that cycle
 // (fifo.h) instead of waking then, and takes its next input from that cycle on. Unless what it
-// computes depends on the kernel's time (MTR2 asking shared ROM ports), it also reads ahead of
-// the kernel (fifo.h): an untraced lane then hands an object from block to block at no timed
-// wake-up, each block woken once, as soon as its input is in.
+// computes depends on the kernel's time (MTR2 asking shared ROM ports in a traced run), it also
+// reads ahead of the kernel (fifo.h): an untraced lane then hands an object from block to block
+// at no timed wake-up, each block woken once, as soon as its input is in. A result that waits
+// for something decided elsewhere (MTR2's ROM grants, rom.h) is posted once it is decided.
 #pragma once
 
 #include <algorithm>
@@ -45,7 +46,7 @@ class LaneBlockBase : public sc_core::sc_module {
 
   // Whether process() gives the same result whatever the kernel's time, so that the untraced
   // sequential block may read ahead of it: true unless the block asks something of another
-  // block in the cycle it accepts (MTR2 of shared ROM ports).
+  // block that answers in the kernel's time (MTR2 of shared ROM ports in a traced run).
   virtual bool reads_ahead() const { return true; }
   // Keeps the block's reads in the kernel's time even so: the block before it learns what it
   // asked for (MTR2 its ROM grants) in a later cycle, and a read in the kernel's time is the
@@ -99,8 +100,16 @@ class LaneBlock : public LaneBlockBase {
   }
 
   virtual Timed process(const In& input) = 0;
-  // Completes an unsettled result accepted in cycle `accepted`; called in a later cycle.
+  // Completes an unsettled result accepted in cycle `accepted`; called in a later cycle, or,
+  // reading ahead, once undecided() is null.
   virtual void settle(Timed&, Cycles /*accepted*/) {}
+  // Reading ahead: null once what an unsettled result waits for is decided, else the event
+  // that tells when it is.
+  virtual const sc_core::sc_event* undecided() { return nullptr; }
+  // Whether the block reads ahead of the kernel's time, and the cycle it accepted the input
+  // process() is given.
+  bool reading_ahead() const { return m_ahead_in != nullptr; }
+  Cycles accepted() const { return m_accepted; }
 
   const ModelContext& m_ctx;
   const bool m_traced;
@@ -160,6 +169,10 @@ class LaneBlock : public LaneBlockBase {
         m_holding = true;
       }
       if (!m_post_out->can_post()) return next_trigger(out.data_read_event());
+      if (m_result.unsettled) {
+        if (const sc_core::sc_event* decided = undecided()) return next_trigger(*decided);
+        settle(m_result, m_accepted);
+      }
       post_result();
     }
   }

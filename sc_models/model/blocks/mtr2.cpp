@@ -32,7 +32,12 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
     // this cycle's arbitration is over, and settle() reads it.
     m_request.lane = m_lane;
     m_request.reads = reads;
-    rom->ask(m_request);
+    if (reading_ahead()) {
+      m_request.cycle = accepted();
+      rom->ask_ahead(m_request);
+    } else {
+      rom->ask(m_request);
+    }
     const Cycles earliest = m_ctx.timing.rom_latency + m_ctx.timing.mtr2_compute();
     Timed r{{job, m_held}, earliest, earliest, 0};
     r.unsettled = true;
@@ -45,6 +50,12 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   // accepts its next object meanwhile, so only a sequential one is held by the wait.
   const Cycles granted_after = data_ready - now - m_ctx.timing.rom_latency;
   return {{job, m_held}, latency, pipelined ? 1 : latency, pipelined ? 0 : granted_after};
+}
+
+const sc_core::sc_event* Mtr2::undecided() {
+  if (m_request.granted) return nullptr;
+  m_request.on_booked = &m_booked;
+  return &m_booked;
 }
 
 void Mtr2::settle(Timed& result, Cycles accepted) {

@@ -22,17 +22,19 @@ class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
  public:
   Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced);
   ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
-  // Shared ROM ports arbitrate the requests of each cycle in the kernel's time.
-  bool reads_ahead() const override { return m_ctx.timing.rom_ports == 0; }
+  // In a traced run shared ROM ports arbitrate each cycle's requests in the kernel's time.
+  bool reads_ahead() const override { return m_ctx.timing.rom_ports == 0 || !m_ctx.tracer; }
 
   sc_core::sc_port<RomReadIf> rom;  // the shared sin/cos ROM
 
  private:
   Timed process(const ObjectJob& job) override;
   void settle(Timed& result, Cycles accepted) override;
+  const sc_core::sc_event* undecided() override;
   std::size_t m_lane;
-  RomRequest m_request;     // the reads of the object being built, until settle()
-  RotationMatrix m_held{};  // the last object's matrix, for the rays that reuse it
+  RomRequest m_request;        // the reads of the object being built, until settle()
+  sc_core::sc_event m_booked;  // reading ahead: the ROM has booked m_request
+  RotationMatrix m_held{};     // the last object's matrix, for the rays that reuse it
 };
 
 }  // namespace raycross

@@ -10,12 +10,17 @@ namespace raycross {
 Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
     : sc_core::sc_module(name),
       m_ctx(ctx),
-      m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)) {
+      m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)),
+      m_least_mtr2_latency(ctx.timing.rom_latency + ctx.timing.mtr2_compute()) {
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
     RAYCROSS_THREAD(Rom, trace_thread);
     RAYCROSS_METHOD(Rom, half_cycle_method);
     sensitive << m_asked;
+    dont_initialize();
+  } else if (m_ctx.timing.rom_ports > 0) {
+    RAYCROSS_METHOD(Rom, book_ahead_method);
+    sensitive << m_book_ahead;
     dont_initialize();
   }
 }
@@ -39,6 +44,7 @@ Cycles Rom::read(std::size_t lane, unsigned reads) {
 }
 
 void Rom::ask(RomRequest& request) {
+  if (!m_ahead.empty()) throw std::logic_error("Rom::ask: requests asked ahead are pending");
   request.cycle = m_ctx.now();
   request.granted = false;
   if (m_ctx.timing.rom_ports == 0) {
@@ -56,12 +62,57 @@ void Rom::ask(RomRequest& request) {
   m_pending.push_back(&request);
 }
 
+void Rom::ask_ahead(RomRequest& request) {
+  if (m_ctx.timing.rom_ports == 0 || m_ctx.tracer || !m_pending.empty())
+    throw std::logic_error("Rom::ask_ahead: the ROM books in the kernel's time");
+  if (request.cycle < m_ctx.now()) throw std::logic_error("Rom::ask_ahead: a past cycle");
+  request.granted = false;
+  m_ahead.push(&request);
+  if (!m_book_ahead_in_delta) {
+    m_book_ahead_in_delta = true;
+    m_book_ahead.notify(sc_core::SC_ZERO_TIME);  // overrides a timed notification
+  }
+}
+
+void Rom::book_ahead_method() {
+  m_book_ahead_in_delta = false;
+  if (m_ahead.empty()) return;
+  // A process still to run at this time could ask for any cycle from now on.
+  if (sc_core::sc_pending_activity_at_current_time())
+    return book_ahead_later(sc_core::SC_ZERO_TIME);
+  // Every block now waits on a booking, or on a kernel time no earlier than the next activity:
+  // no request can come before the earlier of the earliest booking's latency and that time.
+  const sc_core::sc_time to_next = sc_core::sc_time_to_pending_activity();
+  const Cycles next_activity = m_ctx.cycle_of(kernel_ticks() + to_next.value());
+  const Cycles bound = std::min(m_ahead.top()->cycle + m_least_mtr2_latency, next_activity);
+  bool booked = false;
+  while (!m_ahead.empty() && m_ahead.top()->cycle < bound) {
+    RomRequest* r = m_ahead.top();
+    m_ahead.pop();
+    r->ready = book(r->cycle, r->reads);
+    r->granted = true;
+    if (r->on_booked) r->on_booked->notify();
+    r->on_booked = nullptr;
+    booked = true;
+  }
+  if (m_ahead.empty()) return;
+  // After these bookings' consequences have run; or, if none, once the next activity has.
+  book_ahead_later(booked ? sc_core::SC_ZERO_TIME : to_next);
+}
+
+void Rom::book_ahead_later(const sc_core::sc_time& delay) {
+  m_book_ahead_in_delta = delay == sc_core::SC_ZERO_TIME;
+  m_book_ahead.notify(delay);
+}
+
 void Rom::half_cycle_method() {
   if (!m_pending.empty()) arbitrate();
 }
 
 Cycles Rom::granted(RomRequest& request) {
   if (!request.granted) {
+    if (!m_ahead.empty())
+      throw std::logic_error("Rom::granted: a request asked ahead is not booked");
     if (kernel_ticks() == m_pending_at)
       throw std::logic_error("Rom::granted: called in the cycle of the request");
     arbitrate();
@@ -81,6 +132,9 @@ void Rom::arbitrate() {
 }
 
 Cycles Rom::book(Cycles now, unsigned reads) {
+  // Requests are booked in time order: an earlier one would find its cycles' grants forgotten.
+  if (now < m_base && m_used_count > 0)
+    throw std::logic_error("Rom: a request booked after a later one");
   // Cycles before `now` can take no more grants.
   while (m_base < now && m_used_count > 0) {
     used(0) = 0;

@@ -15,10 +15,19 @@
 // the cycle is over, by the first ask of a later cycle or the first granted() call, whichever
 // comes first, still in lane order. In a traced run the ROM books them itself at the half
 // cycle, so that the VCD shows the ports in use in the cycle they are used.
+// Untraced, sequential MTR2s read ahead of the kernel's time (lane_block.h) and ask for the
+// cycle they accept their object in, however far ahead that is (ask_ahead()). The ROM books
+// those requests in the same order, (cycle, lane), once no lane can still ask for an earlier
+// one: when nothing is left to run at the kernel's time, every block waits on a booking or on a
+// later kernel time, and whatever it does next is that booking's MTR2 latency (rom.latency + the
+// arithmetic, at least a cycle) after the earliest request, or at that later time. The requests
+// before both are booked together, as the fast engine books them (engine/rom_times.h), and the
+// MTR2s that wait for theirs are woken.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <queue>
 #include <vector>
 
 #include <systemc>
@@ -42,6 +51,9 @@ struct RomRequest {
   Cycles cycle = 0;  // when it was asked
   Cycles ready = 0;  // once granted: the cycle the last read's data is ready
   bool granted = false;
+  // Asked ahead of the kernel's time: the event the booking notifies, when the asker waits for
+  // it (null when it does not).
+  sc_core::sc_event* on_booked = nullptr;
 };
 
 // What MTR2 asks of the ROM.
@@ -56,6 +68,10 @@ class RomReadIf : public virtual sc_core::sc_interface {
   // and returns, within it, the cycle at which the last one's data is ready (at least one
   // cycle later: rom.latency >= 1).
   virtual Cycles read(std::size_t lane, unsigned reads) = 0;
+  // For an MTR2 that reads ahead of the kernel's time: asks for request.reads reads in cycle
+  // request.cycle, now or later, and returns at once; request.granted is set, and
+  // request.on_booked notified, once it is booked. Not mixed with ask() or read() in one run.
+  virtual void ask_ahead(RomRequest& request) = 0;
   // The (sin, cos) pairs the reads return for an object.
   virtual PoseSinCos lookup(std::uint32_t object) const = 0;
 };
@@ -67,6 +83,7 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   Cycles read(std::size_t lane, unsigned reads) override;
   void ask(RomRequest& request) override;
   Cycles granted(RomRequest& request) override;
+  void ask_ahead(RomRequest& request) override;
   PoseSinCos lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
 
   RomStats stats;
@@ -76,6 +93,8 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   void arbitrate();  // books every pending request, all of one cycle, in lane order
   void trace_thread();
   void half_cycle_method();  // traced runs: books the cycle's requests
+  void book_ahead_method();  // books the requests asked ahead that no request can precede
+  void book_ahead_later(const sc_core::sc_time& delay);
   Cycles book(Cycles now, unsigned reads);
 
   const ModelContext& m_ctx;
@@ -92,6 +111,16 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   sc_core::sc_time m_half_cycle;
   sc_core::sc_event m_booked;
   sc_core::sc_event m_asked;  // traced runs: notified for the half cycle after a first ask
+  // Requests asked ahead, not yet booked, the earliest (cycle, lane) on top.
+  struct Later {
+    bool operator()(const RomRequest* a, const RomRequest* b) const {
+      return a->cycle != b->cycle ? a->cycle > b->cycle : a->lane > b->lane;
+    }
+  };
+  std::priority_queue<RomRequest*, std::vector<RomRequest*>, Later> m_ahead;
+  Cycles m_least_mtr2_latency;  // from a grant's request to the matrix: the lookahead
+  sc_core::sc_event m_book_ahead;
+  bool m_book_ahead_in_delta = false;  // m_book_ahead is notified for the next delta cycle
   Traced<std::uint32_t> m_ports_in_use;
 };
 

@@ -1,8 +1,11 @@
 // Block ROM: sin/cos values (ideal and table, index rounding and wrap, word quantisation) and
 // the shared-port arbitration (lane order, contention, latency).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -336,6 +339,154 @@ TEST(RomModule, GrantsAreNotKnownInTheCycleOfTheRequest) {
   Asker early("early", b.ctx, rom, 0, 3, 3, 0);
   EXPECT_THROW(sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_NS)), std::exception);
 }
+
+// A lane's MTR2 as it asks the ROM ahead of the kernel's time (Rom::ask_ahead): each object is
+// asked for in the later of its arrival and the cycle MTR2 is free again, its grant's data
+// cycle plus MTR2's arithmetic. An arrival is known ahead, or only once the kernel reaches its
+// cycle (a writer in the kernel's time).
+struct Arrival {
+  std::uint64_t cycle = 0;
+  bool in_kernel_time = false;
+};
+
+class AheadAsker : public sc_core::sc_module {
+ public:
+  AheadAsker(sc_core::sc_module_name name, const ModelContext& ctx, Rom& rom, std::size_t lane,
+             unsigned reads, std::vector<Arrival> arrivals)
+      : sc_core::sc_module(name), m_ctx(ctx), m_rom(rom), m_arrivals(std::move(arrivals)) {
+    m_request.lane = lane;
+    m_request.reads = reads;
+    RAYCROSS_METHOD(AheadAsker, ask_method);
+    sensitive << m_known_event;
+    dont_initialize();
+    RAYCROSS_THREAD(AheadAsker, arrival_thread);
+  }
+  std::vector<std::uint64_t> asked, ready;
+  std::uint64_t kernel_end = 0;  // the kernel's time at the last grant
+
+ private:
+  void arrival_thread() {
+    for (std::size_t k = 0; k < m_arrivals.size(); ++k) {
+      if (m_arrivals[k].in_kernel_time) wait(m_ctx.until_cycle(m_arrivals[k].cycle));
+      m_known = k + 1;
+      m_known_event.notify();
+    }
+  }
+  void ask_method() {
+    for (;;) {
+      if (m_waiting) {
+        if (!m_request.granted) {
+          m_request.on_booked = &m_booked;
+          return next_trigger(m_booked);
+        }
+        asked.push_back(m_request.cycle);
+        ready.push_back(m_request.ready);
+        kernel_end = m_ctx.now();
+        m_free = m_request.ready + m_ctx.timing.mtr2_compute();
+        m_waiting = false;
+      }
+      const std::size_t k = asked.size();
+      if (k >= m_known) return next_trigger(m_known_event);
+      m_request.cycle = std::max(m_arrivals[k].cycle, m_free);
+      m_rom.ask_ahead(m_request);
+      m_waiting = true;
+    }
+  }
+  const ModelContext& m_ctx;
+  Rom& m_rom;
+  std::vector<Arrival> m_arrivals;
+  RomRequest m_request;
+  std::size_t m_known = 0;  // arrivals known so far
+  bool m_waiting = false;
+  std::uint64_t m_free = 0;
+  sc_core::sc_event m_known_event, m_booked;
+};
+
+// The same lanes cycle by cycle: in each cycle the lanes that ask, in lane order, each read in
+// the earliest cycle from then on with a free port.
+struct AskedAndReady {
+  std::vector<std::vector<std::uint64_t>> asked, ready;
+  std::uint64_t wait_cycles = 0;
+};
+AskedAndReady cycle_by_cycle(const std::vector<std::vector<Arrival>>& arrivals, unsigned reads,
+                             const BlockTiming& t) {
+  const std::size_t lanes = arrivals.size();
+  AskedAndReady out;
+  out.asked.resize(lanes);
+  out.ready.resize(lanes);
+  std::vector<std::uint64_t> free(lanes, 0);
+  std::map<std::uint64_t, std::uint64_t> used;  // ports granted per cycle
+  for (std::uint64_t cycle = 0;; ++cycle) {
+    bool left = false;
+    for (std::size_t j = 0; j < lanes; ++j) {
+      const std::size_t k = out.asked[j].size();
+      if (k == arrivals[j].size()) continue;
+      left = true;
+      if (std::max(arrivals[j][k].cycle, free[j]) != cycle) continue;
+      std::uint64_t last = cycle;
+      for (unsigned r = 0; r < reads; ++r) {
+        while (used[last] == t.rom_ports) ++last;
+        ++used[last];
+        out.wait_cycles += last - cycle;
+      }
+      out.asked[j].push_back(cycle);
+      out.ready[j].push_back(last + t.rom_latency);
+      free[j] = last + t.rom_latency + t.mtr2_compute();
+    }
+    if (!left) return out;
+  }
+}
+
+// Lanes asking ahead of the kernel, in whatever order the kernel runs them and however far
+// ahead, get the grants of asking in the kernel's time, lane order within a cycle; and the
+// kernel's time moves only for the arrivals that wait for it.
+class RomAhead : public ::testing::TestWithParam<int> {};
+
+TEST_P(RomAhead, GrantsAreThoseOfAskingCycleByCycle) {
+  std::mt19937 rng(static_cast<unsigned>(GetParam()) * 104729u + 7u);
+  auto pick = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  // Half of them crowded: few ports, many reads, arrivals close together.
+  const bool crowded = GetParam() % 4 >= 2;
+  Config c = rom_config(crowded ? pick(1, 2) : pick(1, 4), pick(1, 3));
+  c.latency.mul = pick(0, 2);
+  c.latency.add = pick(0, 2);
+  const unsigned reads = static_cast<unsigned>(crowded ? pick(3, 6) : pick(1, 6));
+  const bool kernel_arrivals = GetParam() % 2 == 1;
+  const std::size_t lanes = static_cast<std::size_t>(pick(1, 6));
+  std::vector<std::vector<Arrival>> arrivals(lanes);
+  for (auto& lane : arrivals) {
+    std::uint64_t at = static_cast<std::uint64_t>(pick(0, 6));
+    for (int k = 0; k < 30; ++k) {
+      at += static_cast<std::uint64_t>(crowded ? pick(0, 4) : pick(0, 12));
+      lane.push_back({at, kernel_arrivals && pick(0, 3) == 0});
+    }
+  }
+  Scene scene = tb::cube_row_scene(1);
+  SinCosRom values{c.rom};
+  ModelContext ctx{c, scene, values, tb::period()};
+  Rom rom("rom", ctx);
+  std::vector<std::unique_ptr<AheadAsker>> askers;
+  // Constructed in reverse so that the kernel's process order cannot explain lane order.
+  for (std::size_t j = lanes; j-- > 0;)
+    askers.push_back(std::make_unique<AheadAsker>(("lane" + std::to_string(j)).c_str(), ctx, rom, j,
+                                                  reads, arrivals[j]));
+  std::reverse(askers.begin(), askers.end());
+  sc_core::sc_start();
+  const AskedAndReady want = cycle_by_cycle(arrivals, reads, ctx.timing);
+  std::uint64_t last_kernel_arrival = 0;
+  for (std::size_t j = 0; j < lanes; ++j) {
+    EXPECT_EQ(askers[j]->asked, want.asked[j]) << "lane " << j;
+    EXPECT_EQ(askers[j]->ready, want.ready[j]) << "lane " << j;
+    for (const Arrival& a : arrivals[j])
+      if (a.in_kernel_time) last_kernel_arrival = std::max(last_kernel_arrival, a.cycle);
+  }
+  EXPECT_EQ(rom.stats.wait_cycles, want.wait_cycles);
+  EXPECT_EQ(rom.stats.reads, lanes * 30 * reads);
+  // Ahead of the kernel: it never passes the last arrival that waits for it.
+  for (const auto& a : askers) EXPECT_LE(a->kernel_end, last_kernel_arrival);
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomLanes, RomAhead, ::testing::Range(0, 40));
 
 // Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing
 // the ROM"), node words unchanged on nodes, and the word format applied to the interpolated value.

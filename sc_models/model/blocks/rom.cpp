@@ -3,13 +3,21 @@
 #include "model/systemc.h"
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 namespace raycross {
+namespace {
+// The ROM's order of requests: by cycle, then lane.
+bool before(const RomRequest& a, const RomRequest& b) {
+  return a.cycle != b.cycle ? a.cycle < b.cycle : a.lane < b.lane;
+}
+}  // namespace
 
 Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
     : sc_core::sc_module(name),
       m_ctx(ctx),
+      m_calendar(ctx.timing.rom_ports > 0 ? ctx.timing.rom_ports : 1),
       m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)),
       m_least_mtr2_latency(ctx.timing.rom_latency + ctx.timing.mtr2_compute()) {
   if (m_ctx.tracer) {
@@ -67,7 +75,9 @@ void Rom::ask_ahead(RomRequest& request) {
     throw std::logic_error("Rom::ask_ahead: the ROM books in the kernel's time");
   if (request.cycle < m_ctx.now()) throw std::logic_error("Rom::ask_ahead: a past cycle");
   request.granted = false;
-  m_ahead.push(&request);
+  auto place = m_ahead.end();
+  while (place != m_ahead.begin() && before(request, **std::prev(place))) --place;
+  m_ahead.insert(place, &request);
   if (!m_book_ahead_in_delta) {
     m_book_ahead_in_delta = true;
     m_book_ahead.notify(sc_core::SC_ZERO_TIME);  // overrides a timed notification
@@ -84,11 +94,11 @@ void Rom::book_ahead_method() {
   // no request can come before the earlier of the earliest booking's latency and that time.
   const sc_core::sc_time to_next = sc_core::sc_time_to_pending_activity();
   const Cycles next_activity = m_ctx.cycle_of(kernel_ticks() + to_next.value());
-  const Cycles bound = std::min(m_ahead.top()->cycle + m_least_mtr2_latency, next_activity);
+  const Cycles bound = std::min(m_ahead.front()->cycle + m_least_mtr2_latency, next_activity);
   bool booked = false;
-  while (!m_ahead.empty() && m_ahead.top()->cycle < bound) {
-    RomRequest* r = m_ahead.top();
-    m_ahead.pop();
+  while (!m_ahead.empty() && m_ahead.front()->cycle < bound) {
+    RomRequest* r = m_ahead.front();
+    m_ahead.pop_front();
     r->ready = book(r->cycle, r->reads);
     r->granted = true;
     if (r->on_booked) r->on_booked->notify();
@@ -132,50 +142,19 @@ void Rom::arbitrate() {
 }
 
 Cycles Rom::book(Cycles now, unsigned reads) {
-  // Requests are booked in time order: an earlier one would find its cycles' grants forgotten.
-  if (now < m_base && m_used_count > 0)
-    throw std::logic_error("Rom: a request booked after a later one");
-  // Cycles before `now` can take no more grants.
-  while (m_base < now && m_used_count > 0) {
-    used(0) = 0;
-    m_used_head = (m_used_head + 1) & (m_used.size() - 1);
-    --m_used_count;
-    ++m_base;
-  }
-  if (m_used_count == 0) m_base = now;
-  stats.reads += reads;
-  const std::uint32_t ports = static_cast<std::uint32_t>(m_ctx.timing.rom_ports);
-  Cycles cycle = now;
-  Cycles last = now;
-  unsigned left = reads;
-  while (left > 0) {
-    const std::size_t slot = static_cast<std::size_t>(cycle - m_base);
-    while (slot >= m_used.size()) {
-      // Twice the size, the entries in order from the start; the new ones are zero.
-      std::vector<std::uint32_t> grown(m_used.size() * 2, 0);
-      for (std::size_t i = 0; i < m_used_count; ++i) grown[i] = used(i);
-      m_used.swap(grown);
-      m_used_head = 0;
+  const RomCalendar::Booking b = m_calendar.book(now, reads, stats);
+  if (m_ctx.tracer) {
+    // The ports each cycle of the booking takes, set once per cycle as the VCD shows it.
+    for (std::uint64_t s = b.first_slot, end = b.first_slot + reads; s < end;) {
+      const Cycles cycle = m_calendar.slot_cycle(s);
+      const std::uint64_t next = std::min<std::uint64_t>(end, (cycle + 1) * m_ctx.timing.rom_ports);
+      const std::uint32_t in_use = m_trace_plan[cycle] += static_cast<std::uint32_t>(next - s);
+      if (cycle == now) m_ports_in_use.set(in_use);
+      s = next;
     }
-    if (slot >= m_used_count) m_used_count = slot + 1;  // entries past the count are zero
-    std::uint32_t& in_use = used(slot);
-    const std::uint32_t granted = std::min<std::uint32_t>(ports - in_use, left);
-    if (granted > 0) {
-      in_use += granted;
-      left -= granted;
-      last = cycle;
-      stats.port_cycles_used += granted;
-      stats.wait_cycles += granted * (cycle - now);
-      stats.max_wait = std::max<std::uint64_t>(stats.max_wait, cycle - now);
-      if (m_ctx.tracer) {
-        const std::uint32_t in_use = m_trace_plan[cycle] += granted;
-        if (cycle == now) m_ports_in_use.set(in_use);
-      }
-    }
-    ++cycle;
+    m_booked.notify(sc_core::SC_ZERO_TIME);
   }
-  if (m_ctx.tracer) m_booked.notify(sc_core::SC_ZERO_TIME);
-  return last + m_ctx.timing.rom_latency;
+  return b.last + m_ctx.timing.rom_latency;
 }
 
 void Rom::trace_thread() {

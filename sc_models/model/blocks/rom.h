@@ -26,23 +26,17 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
-#include <queue>
 #include <vector>
 
 #include <systemc>
 
+#include "architecture/rom_calendar.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
 
 namespace raycross {
-
-struct RomStats {
-  std::uint64_t reads = 0;
-  std::uint64_t port_cycles_used = 0;  // read slots granted (one port for one cycle each)
-  std::uint64_t wait_cycles = 0;       // sum over reads of grant cycle - request cycle
-  std::uint64_t max_wait = 0;
-};
 
 // One lane's request for reads in one cycle, held by the lane until it is granted.
 struct RomRequest {
@@ -98,12 +92,7 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   Cycles book(Cycles now, unsigned reads);
 
   const ModelContext& m_ctx;
-  // Ports granted per cycle from m_base on: a ring of a power-of-two size, which a booking
-  // reaches into every object, so it never allocates once grown.
-  Cycles m_base = 0;  // the cycle of the ring's first entry
-  std::vector<std::uint32_t> m_used = std::vector<std::uint32_t>(64, 0);
-  std::size_t m_used_head = 0, m_used_count = 0;
-  std::uint32_t& used(std::size_t i) { return m_used[(m_used_head + i) & (m_used.size() - 1)]; }
+  RomCalendar m_calendar;
   // Tracing only: ports in use per future cycle, replayed into the VCD by trace_thread.
   std::map<Cycles, std::uint32_t> m_trace_plan;
   std::vector<RomRequest*> m_pending;  // requests of one cycle, not yet booked
@@ -111,13 +100,9 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   sc_core::sc_time m_half_cycle;
   sc_core::sc_event m_booked;
   sc_core::sc_event m_asked;  // traced runs: notified for the half cycle after a first ask
-  // Requests asked ahead, not yet booked, the earliest (cycle, lane) on top.
-  struct Later {
-    bool operator()(const RomRequest* a, const RomRequest* b) const {
-      return a->cycle != b->cycle ? a->cycle > b->cycle : a->lane > b->lane;
-    }
-  };
-  std::priority_queue<RomRequest*, std::vector<RomRequest*>, Later> m_ahead;
+  // Requests asked ahead, not yet booked, in (cycle, lane) order: most come later than every
+  // one before them, so each goes in at or near the back.
+  std::deque<RomRequest*> m_ahead;
   Cycles m_least_mtr2_latency;  // from a grant's request to the matrix: the lookahead
   sc_core::sc_event m_book_ahead;
   bool m_book_ahead_in_delta = false;  // m_book_ahead is notified for the next delta cycle

@@ -62,25 +62,25 @@ class Fifo : public sc_core::sc_prim_channel,
     put(value);
     return true;
   }
-  // Needs a slot (can_post()); `at` is now or later, no earlier than the slot is free
-  // (posting_from()) and no earlier than the items posted before it.
-  virtual void post(const T& value, const sc_core::sc_time& at) {
+  // Needs a slot (can_post()); `at`, a kernel time in ticks, is now or later, no earlier than
+  // the slot is free (posting_from()) and no earlier than the items posted before it.
+  virtual void post(const T& value, std::uint64_t at) {
     const std::uint64_t now = kernel_ticks();
     if (!can_post()) throw std::logic_error("Fifo::post: no room");
-    if (at.value() < m_free_at[slot(m_count)])
+    if (at < m_free_at[slot(m_count)])
       throw std::logic_error("Fifo::post: before its slot is free");
-    if (at.value() <= now) return put(value);
-    if (m_posted > 0 && at.value() < m_readable_at[slot(m_count - 1)])
+    if (at <= now) return put(value);
+    if (m_posted > 0 && at < m_readable_at[slot(m_count - 1)])
       throw std::logic_error("Fifo::post: before an item posted earlier");
     const std::size_t tail = slot(m_count);
     m_items[tail] = value;
-    m_readable_at[tail] = at.value();
+    m_readable_at[tail] = at;
     ++m_count;
     if (m_posted++ > 0 || !m_reader_waits) return;
     if (m_reader_reads_ahead) {
       notify_now(m_written_event, m_reader_waits, m_written_for);
     } else {
-      notify_at(m_written_event, at.value(), now, m_written_for);
+      notify_at(m_written_event, at, now, m_written_for);
       m_reader_waits = false;
     }
   }

@@ -41,9 +41,9 @@ class StatFifo : public Fifo<T> {
     pushed(now());
     return true;
   }
-  void post(const T& value, const sc_core::sc_time& at) override {
+  void post(const T& value, std::uint64_t at) override {
     Fifo<T>::post(value, at);
-    pushed(std::max<std::uint64_t>(at.value(), now()));
+    pushed(std::max(at, now()));
   }
   void read(T& value) override {
     Fifo<T>::read(value);

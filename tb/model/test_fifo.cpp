@@ -52,7 +52,7 @@ struct PostingWriter : sc_core::sc_module {
       // A slot its reader read ahead is free from that read's cycle.
       while (!m_fifo.can_post()) wait(m_fifo.data_read_event());
       const Cycles cycle = std::max({next, m_ctx.now(), m_ctx.cycle_of(m_fifo.posting_from())});
-      m_fifo.post({0, static_cast<std::uint32_t>(i), i}, m_ctx.cycles(cycle));
+      m_fifo.post({0, static_cast<std::uint32_t>(i), i}, m_ctx.ticks(cycle));
       at.push_back(cycle);
       next = cycle + 1 + m_pace.next();
     }
@@ -220,16 +220,16 @@ TEST(Fifo, PostedItemsAreReadableFromTheirCycle) {
     }
     void thread() {
       wait(ctx.until(1));
-      fifo.post({0, 0, 0}, ctx.cycles(5));
+      fifo.post({0, 0, 0}, ctx.ticks(5));
       try {
-        fifo.post({0, 1, 0}, ctx.cycles(4));
+        fifo.post({0, 1, 0}, ctx.ticks(4));
       } catch (const std::logic_error&) {
         refused_out_of_order = true;
       }
-      fifo.post({0, 1, 0}, ctx.cycles(8));
-      fifo.post({0, 2, 0}, ctx.cycles(8));
+      fifo.post({0, 1, 0}, ctx.ticks(8));
+      fifo.post({0, 2, 0}, ctx.ticks(8));
       try {
-        fifo.post({0, 3, 0}, ctx.cycles(9));
+        fifo.post({0, 3, 0}, ctx.ticks(9));
       } catch (const std::logic_error&) {
         refused_no_room = true;
       }

@@ -100,7 +100,7 @@ void Distributor::thread() {
           const std::uint64_t t =
               std::max(m_ctx.ticks(std::max(at, m_ctx.now())), posted->posting_from());
           at = m_ctx.cycle_of(t);
-          posted->post(job, sc_core::sc_time::from_value(t));
+          posted->post(job, t);
         } else {
           while (lane.num_free() == 0) wait(lane.data_read_event());
           catch_up();

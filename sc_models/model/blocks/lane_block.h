@@ -181,7 +181,7 @@ class LaneBlock : public LaneBlockBase {
   void post_result() {
     const Cycles ready = m_accepted + m_result.latency;
     const std::uint64_t at = std::max(m_ctx.ticks(ready), m_post_out->posting_from());
-    m_post_out->post(m_result.value, sc_core::sc_time::from_value(at));
+    m_post_out->post(m_result.value, at);
     handed_over(m_ctx.cycle_of(at));
   }
   // The held result leaves in cycle `left`: the block is free from then on.

@@ -35,11 +35,18 @@ class RomCalendar {
     if (at < m_last_request) throw std::logic_error("RomCalendar: a request after a later one");
     m_last_request = at;
     const std::uint64_t first = std::max(m_next_slot, at * m_ports);
-    for (std::uint64_t s = first; s < first + reads; ++s) stats.wait_cycles += slot_cycle(s) - at;
     m_next_slot = first + reads;
     stats.reads += reads;
     stats.port_cycles_used += reads;
-    const Cycles last = reads > 0 ? slot_cycle(m_next_slot - 1) : at;
+    // One division a booking: the reads fill the first read's cycle from its port on, then
+    // whole cycles.
+    Cycles cycle = slot_cycle(first), last = at;
+    std::uint64_t port = first - cycle * m_ports;
+    for (unsigned r = 0; r < reads; ++r) {
+      stats.wait_cycles += cycle - at;
+      last = cycle;
+      if (++port == m_ports) port = 0, ++cycle;
+    }
     stats.max_wait = std::max<std::uint64_t>(stats.max_wait, last - at);
     return {first, last};
   }

@@ -43,6 +43,11 @@ struct ModelContext {
         period(clock) {
     if (period.value() < 2 || period.value() % 2 != 0)
       throw std::logic_error("ModelContext: a cycle must be an even number of kernel ticks");
+    const std::uint64_t p = period.value();
+    if ((p & (p - 1)) == 0)
+      while ((std::uint64_t{1} << m_period_shift) < p) ++m_period_shift;
+    else
+      m_period_shift = kNoShift;
   }
 
   static std::unique_ptr<RecordStream> make_records(const Config& c, const RecordLayout& l,
@@ -83,7 +88,10 @@ struct ModelContext {
   Cycles now() const { return cycle_of(kernel_ticks()); }
   // A cycle's start in kernel ticks, and the cycle of a kernel time.
   std::uint64_t ticks(Cycles n) const { return n * period.value(); }
-  Cycles cycle_of(std::uint64_t ticks) const { return ticks / period.value(); }
+  // A shift for a power-of-two period (Top's): the blocks ask it several times an object.
+  Cycles cycle_of(std::uint64_t ticks) const {
+    return m_period_shift != kNoShift ? ticks >> m_period_shift : ticks / period.value();
+  }
   // In integers: a product through double would lose cycles beyond 2^53 kernel ticks.
   sc_core::sc_time cycles(Cycles n) const { return sc_core::sc_time::from_value(ticks(n)); }
   // From now to the start of cycle now() + n: what a block waits for n cycles. A block resumed
@@ -91,7 +99,7 @@ struct ModelContext {
   // its next wait.
   sc_core::sc_time until(Cycles n) const {
     const std::uint64_t at = kernel_ticks();
-    const std::uint64_t target = (at / period.value() + n) * period.value();
+    const std::uint64_t target = ticks(cycle_of(at) + n);
     return target > at ? sc_core::sc_time::from_value(target - at) : sc_core::SC_ZERO_TIME;
   }
   // From now to the start of cycle `cycle`; zero once it has begun.
@@ -110,6 +118,10 @@ struct ModelContext {
   bool lane_traced(std::size_t lane) const {
     return tracer && lane < traced_lanes.size() && traced_lanes[lane];
   }
+
+ private:
+  static constexpr unsigned kNoShift = 64;
+  unsigned m_period_shift = 0;  // period = 2^m_period_shift ticks, or kNoShift
 };
 
 }  // namespace raycross

@@ -18,11 +18,12 @@
 // Untraced, sequential MTR2s read ahead of the kernel's time (lane_block.h) and ask for the
 // cycle they accept their object in, however far ahead that is (ask_ahead()). The ROM books
 // those requests in the same order, (cycle, lane), once no lane can still ask for an earlier
-// one: when nothing is left to run at the kernel's time, every block waits on a booking or on a
-// later kernel time, and whatever it does next is that booking's MTR2 latency (rom.latency + the
-// arithmetic, at least a cycle) after the earliest request, or at that later time. The requests
-// before both are booked together, as the fast engine books them (engine/rom_times.h), and the
-// MTR2s that wait for theirs are woken.
+// one. When nothing is left to run at the kernel's time, every block waits on a booking or on a
+// later kernel time, so what any block does next comes at least MTR2's least latency
+// (rom.latency + its arithmetic, at least a cycle) after the earliest request waiting, or at
+// that later time. The requests before both are booked together, in a delta cycle of their own,
+// into the grant calendar both engines keep (architecture/rom_calendar.h), and the MTR2s that
+// wait for theirs are woken.
 #pragma once
 
 #include <cstdint>

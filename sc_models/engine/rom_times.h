@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "architecture/rom_calendar.h"
-#include "model/model_context.h"
 
 namespace raycross {
 

@@ -486,7 +486,7 @@ TEST_P(RomAhead, GrantsAreThoseOfAskingCycleByCycle) {
   for (const auto& a : askers) EXPECT_LE(a->kernel_end, last_kernel_arrival);
 }
 
-INSTANTIATE_TEST_SUITE_P(RandomLanes, RomAhead, ::testing::Range(0, 40));
+INSTANTIATE_TEST_SUITE_P(RandomLanes, RomAhead, ::testing::Range(0, 200));
 
 // Linear interpolation: error (2 pi / N)^2 / 8 against nearest's pi / N (docs/numerics.md, "Sizing
 // the ROM"), node words unchanged on nodes, and the word format applied to the interpolated value.

@@ -28,8 +28,9 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
   const bool pipelined = m_ctx.config.mtr2.pipelined;
   const unsigned reads = m_ctx.timing.rom_reads_per_object;
   if (!pipelined && !m_traced && m_ctx.timing.rom_ports > 0) {
-    // The result leaves rom_latency + compute cycles after the grants at the earliest: by then
-    // this cycle's arbitration is over, and settle() reads it.
+    // The result leaves MTR2's latency without contention after the request at the earliest:
+    // by then this cycle's arbitration is over, and settle() reads it; read ahead, settle()
+    // waits for the ROM's booking (undecided()).
     m_request.lane = m_lane;
     m_request.reads = reads;
     if (reading_ahead()) {
@@ -38,7 +39,7 @@ Mtr2::Timed Mtr2::process(const ObjectJob& job) {
     } else {
       rom->ask(m_request);
     }
-    const Cycles earliest = m_ctx.timing.rom_latency + m_ctx.timing.mtr2_compute();
+    const Cycles earliest = m_ctx.timing.mtr2_latency();
     Timed r{{job, m_held}, earliest, earliest, 0};
     r.unsettled = true;
     return r;

@@ -49,9 +49,8 @@ class Fifo : public sc_core::sc_prim_channel,
  public:
   Fifo(const char* name, int depth)
       : sc_core::sc_prim_channel(name),
-        m_items(static_cast<std::size_t>(depth)),
-        m_readable_at(static_cast<std::size_t>(depth), 0),
-        m_free_at(static_cast<std::size_t>(depth), 0) {}
+        m_slots(static_cast<std::size_t>(depth)),
+        m_depth(static_cast<std::size_t>(depth)) {}
 
   void write(const T& value) override {
     while (num_free() == 0) sc_core::wait(data_read_event());
@@ -67,14 +66,14 @@ class Fifo : public sc_core::sc_prim_channel,
   virtual void post(const T& value, std::uint64_t at) {
     const std::uint64_t now = kernel_ticks();
     if (!can_post()) throw std::logic_error("Fifo::post: no room");
-    if (at < m_free_at[slot(m_count)])
+    if (at < m_slots[slot(m_count)].free_at)
       throw std::logic_error("Fifo::post: before its slot is free");
     if (at <= now) return put(value);
-    if (m_posted > 0 && at < m_readable_at[slot(m_count - 1)])
+    if (m_posted > 0 && at < m_slots[slot(m_count - 1)].readable_at)
       throw std::logic_error("Fifo::post: before an item posted earlier");
     const std::size_t tail = slot(m_count);
-    m_items[tail] = value;
-    m_readable_at[tail] = at;
+    m_slots[tail].value = value;
+    m_slots[tail].readable_at = at;
     ++m_count;
     if (m_posted++ > 0 || !m_reader_waits) return;
     if (m_reader_reads_ahead) {
@@ -86,8 +85,8 @@ class Fifo : public sc_core::sc_prim_channel,
   }
   // For a writer that posts: whether a slot is taken by no item, and from when it is free (the
   // kernel time its last item was read, which a reader that reads ahead sets in the future).
-  bool can_post() const { return m_count < m_items.size(); }
-  std::uint64_t posting_from() const { return m_free_at[slot(m_count)]; }
+  bool can_post() const { return m_count < m_depth; }
+  std::uint64_t posting_from() const { return m_slots[slot(m_count)].free_at; }
 
   void read(T& value) override {
     while (readable() == 0) sc_core::wait(data_written_event());
@@ -107,9 +106,9 @@ class Fifo : public sc_core::sc_prim_channel,
   // however far ahead it was posted, and the kernel time it is readable from. read_at() reads it
   // as of kernel time `at`, no earlier than that nor than now: its slot is free from `at` on.
   bool has_item() const { return m_count > 0; }
-  std::uint64_t next_readable_at() const { return m_readable_at[m_head]; }
+  std::uint64_t next_readable_at() const { return m_slots[m_head].readable_at; }
   virtual void read_at(T& value, std::uint64_t at) {
-    if (m_count == 0 || at < m_readable_at[m_head] || at < kernel_ticks())
+    if (m_count == 0 || at < m_slots[m_head].readable_at || at < kernel_ticks())
       throw std::logic_error("Fifo::read_at: no item readable then");
     take(value, at);
   }
@@ -122,14 +121,14 @@ class Fifo : public sc_core::sc_prim_channel,
   int num_available() const override { return static_cast<int>(readable()); }
   // Slots free now: a slot read ahead is free only from its read's time on.
   int num_free() const override {
-    if (m_last_read_at == 0) return static_cast<int>(m_items.size() - m_count);
+    if (m_last_read_at == 0) return static_cast<int>(m_depth - m_count);
     const std::uint64_t now = kernel_ticks();
     if (m_last_read_at <= now) {
       m_last_read_at = 0;  // every slot read so far is free
-      return static_cast<int>(m_items.size() - m_count);
+      return static_cast<int>(m_depth - m_count);
     }
     std::size_t n = m_count;
-    while (n < m_items.size() && m_free_at[slot(n)] <= now) ++n;
+    while (n < m_depth && m_slots[slot(n)].free_at <= now) ++n;
     return static_cast<int>(n - m_count);
   }
   // For a reader about to wait: with no item readable, the oldest posted one (if any) wakes it.
@@ -138,7 +137,7 @@ class Fifo : public sc_core::sc_prim_channel,
       m_reader_waits = true;  // for the next write or post
     } else {
       const std::uint64_t now = kernel_ticks();
-      const std::uint64_t at = m_readable_at[slot(m_count - m_posted)];
+      const std::uint64_t at = m_slots[slot(m_count - m_posted)].readable_at;
       if (at > now) notify_at(m_written_event, at, now, m_written_for);
     }
     return m_written_event;
@@ -147,9 +146,9 @@ class Fifo : public sc_core::sc_prim_channel,
   // wakes it at its time.
   const sc_core::sc_event& data_read_event() const override {
     m_writer_waits = true;
-    if (m_last_read_at > 0 && m_count < m_items.size()) {
+    if (m_last_read_at > 0 && m_count < m_depth) {
       const std::uint64_t now = kernel_ticks();
-      const std::uint64_t at = m_free_at[slot(m_count)];
+      const std::uint64_t at = m_slots[slot(m_count)].free_at;
       if (at > now) notify_at(m_read_event, at, now, m_read_for);
     }
     return m_read_event;
@@ -159,35 +158,35 @@ class Fifo : public sc_core::sc_prim_channel,
  protected:
   // The kernel time of the n-th latest read, n < depth (0 the latest; 0 before there were as
   // many): each slot keeps its last read's.
-  std::uint64_t read_time(std::size_t n) const { return m_free_at[slot(m_items.size() - 1 - n)]; }
+  std::uint64_t read_time(std::size_t n) const { return m_slots[slot(m_depth - 1 - n)].free_at; }
 
  private:
   std::size_t slot(std::size_t i) const {  // of the i-th item from the oldest
     const std::size_t at = m_head + i;
-    return at >= m_items.size() ? at - m_items.size() : at;
+    return at >= m_depth ? at - m_depth : at;
   }
   // Items readable now: all but the posted ones whose time has not come.
   std::size_t readable() const {
     if (m_posted == 0) return m_count;
     const std::uint64_t now = kernel_ticks();
     std::size_t n = m_count - m_posted;
-    while (n < m_count && m_readable_at[slot(n)] <= now) ++n;
+    while (n < m_count && m_slots[slot(n)].readable_at <= now) ++n;
     return n;
   }
   void put(const T& value) {
     if (m_posted > 0) settle_posted();
     if (m_posted > 0) throw std::logic_error("Fifo: a write before an item posted for later");
     const std::size_t tail = slot(m_count);
-    m_items[tail] = value;
-    m_readable_at[tail] = kernel_ticks();
+    m_slots[tail].value = value;
+    m_slots[tail].readable_at = kernel_ticks();
     ++m_count;
     if (m_reader_waits) notify_now(m_written_event, m_reader_waits, m_written_for);
   }
   void take(T& value, std::uint64_t at) {
-    value = m_items[m_head];
-    m_free_at[m_head] = at;
+    value = m_slots[m_head].value;
+    m_slots[m_head].free_at = at;
     m_last_read_at = at;
-    if (++m_head == m_items.size()) m_head = 0;
+    if (++m_head == m_depth) m_head = 0;
     const bool was_posted = m_posted == m_count;
     --m_count;
     if (was_posted) --m_posted;
@@ -202,7 +201,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // Posted items whose time has come are ordinary items.
   void settle_posted() {
     const std::uint64_t now = kernel_ticks();
-    while (m_posted > 0 && m_readable_at[slot(m_count - m_posted)] <= now) --m_posted;
+    while (m_posted > 0 && m_slots[slot(m_count - m_posted)].readable_at <= now) --m_posted;
   }
   // An event holds one pending notification, the earliest asked for: `pending` keeps its kernel
   // time, so that a waiter woken by an earlier one asks again for the next. An immediate
@@ -219,9 +218,18 @@ class Fifo : public sc_core::sc_prim_channel,
     event.notify();
   }
 
-  std::vector<T> m_items;                    // a ring of `depth` slots
-  std::vector<std::uint64_t> m_readable_at;  // per slot: its item's kernel time
-  std::vector<std::uint64_t> m_free_at;      // per slot: when its last item was read
+  // A slot's item with the kernel time it is readable from, and the time the slot's last item
+  // was read (it is free from then on). Kept together, the ring in one block: with many lanes
+  // a lane's FIFOs have left the cache by the time its next object comes, and each line they
+  // span is a miss then.
+  struct Slot {
+    std::uint64_t readable_at = 0;
+    std::uint64_t free_at = 0;
+    T value{};
+  };
+
+  std::vector<Slot> m_slots;  // a ring of `depth` slots
+  std::size_t m_depth;
   // The latest read's time, or 0 once the kernel has reached it: every slot is free then.
   mutable std::uint64_t m_last_read_at = 0;
   std::size_t m_head = 0;  // the oldest item

@@ -60,6 +60,16 @@ class LaneBlockBase : public sc_core::sc_module {
 
 template <class In, class Out>
 class LaneBlock : public LaneBlockBase {
+  // Reading ahead, the state the method touches for every object, next to the statistics and
+  // before the ports: 64 lanes' blocks do not stay in the cache between two objects of a lane.
+  Fifo<In>* m_ahead_in = nullptr;   // the input, when the block reads ahead of the kernel
+  Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
+  // The method's state: whether it holds a result, the cycle it accepted its input, and the
+  // cycle its last result left (or leaves, when posted).
+  bool m_holding = false;
+  Cycles m_accepted = 0;
+  Cycles m_free_at = 0;
+
  public:
   sc_core::sc_fifo_in<In> in;
   sc_core::sc_fifo_out<Out> out;
@@ -159,7 +169,7 @@ class LaneBlock : public LaneBlockBase {
   void ahead_method() {
     for (;;) {
       if (!m_holding) {
-        if (!m_ahead_in->has_item()) return next_trigger(in.data_written_event());
+        if (!m_ahead_in->has_item()) return next_trigger(m_ahead_in->data_written_event());
         const std::uint64_t at =
             std::max({kernel_ticks(), m_ctx.ticks(m_free_at), m_ahead_in->next_readable_at()});
         In input;
@@ -168,7 +178,7 @@ class LaneBlock : public LaneBlockBase {
         m_result = process(input);
         m_holding = true;
       }
-      if (!m_post_out->can_post()) return next_trigger(out.data_read_event());
+      if (!m_post_out->can_post()) return next_trigger(m_post_out->data_read_event());
       if (m_result.unsettled) {
         if (const sc_core::sc_event* decided = undecided()) return next_trigger(*decided);
         settle(m_result, m_accepted);
@@ -272,14 +282,7 @@ class LaneBlock : public LaneBlockBase {
   }
 
   bool m_pipelined;
-  // The method's state: the result it holds, from the cycle it accepted its input, and the
-  // cycle its last result left (or leaves, when posted).
-  bool m_holding = false;
-  Cycles m_accepted = 0;
-  Timed m_result;
-  Cycles m_free_at = 0;
-  Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
-  Fifo<In>* m_ahead_in = nullptr;   // the input, when the block reads ahead of the kernel
+  Timed m_result;  // the result the method holds
   Fifo<InFlight> m_in_flight;
   int m_inside = 0;
   Traced<bool> m_busy;

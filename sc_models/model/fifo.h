@@ -228,6 +228,9 @@ class Fifo : public sc_core::sc_prim_channel,
     T value{};
   };
 
+  // First, so that the state every hand-over touches ends the object, next to a derived
+  // channel's bookkeeping (stat_fifo.h).
+  mutable sc_core::sc_event m_written_event, m_read_event;
   std::vector<Slot> m_slots;  // a ring of `depth` slots
   std::size_t m_depth;
   // The latest read's time, or 0 once the kernel has reached it: every slot is free then.
@@ -243,7 +246,6 @@ class Fifo : public sc_core::sc_prim_channel,
   mutable bool m_writer_waits = false;
   // The kernel times of the events' pending timed notifications, if later than now.
   mutable std::uint64_t m_written_for = 0, m_read_for = 0;
-  mutable sc_core::sc_event m_written_event, m_read_event;
 };
 
 }  // namespace raycross

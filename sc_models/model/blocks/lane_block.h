@@ -15,7 +15,8 @@
 // once per transaction, when room is made, and hands over in the same cycle as it would have.
 // A VCD shows when busy falls, so a traced block wakes at the result's cycle as well.
 // An untraced sequential block is a method process (no thread to switch to): each call runs
-// until the block has to wait, and says what for with next_trigger(). When its output has room
+// until the block has to wait, and says what for (next_trigger(), or, reading ahead, by asking
+// the FIFO for the event it is statically sensitive to). When its output has room
 // before the result's cycle and no next input waits, it posts the result for that cycle
 // (fifo.h) instead of waking then, and takes its next input from that cycle on. Unless what it
 // computes depends on the kernel's time (MTR2 asking shared ROM ports in a traced run), it also
@@ -101,6 +102,11 @@ class LaneBlock : public LaneBlockBase {
       RAYCROSS_THREAD(LaneBlock, sequential_thread);
     } else {
       RAYCROSS_METHOD(LaneBlock, sequential_method);
+      // Reading ahead, the method waits for an item in or room out on these, statically, so
+      // that a wake-up costs the kernel no sensitivity to set up and tear down. The channels
+      // notify an event only when asked for it (fifo.h): the method is woken by the one it
+      // asked for. In the kernel's time it says what it waits for each time (next_trigger).
+      sensitive << in.data_written() << out.data_read();
     }
     if (traced) {
       m_ctx.tracer->add(m_busy, std::string(this->name()) + ".busy");
@@ -169,7 +175,10 @@ class LaneBlock : public LaneBlockBase {
   void ahead_method() {
     for (;;) {
       if (!m_holding) {
-        if (!m_ahead_in->has_item()) return next_trigger(m_ahead_in->data_written_event());
+        if (!m_ahead_in->has_item()) {
+          m_ahead_in->data_written_event();  // asks for it: woken statically
+          return;
+        }
         const std::uint64_t at =
             std::max({kernel_ticks(), m_ctx.ticks(m_free_at), m_ahead_in->next_readable_at()});
         In input;
@@ -178,7 +187,10 @@ class LaneBlock : public LaneBlockBase {
         m_result = process(input);
         m_holding = true;
       }
-      if (!m_post_out->can_post()) return next_trigger(m_post_out->data_read_event());
+      if (!m_post_out->can_post()) {
+        m_post_out->data_read_event();
+        return;
+      }
       if (m_result.unsettled) {
         if (const sc_core::sc_event* decided = undecided()) return next_trigger(*decided);
         settle(m_result, m_accepted);

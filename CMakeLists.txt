@@ -104,7 +104,7 @@ raycross_layer(model
           sc_models/model/top.cpp sc_models/model/blocks/rom.cpp sc_models/model/blocks/mtr2.cpp
           sc_models/model/blocks/cr.cpp sc_models/model/blocks/distributor.cpp
           sc_models/model/blocks/comparator.cpp sc_models/model/memory/fetch_unit.cpp
-          sc_models/model/memory/memory_target.cpp
+          sc_models/model/memory/memory_target.cpp sc_models/model/rom_words_ahead.cpp
   LINK raycross::memory PkgConfig::SystemC)
 # The fast engine: the same model as exact recurrences, without threads.
 raycross_layer(engine
@@ -196,6 +196,7 @@ if(RAYCROSS_TESTS)
   raycross_test(model test_tracing system cli)
   raycross_test(model test_block_names unit model)
   raycross_test(model test_fifo unit engine)
+  raycross_test(model test_rom_words_ahead unit model)
   raycross_test(model/blocks test_rom unit model)
   raycross_test(model/blocks test_mtr2 unit engine)
   raycross_test(model/blocks test_to unit engine)

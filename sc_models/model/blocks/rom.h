@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include <systemc>
@@ -36,6 +37,7 @@
 #include "architecture/rom_calendar.h"
 #include "model/model_context.h"
 #include "model/resource_reporter.h"
+#include "model/rom_words_ahead.h"
 
 namespace raycross {
 
@@ -79,7 +81,13 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   void ask(RomRequest& request) override;
   Cycles granted(RomRequest& request) override;
   void ask_ahead(RomRequest& request) override;
-  PoseSinCos lookup(std::uint32_t object) const override { return m_ctx.lookups[object]; }
+  PoseSinCos lookup(std::uint32_t object) const override {
+    return m_words_ahead ? (*m_words_ahead)(object) : m_ctx.lookups[object];
+  }
+  // Reads of the ideal ROM's words answered by the second core's computing them ahead, and
+  // those computed when read (none without it).
+  std::uint64_t words_ahead_hits() const { return m_words_ahead ? m_words_ahead->hits() : 0; }
+  std::uint64_t words_ahead_misses() const { return m_words_ahead ? m_words_ahead->misses() : 0; }
 
   RomStats stats;
   ResourceCount resources() const override { return rom_resources(m_ctx.config, m_ctx.plan); }
@@ -108,6 +116,9 @@ class Rom : public sc_core::sc_module, public RomReadIf, public ResourceReporter
   sc_core::sc_event m_book_ahead;
   bool m_book_ahead_in_delta = false;  // m_book_ahead is notified for the next delta cycle
   Traced<std::uint32_t> m_ports_in_use;
+  // One ray's pass over many objects with the ideal ROM: its words computed on the second core
+  // ahead of the reads (rom_words_ahead.h).
+  std::unique_ptr<RomWordsAhead> m_words_ahead;
 };
 
 }  // namespace raycross

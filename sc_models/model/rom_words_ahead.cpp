@@ -30,6 +30,17 @@ RomWordsAhead::RomWordsAhead(const RomLookups& lookups, std::size_t window)
   m_worker = std::thread([this] { work(); });
 }
 
+std::unique_ptr<RomWordsAhead> RomWordsAhead::for_pass(const RomLookups& lookups,
+                                                       RomValues values) {
+  // Below a few windows the worker's start costs more than it saves. A table ROM's word is a
+  // lookup already, and an interpolating one rounds through SystemC's fixed-point types, which
+  // are not safe in two threads.
+  if (values != RomValues::ideal || lookups.held() || lookups.size() < 4 * kDefaultWindow ||
+      std::thread::hardware_concurrency() < 2)
+    return nullptr;
+  return std::make_unique<RomWordsAhead>(lookups);
+}
+
 RomWordsAhead::~RomWordsAhead() {
   m_stop.store(true, std::memory_order_relaxed);
   m_worker.join();

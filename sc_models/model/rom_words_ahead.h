@@ -13,9 +13,11 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <thread>
 #include <vector>
 
+#include "datapath/rom_config.h"
 #include "datapath/rom_lookups.h"
 
 namespace raycross {
@@ -28,6 +30,10 @@ class RomWordsAhead {
   ~RomWordsAhead();
   RomWordsAhead(const RomWordsAhead&) = delete;
   RomWordsAhead& operator=(const RomWordsAhead&) = delete;
+
+  // One for a pass that pays for the worker (the ideal ROM, words not held, enough objects, a
+  // second core), else null.
+  static std::unique_ptr<RomWordsAhead> for_pass(const RomLookups& lookups, RomValues values);
 
   // The object's words; from one thread only (the simulation's).
   PoseSinCos operator()(std::uint32_t object);

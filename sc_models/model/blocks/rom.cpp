@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <iterator>
 #include <stdexcept>
-#include <thread>
 
 namespace raycross {
 namespace {
@@ -21,10 +20,7 @@ Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
       m_calendar(ctx.timing.rom_ports > 0 ? ctx.timing.rom_ports : 1),
       m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)),
       m_least_mtr2_latency(ctx.timing.mtr2_latency()) {
-  const std::size_t worth_it = 4 * RomWordsAhead::kDefaultWindow;
-  if (ctx.config.rom.values == RomValues::ideal && !ctx.lookups.held() &&
-      ctx.lookups.size() >= worth_it && std::thread::hardware_concurrency() > 1)
-    m_words_ahead = std::make_unique<RomWordsAhead>(ctx.lookups);
+  m_words_ahead = RomWordsAhead::for_pass(ctx.lookups, ctx.config.rom.values);
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
     RAYCROSS_THREAD(Rom, trace_thread);

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "common/bench.h"
@@ -548,6 +549,41 @@ TEST(RomTiming, InterpolationReadsTwoNodesAndAddsAMultiplyAndAnAdd) {
   c.rom.linear = false;
   EXPECT_EQ(BlockTiming(c).rom_reads_per_object, 3u);
   EXPECT_EQ(BlockTiming(c).rom_latency, static_cast<Cycles>(c.rom.latency));
+}
+
+// One ray over enough objects with the ideal ROM: the ROM's words come from the second core's
+// window (model/rom_words_ahead.h), bit for bit those read where needed; a table ROM's are
+// read where needed, as are those of a scene of several rays, which holds them.
+TEST(RomModule, OneRaysIdealWordsComeFromTheSecondCoreTheSameBits) {
+  const std::size_t objects = 4 * RomWordsAhead::kDefaultWindow + 100;
+  Config ideal = rom_config(3, 1);
+  Config table = ideal;
+  table.rom.values = RomValues::table;
+  Scene one = tb::cube_row_scene(1);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-400.0, 400.0);
+  const Object cube = one.objects[0];
+  one.objects.assign(objects, cube);
+  for (Object& o : one.objects) o.angles_deg = {angle(rng), angle(rng), angle(rng)};
+  Scene several = one;
+  several.rays.push_back(several.rays[0]);
+  struct Case {
+    const Config& config;
+    const Scene& scene;
+    bool ahead;
+  };
+  int n = 0;
+  for (const Case& c :
+       {Case{ideal, one, true}, Case{table, one, false}, Case{ideal, several, false}}) {
+    const SinCosRom values(c.config.rom);
+    const ModelContext ctx(c.config, c.scene, values, tb::period());
+    Rom rom(("rom" + std::to_string(n++)).c_str(), ctx);
+    for (std::uint32_t i = 0; i < objects; ++i) {
+      const PoseSinCos got = rom.lookup(i), want = ctx.lookups[i];
+      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << i;
+    }
+    EXPECT_EQ(rom.words_ahead_hits() + rom.words_ahead_misses(), c.ahead ? objects : 0u);
+  }
 }
 
 }  // namespace

@@ -7,7 +7,9 @@ by `raycross scene` from scenes/paper/fig7.yaml), kpr 64. For the plain program
 config and engine it prints the median of --repeat runs of: the whole process's wall time, the
 simulation's time and its cost per object, the whole process's ratio to the plain program (measured
 in the same invocation, so on the same machine at the same moment) and the peak resident memory.
-Every run's answer is checked against the plain program's.
+The runs go in rounds, each running the plain program and then every configuration once, so
+that each median draws on the same stretch of time. Every run's answer is checked against the
+plain program's.
 
 With --sweep it also times the paper's Fig. 7 grid (configs/sweeps/paper-fig7.yaml, 2 jobs);
 with --real the error check on the imported 2CylinderEngine model (docs/real-scenes.md); with
@@ -82,37 +84,48 @@ def main() -> int:
         scene = table.with_suffix(".yaml")
         print(f"object table: {table.stat().st_size / 2**20:.0f} MiB")
 
-        plain_wall, plain_rss, outs = measure([str(plain), str(scene)], a.repeat)
-        answer = outs[0].splitlines()[0].split()
-        print(f"\n{'run':22} {'engine':>8} {'whole s':>8} {'load s':>7} {'sim s':>7} {'ref s':>7} {'us/obj':>7} "
-              f"{'ratio':>6} {'RSS MiB':>8}")
-        print(f"{'plain C++ program':22} {'':>8} {plain_wall:>8.2f} {'':>7} {'':>7} {'':>7} {'':>7} "
-              f"{1.0:>6.2f} {plain_rss:>8.0f}")
+        # Rounds: each round runs the plain program and then every configuration once, so that
+        # every median draws on the same stretch of time and the machine's drift from one
+        # minute to the next falls on all of them alike.
+        out_dir = Path(tmp) / "out"
+        commands = []
         for label, config, sets in RUNS:
-            out_dir = Path(tmp) / "out"
             cmd = [str(raycross), "run", "--config", str(ROOT / config), "--scene", str(scene),
                    "--set", "kpr=64", "--out", str(out_dir)]
             for s in sets:
                 cmd += ["--set", s]
-            sims, loads, refs, engine = [], [], [], None
-            walls, peaks = [], []
-            for _ in range(a.repeat):
+            commands.append(cmd)
+        plain_walls, plain_peaks, answer = [], [], None
+        runs = [{"walls": [], "peaks": [], "sims": [], "loads": [], "refs": [], "engine": None}
+                for _ in RUNS]
+        for _ in range(a.repeat):
+            wall, peak, outs = measure([str(plain), str(scene)], 1)
+            plain_walls.append(wall)
+            plain_peaks.append(peak)
+            answer = outs[0].splitlines()[0].split()
+            for (label, _, _), cmd, run in zip(RUNS, commands, runs):
                 wall, peak, _ = measure(cmd, 1)
                 stats = json.loads((out_dir / "stats.json").read_text())
-                walls.append(wall)
-                peaks.append(peak)
-                sims.append(stats["simulation_seconds"])
-                loads.append(stats["scene_load_seconds"])
-                refs.append(stats["reference_seconds"])
-                engine = stats["engine"]
+                run["walls"].append(wall)
+                run["peaks"].append(peak)
+                run["sims"].append(stats["simulation_seconds"])
+                run["loads"].append(stats["scene_load_seconds"])
+                run["refs"].append(stats["reference_seconds"])
+                run["engine"] = stats["engine"]
                 row = (out_dir / "results.csv").read_text().splitlines()[1].split(",")
                 got = ["hit", row[2], row[3]] if row[1] == "1" else ["miss"]
                 if got != answer[: len(got)]:
                     sys.exit(f"{label}: answer {got} differs from the plain program's {answer}")
-            wall, sim = statistics.median(walls), statistics.median(sims)
-            print(f"{label:22} {engine:>8} {wall:>8.2f} {statistics.median(loads):>7.2f} "
-                  f"{sim:>7.2f} {statistics.median(refs):>7.2f} {sim / a.objects * 1e6:>7.3f} "
-                  f"{wall / plain_wall:>6.2f} {statistics.median(peaks):>8.0f}")
+        plain_wall = statistics.median(plain_walls)
+        print(f"\n{'run':22} {'engine':>8} {'whole s':>8} {'load s':>7} {'sim s':>7} {'ref s':>7} {'us/obj':>7} "
+              f"{'ratio':>6} {'RSS MiB':>8}")
+        print(f"{'plain C++ program':22} {'':>8} {plain_wall:>8.2f} {'':>7} {'':>7} {'':>7} {'':>7} "
+              f"{1.0:>6.2f} {statistics.median(plain_peaks):>8.0f}")
+        for (label, _, _), run in zip(RUNS, runs):
+            wall, sim = statistics.median(run["walls"]), statistics.median(run["sims"])
+            print(f"{label:22} {run['engine']:>8} {wall:>8.2f} {statistics.median(run['loads']):>7.2f} "
+                  f"{sim:>7.2f} {statistics.median(run['refs']):>7.2f} {sim / a.objects * 1e6:>7.3f} "
+                  f"{wall / plain_wall:>6.2f} {statistics.median(run['peaks']):>8.0f}")
 
         if a.sweep:
             walls = []

@@ -159,6 +159,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // The kernel time of the n-th latest read, n < depth (0 the latest; 0 before there were as
   // many): each slot keeps its last read's.
   std::uint64_t read_time(std::size_t n) const { return m_slots[slot(m_depth - 1 - n)].free_at; }
+  std::size_t depth() const { return m_depth; }
 
  private:
   std::size_t slot(std::size_t i) const {  // of the i-th item from the oldest
@@ -232,7 +233,7 @@ class Fifo : public sc_core::sc_prim_channel,
   // channel's bookkeeping (stat_fifo.h).
   mutable sc_core::sc_event m_written_event, m_read_event;
   std::vector<Slot> m_slots;  // a ring of `depth` slots
-  std::size_t m_depth;
+  std::size_t m_depth;        // m_slots.size(), which every hand-over's ring arithmetic uses
   // The latest read's time, or 0 once the kernel has reached it: every slot is free then.
   mutable std::uint64_t m_last_read_at = 0;
   std::size_t m_head = 0;  // the oldest item

@@ -61,7 +61,7 @@ class RomWordsAhead {
   // Published by the reader every so many objects, not every read: the worker polls it, and a
   // line written by one core and read by the other costs both.
   std::atomic<std::uint64_t> m_furthest{0};
-  std::uint64_t m_published = 0;  // the reader's: the furthest object + 1 it published
+  std::uint64_t m_published = 0;  // the reader's: the object from which it publishes again
   std::atomic<bool> m_stop{false};
   std::uint64_t m_hits = 0, m_misses = 0;
   std::thread m_worker;

@@ -30,7 +30,7 @@ template <class T>
 class StatFifo : public Fifo<T> {
  public:
   StatFifo(const char* name, int depth)
-      : Fifo<T>(name, depth), m_depth(depth), m_unsettled(static_cast<std::size_t>(depth) + 2) {}
+      : Fifo<T>(name, depth), m_unsettled(static_cast<std::size_t>(depth) + 2) {}
 
   void write(const T& value) override {
     Fifo<T>::write(value);
@@ -59,7 +59,6 @@ class StatFifo : public Fifo<T> {
     popped(at);
   }
 
-  int depth() const { return m_depth; }
   int high_water() const {
     // Writes not settled yet: no read after their time is in, so every read there will be is.
     int mark = m_high_water;
@@ -99,7 +98,7 @@ class StatFifo : public Fifo<T> {
     // A read of a later time is in already (read ahead): the reads done by `at` are all but
     // the latest ones after it, of the at most depth - 1 items then in the FIFO.
     std::size_t later = 1;
-    const auto depth = static_cast<std::size_t>(m_depth);
+    const std::size_t depth = this->depth();
     while (later < depth && later<m_reads&& this->read_time(later)> at) ++later;
     m_high_water = std::max(m_high_water, count_of(index, m_reads - later));
   }
@@ -113,7 +112,6 @@ class StatFifo : public Fifo<T> {
     m_fill.set(static_cast<int>(m_writes - m_reads));
   }
 
-  int m_depth;
   int m_high_water = 0;
   std::uint64_t m_writes = 0, m_reads = 0;
   static std::size_t ring(std::size_t i, std::size_t size) { return i >= size ? i - size : i; }

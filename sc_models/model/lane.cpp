@@ -27,12 +27,12 @@ Lane::Lane(sc_core::sc_module_name name, std::size_t lane_index, const ModelCont
   if (ctx.plan.mtr2) {
     mtr2 = std::make_unique<Mtr2>("mtr2", ctx, lane_index, traced);
     mtr2->rom(*rom);
-    matrix_fifo = std::make_unique<StatFifo<MatrixJob>>("matrix_fifo", depth);
+    matrix_fifo = std::make_unique<Fifo<MatrixJob>>("matrix_fifo", depth);
     mtr2->in(job_fifo);
     mtr2->out(*matrix_fifo);
   }
   if (ctx.plan.to != ToForm::none) {
-    local_ray_fifo = std::make_unique<StatFifo<LocalRayJob>>("local_ray_fifo", depth);
+    local_ray_fifo = std::make_unique<Fifo<LocalRayJob>>("local_ray_fifo", depth);
     if (mtr2) {
       to = built<To>("to", ctx, traced, *matrix_fifo, *local_ray_fifo);
       // MTR2 in the kernel's time (shared ROM ports, traced run) learns its grants a cycle after

@@ -9,8 +9,8 @@
 #include "model/blocks/cr.h"
 #include "model/blocks/mtr2.h"
 #include "model/blocks/to.h"
+#include "model/fifo.h"
 #include "model/resource_reporter.h"
-#include "model/stat_fifo.h"
 
 namespace raycross {
 
@@ -18,13 +18,13 @@ class Lane : public sc_core::sc_module, public ResourceReporter {
  public:
   Lane(sc_core::sc_module_name name, std::size_t index, const ModelContext& ctx, Rom* rom);
 
-  StatFifo<ObjectJob> job_fifo;
+  Fifo<ObjectJob> job_fifo;
   std::unique_ptr<Mtr2> mtr2;
-  std::unique_ptr<StatFifo<MatrixJob>> matrix_fifo;
+  std::unique_ptr<Fifo<MatrixJob>> matrix_fifo;
   std::unique_ptr<LaneBlockBase> to;  // To after MTR2, ToConstant when MTR2 is elided
-  std::unique_ptr<StatFifo<LocalRayJob>> local_ray_fifo;
+  std::unique_ptr<Fifo<LocalRayJob>> local_ray_fifo;
   std::unique_ptr<LaneBlockBase> cr;  // Cr after TO, CrDirect when TO is elided
-  StatFifo<CrossingJob> result_fifo;
+  Fifo<CrossingJob> result_fifo;
 
   const std::size_t index;
 

@@ -1,4 +1,4 @@
-// The FIFO channel between the blocks (fifo.h, stat_fifo.h): items in order, written and read in
+// The FIFO channel between the blocks (fifo.h): items in order, written and read in
 // the cycles of the fast engine's FIFO recurrences (engine/stage_times.h) whatever the pacing of
 // its two ends, with the high-water mark those recurrences give.
 #include <algorithm>
@@ -9,14 +9,14 @@
 
 #include "common/bench.h"
 #include "engine/stage_times.h"
-#include "model/stat_fifo.h"
+#include "model/fifo.h"
 #include "model/transactions.h"
 
 namespace raycross {
 namespace {
 
 // The two ends of a bench: at most one transfer a cycle, as every FIFO of the model has (the
-// high-water mark counts on that, stat_fifo.h); `gap` more cycles drawn after each transfer.
+// high-water mark counts on that, fifo.h); `gap` more cycles drawn after each transfer.
 struct Writer : sc_core::sc_module {
   sc_core::sc_fifo_out<ObjectJob> out{"out"};
   std::vector<Cycles> at;
@@ -40,7 +40,7 @@ struct Writer : sc_core::sc_module {
 // the FIFO has room, so the writer wakes only to wait for room.
 struct PostingWriter : sc_core::sc_module {
   std::vector<Cycles> at;
-  PostingWriter(sc_core::sc_module_name name, const ModelContext& ctx, StatFifo<ObjectJob>& fifo,
+  PostingWriter(sc_core::sc_module_name name, const ModelContext& ctx, Fifo<ObjectJob>& fifo,
                 std::size_t n, tb::Pacer pace)
       : sc_module(name), m_ctx(ctx), m_fifo(fifo), m_n(n), m_pace(pace) {
     m_fifo.writer_posts_ahead();
@@ -58,7 +58,7 @@ struct PostingWriter : sc_core::sc_module {
     }
   }
   const ModelContext& m_ctx;
-  StatFifo<ObjectJob>& m_fifo;
+  Fifo<ObjectJob>& m_fifo;
   std::size_t m_n;
   tb::Pacer m_pace;
 };
@@ -87,7 +87,7 @@ struct Reader : sc_core::sc_module {
 struct AheadReader : sc_core::sc_module {
   std::vector<ObjectJob> items;
   std::vector<Cycles> at;
-  AheadReader(sc_core::sc_module_name name, const ModelContext& ctx, StatFifo<ObjectJob>& fifo,
+  AheadReader(sc_core::sc_module_name name, const ModelContext& ctx, Fifo<ObjectJob>& fifo,
               tb::Pacer pace)
       : sc_module(name), m_ctx(ctx), m_fifo(fifo), m_pace(pace) {
     m_fifo.reader_reads_ahead();
@@ -107,7 +107,7 @@ struct AheadReader : sc_core::sc_module {
     }
   }
   const ModelContext& m_ctx;
-  StatFifo<ObjectJob>& m_fifo;
+  Fifo<ObjectJob>& m_fifo;
   tb::Pacer m_pace;
 };
 
@@ -115,7 +115,7 @@ struct FifoBench {
   FifoBench(const std::string& name, const ModelContext& ctx, int depth, std::size_t n,
             tb::Pacer source_pace, tb::Pacer sink_pace, bool posting, bool ahead)
       : depth(depth), source_pace(source_pace), sink_pace(sink_pace) {
-    fifo = std::make_unique<StatFifo<ObjectJob>>((name + "_fifo").c_str(), depth);
+    fifo = std::make_unique<Fifo<ObjectJob>>((name + "_fifo").c_str(), depth);
     if (posting) {
       poster = std::make_unique<PostingWriter>((name + "_src").c_str(), ctx, *fifo, n, source_pace);
     } else {
@@ -154,7 +154,7 @@ struct FifoBench {
 
   int depth;
   tb::Pacer source_pace, sink_pace;  // copies: the same draws as the bench's ends
-  std::unique_ptr<StatFifo<ObjectJob>> fifo;
+  std::unique_ptr<Fifo<ObjectJob>> fifo;
   std::unique_ptr<Writer> src;
   std::unique_ptr<PostingWriter> poster;
   std::unique_ptr<Reader> sink;

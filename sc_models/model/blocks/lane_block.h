@@ -26,6 +26,7 @@
 #pragma once
 
 #include <algorithm>
+#include <memory>
 #include <string>
 
 #include <systemc>
@@ -33,7 +34,6 @@
 #include "model/block_stats.h"
 #include "model/fifo.h"
 #include "model/model_context.h"
-#include "model/stat_fifo.h"
 #include "model/systemc.h"
 #include "model/transactions.h"
 
@@ -61,20 +61,7 @@ class LaneBlockBase : public sc_core::sc_module {
 
 template <class In, class Out>
 class LaneBlock : public LaneBlockBase {
-  // Reading ahead, the state the method touches for every object, next to the statistics and
-  // before the ports: 64 lanes' blocks do not stay in the cache between two objects of a lane.
-  Fifo<In>* m_ahead_in = nullptr;   // the input, when the block reads ahead of the kernel
-  Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
-  // The method's state: whether it holds a result, the cycle it accepted its input, and the
-  // cycle its last result left (or leaves, when posted).
-  bool m_holding = false;
-  Cycles m_accepted = 0;
-  Cycles m_free_at = 0;
-
  public:
-  sc_core::sc_fifo_in<In> in;
-  sc_core::sc_fifo_out<Out> out;
-
   struct Timed {
     Out value;
     Cycles latency = 1;
@@ -86,16 +73,36 @@ class LaneBlock : public LaneBlockBase {
   };
 
  protected:
+  const ModelContext& m_ctx;
+  const bool m_traced;
+
+ private:
+  // Reading ahead, the state the method touches for every object, next to the statistics and
+  // before the ports: 64 lanes' blocks do not stay in the cache between two objects of a lane.
+  Fifo<In>* m_ahead_in = nullptr;   // the input, when the block reads ahead of the kernel
+  Fifo<Out>* m_post_out = nullptr;  // the output, when it takes posted items
+  // The method's state: whether it holds a result, the cycle it accepted its input, the cycle
+  // its last result left (or leaves, when posted), and the result it holds.
+  bool m_holding = false;
+  Cycles m_accepted = 0;
+  Cycles m_free_at = 0;
+  Timed m_result;
+
+ public:
+  sc_core::sc_fifo_in<In> in;
+  sc_core::sc_fifo_out<Out> out;
+
+ protected:
   LaneBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool pipelined,
             std::size_t pipeline_slots, bool traced)
       : LaneBlockBase(name),
-        in("in"),
-        out("out"),
         m_ctx(ctx),
         m_traced(traced),
-        m_pipelined(pipelined),
-        m_in_flight("in_flight", pipelined ? static_cast<int>(pipeline_slots) : 1) {
+        in("in"),
+        out("out"),
+        m_pipelined(pipelined) {
     if (pipelined) {
+      m_in_flight = std::make_unique<Fifo<InFlight>>("in_flight", static_cast<int>(pipeline_slots));
       RAYCROSS_THREAD(LaneBlock, accept_thread);
       RAYCROSS_THREAD(LaneBlock, emit_thread);
     } else if (traced) {
@@ -117,18 +124,19 @@ class LaneBlock : public LaneBlockBase {
 
   virtual Timed process(const In& input) = 0;
   // Completes an unsettled result accepted in cycle `accepted`; called in a later cycle, or,
-  // reading ahead, once undecided() is null.
+  // reading ahead, once undecided() is false.
   virtual void settle(Timed&, Cycles /*accepted*/) {}
-  // Reading ahead: null once what an unsettled result waits for is decided, else the event
-  // that tells when it is.
-  virtual const sc_core::sc_event* undecided() { return nullptr; }
+  // Reading ahead: whether what an unsettled result waits for is still undecided. If so, the
+  // block has asked to be told, by an event it is statically sensitive to (wakes_on()).
+  virtual bool undecided() { return false; }
+  // Adds `event` to the untraced sequential block's static sensitivity; in its constructor.
+  void wakes_on(const sc_core::sc_event& event) {
+    if (!m_pipelined && !m_traced) sensitive << event;
+  }
   // Whether the block reads ahead of the kernel's time, and the cycle it accepted the input
   // process() is given.
   bool reading_ahead() const { return m_ahead_in != nullptr; }
   Cycles accepted() const { return m_accepted; }
-
-  const ModelContext& m_ctx;
-  const bool m_traced;
 
  private:
   struct InFlight {
@@ -192,7 +200,7 @@ class LaneBlock : public LaneBlockBase {
         return;
       }
       if (m_result.unsettled) {
-        if (const sc_core::sc_event* decided = undecided()) return next_trigger(*decided);
+        if (undecided()) return;  // woken statically once it is decided
         settle(m_result, m_accepted);
       }
       post_result();
@@ -258,7 +266,7 @@ class LaneBlock : public LaneBlockBase {
       m_object.set(input_object(input));
       const Timed r = process(input);
       const Cycles before = m_ctx.now();
-      m_in_flight.write({r.value, before + r.latency});
+      m_in_flight->write({r.value, before + r.latency});
       stats.stall_out += m_ctx.now() - before;
       m_busy.set(++m_inside > 0);
       next_accept = m_ctx.now() + r.interval;
@@ -269,7 +277,7 @@ class LaneBlock : public LaneBlockBase {
   void emit_thread() {
     Cycles next_slot = 0;  // at most one result leaves per cycle
     for (;;) {
-      const InFlight item = m_in_flight.read();
+      const InFlight item = m_in_flight->read();
       wait_for_room();
       wait_for_cycle(std::max(item.ready, next_slot));
       out.write(item.value);
@@ -294,8 +302,7 @@ class LaneBlock : public LaneBlockBase {
   }
 
   bool m_pipelined;
-  Timed m_result;  // the result the method holds
-  Fifo<InFlight> m_in_flight;
+  std::unique_ptr<Fifo<InFlight>> m_in_flight;  // pipelined only
   int m_inside = 0;
   Traced<bool> m_busy;
   Traced<std::int64_t> m_object;

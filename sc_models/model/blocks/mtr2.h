@@ -30,11 +30,16 @@ class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
  private:
   Timed process(const ObjectJob& job) override;
   void settle(Timed& result, Cycles accepted) override;
-  const sc_core::sc_event* undecided() override;
+  bool undecided() override;
+  void start_of_simulation() override;
+  // Touched for every object: the bound ROM (read once the binding is done, instead of through
+  // the port each time), the lane's request and the matrix; the event last, read only when
+  // notified.
+  RomReadIf* m_rom = nullptr;
   std::size_t m_lane;
   RomRequest m_request;        // the reads of the object being built, until settle()
-  sc_core::sc_event m_booked;  // reading ahead: the ROM has booked m_request
   RotationMatrix m_held{};     // the last object's matrix, for the rays that reuse it
+  sc_core::sc_event m_booked;  // reading ahead: the ROM has booked m_request
 };
 
 }  // namespace raycross

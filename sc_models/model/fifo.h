@@ -69,7 +69,7 @@ class Fifo : public sc_core::sc_prim_channel,
  public:
   Fifo(const char* name, int depth)
       : sc_core::sc_prim_channel(name),
-        m_depth(static_cast<std::size_t>(depth)),
+        m_depth(static_cast<std::uint32_t>(depth)),
         m_slots(static_cast<std::size_t>(depth)),
         m_unsettled(static_cast<std::size_t>(depth) + 2) {}
 
@@ -317,11 +317,12 @@ class Fifo : public sc_core::sc_prim_channel,
   using Slots = boost::container::small_vector<Slot, 2>;
   using Unsettled = boost::container::small_vector<Write, 4>;  // depth + 2 at depth 2
 
-  // What every hand-over touches, first.
-  std::size_t m_head = 0;  // the oldest item
-  std::size_t m_count = 0;
-  std::size_t m_posted = 0;  // the newest m_posted items were posted and may not be readable yet
-  const std::size_t m_depth;
+  // What every hand-over touches, first: two cache lines with the slots' handle (counts fit
+  // 32 bits: a depth is at most 1,024, a pipeline's slots its latency).
+  alignas(64) std::uint32_t m_head = 0;  // the oldest item
+  std::uint32_t m_count = 0;
+  std::uint32_t m_posted = 0;  // the newest m_posted items were posted and may not be readable yet
+  const std::uint32_t m_depth;
   // The latest read's time, or 0 once the kernel has reached it: every slot is free then.
   mutable std::uint64_t m_last_read_at = 0;
   // The kernel times of the events' pending timed notifications, if later than now.
@@ -334,7 +335,7 @@ class Fifo : public sc_core::sc_prim_channel,
   mutable bool m_writer_waits = false;
   int m_high_water = 0;
   std::uint64_t m_writes = 0, m_reads = 0;
-  std::size_t m_unsettled_head = 0, m_unsettled_count = 0;
+  std::uint32_t m_unsettled_head = 0, m_unsettled_count = 0;
   Traced<int> m_fill;
   Slots m_slots;          // a ring of `depth` slots
   Unsettled m_unsettled;  // a ring: writes in time order, their count not settled

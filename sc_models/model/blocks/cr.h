@@ -24,8 +24,9 @@ namespace raycross {
 std::size_t cr_pipeline_slots(const ModelContext& ctx);
 
 template <class In>
-class CrBlock : public LaneBlock<In, CrossingJob>, public ResourceReporter {
-  using Base = LaneBlock<In, CrossingJob>;
+class CrBlock : public LaneBlock<CrBlock<In>, In, CrossingJob>, public ResourceReporter {
+  using Base = LaneBlock<CrBlock<In>, In, CrossingJob>;
+  friend Base;
 
  public:
   CrBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)
@@ -45,7 +46,7 @@ class CrBlock : public LaneBlock<In, CrossingJob>, public ResourceReporter {
     return {ray.origin, ray.direction};  // CR rounds it into its format
   }
 
-  typename Base::Timed process(const In& input) override {
+  typename Base::Timed process(const In& input) {
     const ModelContext& ctx = this->m_ctx;
     const ObjectJob& j = job(input);
     const Prototype& proto = ctx.scene.prototypes[ctx.scene.objects[j.object].prototype];

@@ -59,7 +59,10 @@ class LaneBlockBase : public sc_core::sc_module {
   bool m_reads_in_kernel_time = false;
 };
 
-template <class In, class Out>
+// Block is the lane block itself (MTR2, TO or CR): LaneBlock calls its arithmetic core and
+// hooks directly, not through virtual functions, since a virtual call reads the block's first
+// cache line, which holds nothing else the block needs per object.
+template <class Block, class In, class Out>
 class LaneBlock : public LaneBlockBase {
  public:
   struct Timed {
@@ -122,13 +125,14 @@ class LaneBlock : public LaneBlockBase {
     m_object.set(-1);  // none yet
   }
 
-  virtual Timed process(const In& input) = 0;
+  // What Block provides (it befriends LaneBlock): `Timed process(const In&)`, its arithmetic
+  // core; and, if it can give an unsettled result, settle() and undecided() hiding these.
   // Completes an unsettled result accepted in cycle `accepted`; called in a later cycle, or,
   // reading ahead, once undecided() is false.
-  virtual void settle(Timed&, Cycles /*accepted*/) {}
+  void settle(Timed&, Cycles /*accepted*/) {}
   // Reading ahead: whether what an unsettled result waits for is still undecided. If so, the
   // block has asked to be told, by an event it is statically sensitive to (wakes_on()).
-  virtual bool undecided() { return false; }
+  bool undecided() { return false; }
   // Adds `event` to the untraced sequential block's static sensitivity; in its constructor.
   void wakes_on(const sc_core::sc_event& event) {
     if (!m_pipelined && !m_traced) sensitive << event;
@@ -139,6 +143,8 @@ class LaneBlock : public LaneBlockBase {
   Cycles accepted() const { return m_accepted; }
 
  private:
+  Block& block() { return static_cast<Block&>(*this); }
+
   struct InFlight {
     Out value;
     Cycles ready = 0;
@@ -150,7 +156,7 @@ class LaneBlock : public LaneBlockBase {
       const In input = in.read();
       const Cycles accepted = m_ctx.now();
       m_object.set(input_object(input));
-      const Timed r = process(input);
+      const Timed r = block().process(input);
       if (r.wait > 0) wait(m_ctx.until(r.wait));
       m_busy.set(true);
       wait(m_ctx.until(r.latency - r.wait));
@@ -192,7 +198,7 @@ class LaneBlock : public LaneBlockBase {
         In input;
         m_ahead_in->read_at(input, at);
         m_accepted = m_ctx.cycle_of(at);
-        m_result = process(input);
+        m_result = block().process(input);
         m_holding = true;
       }
       if (!m_post_out->can_post()) {
@@ -200,8 +206,8 @@ class LaneBlock : public LaneBlockBase {
         return;
       }
       if (m_result.unsettled) {
-        if (undecided()) return;  // woken statically once it is decided
-        settle(m_result, m_accepted);
+        if (block().undecided()) return;  // woken statically once it is decided
+        block().settle(m_result, m_accepted);
       }
       post_result();
     }
@@ -233,14 +239,14 @@ class LaneBlock : public LaneBlockBase {
         In input;
         in.nb_read(input);
         m_accepted = m_ctx.now();
-        m_result = process(input);
+        m_result = block().process(input);
         m_holding = true;
       }
       if (m_post_out ? !m_post_out->can_post() : out.num_free() == 0)
         return next_trigger(out.data_read_event());
       if (m_result.unsettled) {
         if (!m_ctx.reached_or_triggered(m_accepted + m_result.latency)) return;
-        settle(m_result, m_accepted);
+        block().settle(m_result, m_accepted);
       }
       const Cycles ready = m_accepted + m_result.latency;
       // Posted only when no input waits: with one there, the block wakes at `ready` anyway.
@@ -264,7 +270,7 @@ class LaneBlock : public LaneBlockBase {
       wait_for_cycle(next_accept);
       const In input = in.read();
       m_object.set(input_object(input));
-      const Timed r = process(input);
+      const Timed r = block().process(input);
       const Cycles before = m_ctx.now();
       m_in_flight->write({r.value, before + r.latency});
       stats.stall_out += m_ctx.now() - before;

@@ -18,7 +18,7 @@
 
 namespace raycross {
 
-class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
+class Mtr2 : public LaneBlock<Mtr2, ObjectJob, MatrixJob>, public ResourceReporter {
  public:
   Mtr2(sc_core::sc_module_name name, const ModelContext& ctx, std::size_t lane, bool traced);
   ResourceCount resources() const override { return mtr2_resources(m_ctx.config); }
@@ -28,9 +28,10 @@ class Mtr2 : public LaneBlock<ObjectJob, MatrixJob>, public ResourceReporter {
   sc_core::sc_port<RomReadIf> rom;  // the shared sin/cos ROM
 
  private:
-  Timed process(const ObjectJob& job) override;
-  void settle(Timed& result, Cycles accepted) override;
-  bool undecided() override;
+  friend LaneBlock;
+  Timed process(const ObjectJob& job);
+  void settle(Timed& result, Cycles accepted);
+  bool undecided();
   void start_of_simulation() override;
   // Touched for every object: the bound ROM (read once the binding is done, instead of through
   // the port each time), the lane's request and the matrix; the event last, read only when

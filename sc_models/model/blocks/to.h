@@ -17,8 +17,9 @@
 namespace raycross {
 
 template <class In>
-class ToBlock : public LaneBlock<In, LocalRayJob>, public ResourceReporter {
-  using Base = LaneBlock<In, LocalRayJob>;
+class ToBlock : public LaneBlock<ToBlock<In>, In, LocalRayJob>, public ResourceReporter {
+  using Base = LaneBlock<ToBlock<In>, In, LocalRayJob>;
+  friend Base;
 
  public:
   ToBlock(sc_core::sc_module_name name, const ModelContext& ctx, bool traced)
@@ -37,7 +38,7 @@ class ToBlock : public LaneBlock<In, LocalRayJob>, public ResourceReporter {
   static const ObjectJob& job(const MatrixJob& m) { return m.job; }
   static const ObjectJob& job(const ObjectJob& j) { return j; }
 
-  typename Base::Timed process(const In& input) override {
+  typename Base::Timed process(const In& input) {
     const ModelContext& ctx = this->m_ctx;
     const ObjectJob& j = job(input);
     const Ray& ray = ctx.scene.rays[j.ray];

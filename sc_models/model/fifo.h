@@ -86,12 +86,11 @@ class Fifo : public sc_core::sc_prim_channel,
   // the slot is free (posting_from()) and no earlier than the items posted before it.
   void post(const T& value, std::uint64_t at) {
     const std::uint64_t now = kernel_ticks();
-    if (!can_post()) throw std::logic_error("Fifo::post: no room");
-    if (at < m_slots[slot(m_count)].free_at)
-      throw std::logic_error("Fifo::post: before its slot is free");
+    if (!can_post()) misuse("Fifo::post: no room");
+    if (at < m_slots[slot(m_count)].free_at) misuse("Fifo::post: before its slot is free");
     if (at <= now) return put(value);
     if (m_posted > 0 && at < m_slots[slot(m_count - 1)].readable_at)
-      throw std::logic_error("Fifo::post: before an item posted earlier");
+      misuse("Fifo::post: before an item posted earlier");
     const std::size_t tail = slot(m_count);
     m_slots[tail].value = value;
     m_slots[tail].readable_at = at;
@@ -131,7 +130,7 @@ class Fifo : public sc_core::sc_prim_channel,
   std::uint64_t next_readable_at() const { return m_slots[m_head].readable_at; }
   void read_at(T& value, std::uint64_t at) {
     if (m_count == 0 || at < m_slots[m_head].readable_at || at < kernel_ticks())
-      throw std::logic_error("Fifo::read_at: no item readable then");
+      misuse("Fifo::read_at: no item readable then");
     take(value, at);
   }
   // A reader that reads ahead is told of every posted item when it is posted, not at its time;
@@ -206,7 +205,7 @@ class Fifo : public sc_core::sc_prim_channel,
   }
   void put(const T& value) {
     if (m_posted > 0) settle_posted();
-    if (m_posted > 0) throw std::logic_error("Fifo: a write before an item posted for later");
+    if (m_posted > 0) misuse("Fifo: a write before an item posted for later");
     const std::uint64_t now = kernel_ticks();
     const std::size_t tail = slot(m_count);
     m_slots[tail].value = value;
@@ -236,6 +235,10 @@ class Fifo : public sc_core::sc_prim_channel,
   void settle_posted() {
     const std::uint64_t now = kernel_ticks();
     while (m_posted > 0 && m_slots[slot(m_count - m_posted)].readable_at <= now) --m_posted;
+  }
+  // Out of line, so that the hand-overs checking for misuse stay small enough to inline.
+  [[noreturn]] __attribute__((noinline, cold)) static void misuse(const char* what) {
+    throw std::logic_error(what);
   }
   // An event holds one pending notification, the earliest asked for: `pending` keeps its kernel
   // time, so that a waiter woken by an earlier one asks again for the next. An immediate
@@ -270,7 +273,9 @@ class Fifo : public sc_core::sc_prim_channel,
   void pushed(std::uint64_t at) {
     const std::uint64_t index = m_writes++;
     m_fill.set(static_cast<int>(m_writes - m_reads));
-    if (m_high_water == static_cast<int>(m_depth)) return;
+    if (m_high_water != static_cast<int>(m_depth)) count_write(index, at);
+  }
+  void count_write(std::uint64_t index, std::uint64_t at) {
     if (read_time(0) <= at) {
       // Unsettled writes are of items not read, or read in their write's time: depth + 1 with
       // one read a cycle, as the model's blocks do; more only grows the ring.

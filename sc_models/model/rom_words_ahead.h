@@ -1,4 +1,4 @@
-// The ideal ROM's words for a one-ray pass, computed on the second core ahead of MTR2's reads.
+// The ROM's words for a one-ray pass, computed on the second core ahead of MTR2's reads.
 //
 // With one ray each object's words are read once, where MTR2 needs them (datapath/rom_lookups.h),
 // and the sin and cos of three angles are about a sixth of the SystemC model's time an object
@@ -24,16 +24,16 @@ namespace raycross {
 
 class RomWordsAhead {
  public:
-  // `lookups` computes the words on read (not held) and is safe to call from two threads (the
-  // ideal ROM: no SystemC fixed-point type); it must outlive this.
+  // `lookups` computes the words on read (not held) and is safe to call from two threads (no
+  // SystemC fixed-point type: the ideal ROM, or a nearest-node table); it must outlive this.
   explicit RomWordsAhead(const RomLookups& lookups, std::size_t window = kDefaultWindow);
   ~RomWordsAhead();
   RomWordsAhead(const RomWordsAhead&) = delete;
   RomWordsAhead& operator=(const RomWordsAhead&) = delete;
 
-  // One for a pass that pays for the worker (the ideal ROM, words not held, enough objects, a
-  // second core), else null.
-  static std::unique_ptr<RomWordsAhead> for_pass(const RomLookups& lookups, RomValues values);
+  // One for a pass that pays for the worker (the ideal or a nearest-node table ROM, words not
+  // held, enough objects, a second core), else null.
+  static std::unique_ptr<RomWordsAhead> for_pass(const RomLookups& lookups, const RomConfig& rom);
 
   // The object's words; from one thread only (the simulation's).
   PoseSinCos operator()(std::uint32_t object);

@@ -20,7 +20,7 @@ Rom::Rom(sc_core::sc_module_name name, const ModelContext& ctx)
       m_calendar(ctx.timing.rom_ports > 0 ? ctx.timing.rom_ports : 1),
       m_half_cycle(sc_core::sc_time::from_value(ctx.period.value() / 2)),
       m_least_mtr2_latency(ctx.timing.mtr2_latency()) {
-  m_words_ahead = RomWordsAhead::for_pass(ctx.lookups, ctx.config.rom.values);
+  m_words_ahead = RomWordsAhead::for_pass(ctx.lookups, ctx.config.rom);
   if (m_ctx.tracer) {
     m_ctx.tracer->add(m_ports_in_use, std::string(this->name()) + ".ports_in_use");
     RAYCROSS_THREAD(Rom, trace_thread);

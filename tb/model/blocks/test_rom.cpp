@@ -551,14 +551,18 @@ TEST(RomTiming, InterpolationReadsTwoNodesAndAddsAMultiplyAndAnAdd) {
   EXPECT_EQ(BlockTiming(c).rom_latency, static_cast<Cycles>(c.rom.latency));
 }
 
-// One ray over enough objects with the ideal ROM: the ROM's words come from the second core's
-// window (model/rom_words_ahead.h), bit for bit those read where needed; a table ROM's are
-// read where needed, as are those of a scene of several rays, which holds them.
-TEST(RomModule, OneRaysIdealWordsComeFromTheSecondCoreTheSameBits) {
+// One ray over enough objects with the ideal ROM or a nearest-node table ROM: the ROM's words
+// come from the second core's window (model/rom_words_ahead.h), bit for bit those read where
+// needed; an interpolating table ROM's are read where needed (its rounding is not safe in two
+// threads), as are those of a scene of several rays, which holds them.
+TEST(RomModule, OneRaysIdealOrNearestWordsComeFromTheSecondCoreTheSameBits) {
   const std::size_t objects = 4 * RomWordsAhead::kDefaultWindow + 100;
   Config ideal = rom_config(3, 1);
   Config table = ideal;
   table.rom.values = RomValues::table;
+  table.rom.word_frac_bits = 16;
+  Config linear = table;
+  linear.rom.linear = true;
   Scene one = tb::cube_row_scene(1);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> angle(-400.0, 400.0);
@@ -573,8 +577,8 @@ TEST(RomModule, OneRaysIdealWordsComeFromTheSecondCoreTheSameBits) {
     bool ahead;
   };
   int n = 0;
-  for (const Case& c :
-       {Case{ideal, one, true}, Case{table, one, false}, Case{ideal, several, false}}) {
+  for (const Case& c : {Case{ideal, one, true}, Case{table, one, true}, Case{linear, one, false},
+                        Case{ideal, several, false}}) {
     const SinCosRom values(c.config.rom);
     const ModelContext ctx(c.config, c.scene, values, tb::period());
     Rom rom(("rom" + std::to_string(n++)).c_str(), ctx);

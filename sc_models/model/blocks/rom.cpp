@@ -76,9 +76,13 @@ void Rom::ask_ahead(RomRequest& request) {
     throw std::logic_error("Rom::ask_ahead: the ROM books in the kernel's time");
   if (request.cycle < m_ctx.now()) throw std::logic_error("Rom::ask_ahead: a past cycle");
   request.granted = false;
-  auto place = m_ahead.end();
-  while (place != m_ahead.begin() && before(request, **std::prev(place))) --place;
-  m_ahead.insert(place, &request);
+  if (m_ahead.empty() || !before(request, *m_ahead.back())) {
+    m_ahead.push_back(&request);  // the usual case: after every request asked before it
+  } else {
+    auto place = std::prev(m_ahead.end());
+    while (place != m_ahead.begin() && before(request, **std::prev(place))) --place;
+    m_ahead.insert(place, &request);
+  }
   if (!m_book_ahead_in_delta) {
     m_book_ahead_in_delta = true;
     m_book_ahead.notify(sc_core::SC_ZERO_TIME);  // overrides a timed notification

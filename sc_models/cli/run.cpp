@@ -13,6 +13,7 @@
 #include "architecture/block_names.h"
 #include "cli/reference_cache.h"
 #include "cli/run_stats.h"
+#include "datapath/rom_core.h"
 #include "engine/fast_engine.h"
 #include "input/scene.h"
 #include "memory/memory_trace.h"
@@ -42,8 +43,7 @@ constexpr std::uint64_t kMaxSharedCrossings = std::uint64_t{1} << 24;
 bool reference_beside_simulation(const Config& config) {
   for (Stage s : kStages)
     if (!config.format(s).is_float()) return false;
-  return !(config.rom.values == RomValues::table && config.rom.linear &&
-           config.rom.word_frac_bits > 0);
+  return !rom_reads_use_fixed_point(config.rom);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {

@@ -19,6 +19,14 @@ struct SinCos {
 
 // std::fmod(degrees, 360) bit for bit, without the call for an angle already inside (-360, 360)
 // (fmod returns such an x itself, exactly): most angles are, and the ROM reads three an object.
+// Whether a read of the ROM rounds through SystemC's fixed-point types: an interpolating table
+// with fractional bits rounds each interpolated word with sc_fix. Those types share one
+// allocator and one context between all their values, so such reads are not safe in two
+// threads at once; every other ROM's read is a pure function of the angle.
+inline bool rom_reads_use_fixed_point(const RomConfig& rom) {
+  return rom.values == RomValues::table && rom.linear && rom.word_frac_bits > 0;
+}
+
 inline double fmod_360(double degrees) {
   return std::fabs(degrees) < 360.0 ? degrees : std::fmod(degrees, 360.0);
 }

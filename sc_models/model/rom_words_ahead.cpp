@@ -32,11 +32,9 @@ RomWordsAhead::RomWordsAhead(const RomLookups& lookups, std::size_t window)
 
 std::unique_ptr<RomWordsAhead> RomWordsAhead::for_pass(const RomLookups& lookups,
                                                        const RomConfig& rom) {
-  // Below a few windows the worker's start costs more than it saves. An interpolating table ROM
-  // rounds through SystemC's fixed-point types, which are not safe in two threads; the ideal
-  // ROM computes its words, and a nearest-node table ROM reads them from a table built before.
-  const bool pure = rom.values == RomValues::ideal || !rom.linear;
-  if (!pure || lookups.held() || lookups.size() < 4 * kDefaultWindow ||
+  // Below a few windows the worker's start costs more than it saves; a ROM whose reads round
+  // through SystemC's fixed-point types cannot be read from two threads.
+  if (rom_reads_use_fixed_point(rom) || lookups.held() || lookups.size() < 4 * kDefaultWindow ||
       std::thread::hardware_concurrency() < 2)
     return nullptr;
   return std::make_unique<RomWordsAhead>(lookups);

@@ -25,14 +25,14 @@ namespace raycross {
 class RomWordsAhead {
  public:
   // `lookups` computes the words on read (not held) and is safe to call from two threads (no
-  // SystemC fixed-point type: the ideal ROM, or a nearest-node table); it must outlive this.
+  // SystemC fixed-point type: rom_reads_use_fixed_point() is false); it must outlive this.
   explicit RomWordsAhead(const RomLookups& lookups, std::size_t window = kDefaultWindow);
   ~RomWordsAhead();
   RomWordsAhead(const RomWordsAhead&) = delete;
   RomWordsAhead& operator=(const RomWordsAhead&) = delete;
 
-  // One for a pass that pays for the worker (the ideal or a nearest-node table ROM, words not
-  // held, enough objects, a second core), else null.
+  // One for a pass that pays for the worker (a ROM read without SystemC's fixed-point types,
+  // words not held, enough objects, a second core), else null.
   static std::unique_ptr<RomWordsAhead> for_pass(const RomLookups& lookups, const RomConfig& rom);
 
   // The object's words; from one thread only (the simulation's).
